@@ -1,0 +1,283 @@
+"""The engine cylinder: pymunk circle bodies that reproduce Cart2D while free.
+
+Each robot is a dynamic pymunk body (mass M, moment ``M r^2 / 2``) with one
+circle shape, plus a shapeless kinematic *rail* body joined to it by a
+``GrooveJoint`` (anchor at the robot centre, ``max_bias = 0``,
+``max_force = grip M g``). Per step:
+
+1. From the state after the previous step (heading ``th0``, velocity vector,
+   turn rate ``w0``) compute the heading the engine will reach after its
+   position update, ``th1 = th0 + w0 dt``, and the slides' speed updates
+   ``v1 = vf (1 - b dt / M) + dt F / M`` (``vf`` = velocity along ``th0``) and
+   ``w1 = w0 (1 - beta dt / Iz) + dt T / Iz``.
+2. Apply the longitudinal force that brings the speed along ``th1`` to ``v1``,
+   and the torque ``Iz (w1 - w0) / dt``; turn each rail to ``th1``.
+3. ``space.step(dt)``: the engine moves the body with its old velocity (as the
+   slides do), adds the force, and the groove joint removes the lateral
+   velocity inside the contact solver, up to the Coulomb limit.
+
+So a robot that touches nothing follows Cart2D to rounding, and a robot
+pushed sideways holds until the push exceeds ``grip M g`` and then slides.
+All state moves through ``pymunk.batch`` in one read and one write per step.
+Units SI, world frame (x right, y up), theta counter-clockwise from +x.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pymunk
+import pymunk.batch as batch
+from numpy.typing import ArrayLike, NDArray
+
+from robotarena.robots.cart2d import linear_speed_update
+from robotarena.robots.spec import GRAVITY, RobotSpec
+
+FloatArray = NDArray[np.float64]
+
+_READ = (batch.BodyFields.ANGLE | batch.BodyFields.POSITION | batch.BodyFields.VELOCITY
+         | batch.BodyFields.ANGULAR_VELOCITY)
+_WRITE = batch.BodyFields.ANGLE | batch.BodyFields.FORCE | batch.BodyFields.TORQUE
+_READ_STRIDE = 6   # angle, x, y, vx, vy, w
+_WRITE_STRIDE = 4  # angle, fx, fy, torque
+_GROOVE_HALF_LENGTH = 1.0e4  # m; the rail only fixes a direction, its extent must not clamp
+
+ROBOT_COLLISION_TYPE = 1
+"""pymunk collision type of robot shapes."""
+
+
+class EngineCylinders:
+    """N robots as pymunk cylinders in an existing space.
+
+    The bodies must be the first dynamic/kinematic bodies added to ``space``
+    (robots first in the given order, then their rails); static bodies may be
+    added before or after. Construct this before adding any other non-static
+    body.
+
+    Args:
+        space: the pymunk space (gravity must be zero: the plane is horizontal).
+        specs: one :class:`RobotSpec` per robot.
+        starts: array (N, 3) of start poses ``(x, y, theta)`` in m, m, rad.
+        contact_friction: Coulomb friction of robot shapes against others.
+    """
+
+    def __init__(
+        self,
+        space: pymunk.Space,
+        specs: Sequence[RobotSpec],
+        starts: ArrayLike,
+        contact_friction: float = 0.3,
+    ) -> None:
+        pose = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
+        if pose.shape[0] != len(specs):
+            raise ValueError(f"starts has {pose.shape[0]} poses for {len(specs)} specs")
+        self.space = space
+        self.specs = list(specs)
+        self.n = len(self.specs)
+        self.mass = np.array([s.mass for s in self.specs])
+        self.radius = np.array([s.radius for s in self.specs])
+        self.b = np.array([s.linear_friction for s in self.specs])
+        self.beta = np.array([s.angular_friction for s in self.specs])
+        self.moment = 0.5 * self.mass * self.radius * self.radius
+        self.bodies: list[pymunk.Body] = []
+        self.shapes: list[pymunk.Circle] = []
+        self.rails: list[pymunk.Body] = []
+        self.joints: list[pymunk.GrooveJoint] = []
+        for spec, (x, y, th) in zip(self.specs, pose, strict=True):
+            body = pymunk.Body(spec.mass, spec.moment)
+            body.position = (float(x), float(y))
+            body.angle = float(th)
+            shape = pymunk.Circle(body, spec.radius)
+            shape.friction = contact_friction
+            shape.elasticity = 0.0
+            shape.collision_type = ROBOT_COLLISION_TYPE
+            space.add(body, shape)
+            self.bodies.append(body)
+            self.shapes.append(shape)
+        for spec, body, th in zip(self.specs, self.bodies, pose[:, 2], strict=True):
+            rail = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            rail.angle = float(th)
+            joint = pymunk.GrooveJoint(rail, body, (-_GROOVE_HALF_LENGTH, 0.0),
+                                       (_GROOVE_HALF_LENGTH, 0.0), (0.0, 0.0))
+            joint.max_bias = 0.0
+            joint.max_force = spec.grip * spec.mass * GRAVITY
+            joint.collide_bodies = False
+            space.add(rail, joint)
+            self.rails.append(rail)
+            self.joints.append(joint)
+        self._buf = batch.Buffer()
+        self._write_buf = batch.Buffer()
+        self._write = np.zeros(0)
+        self._rows = 0
+        self.body_ids = np.array([b.id for b in self.bodies], dtype=np.uint64)
+        self._check_layout()
+        self.refresh()
+
+    def _check_layout(self) -> None:
+        """Map batch rows to bodies: robots must occupy rows 0..N-1, rails N..2N-1."""
+        buf = batch.Buffer()
+        batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, buf)
+        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
+        expected = [b.id for b in self.bodies] + [r.id for r in self.rails]
+        if list(ids[: 2 * self.n]) != expected:
+            raise RuntimeError("EngineCylinders: robots and rails must be the first "
+                               "non-static bodies added to the space")
+
+    def _sync_rows(self) -> None:
+        """(Re)build the write buffer when the space's body count changed."""
+        self._buf.clear()
+        batch.get_space_bodies(self.space, _READ, self._buf)
+        raw = np.frombuffer(self._buf.float_buf(), dtype=np.float64)
+        rows = raw.size // _READ_STRIDE
+        if rows != self._rows:
+            self._check_layout()
+            table = raw.reshape(rows, _READ_STRIDE)
+            self._write = np.zeros((rows, _WRITE_STRIDE))
+            self._write[:, 0] = table[:, 0]
+            self._rows = rows
+            self._write_buf.set_float_buf(self._write)
+
+    def refresh(self) -> None:
+        """Read the state of every robot from the engine into the state arrays."""
+        self._sync_rows()
+        table = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(
+            self._rows, _READ_STRIDE)[: self.n]
+        self.theta = table[:, 0].copy()
+        self.x = table[:, 1].copy()
+        self.y = table[:, 2].copy()
+        self.vx = table[:, 3].copy()
+        self.vy = table[:, 4].copy()
+        self.w = table[:, 5].copy()
+        self.cos_theta = np.cos(self.theta)
+        self.sin_theta = np.sin(self.theta)
+
+    @property
+    def heading_speed(self) -> FloatArray:
+        """Speed along the heading, m/s (the slides' v)."""
+        return self.vx * self.cos_theta + self.vy * self.sin_theta
+
+    @property
+    def lateral_speed(self) -> FloatArray:
+        """Speed to the left of the heading, m/s (zero while the grip holds)."""
+        return -self.vx * self.sin_theta + self.vy * self.cos_theta
+
+    def apply(
+        self,
+        dt: float,
+        force: ArrayLike,
+        torque: ArrayLike,
+        external_force: ArrayLike | None = None,
+    ) -> None:
+        """Set the engine forces for the next ``space.step(dt)``.
+
+        Args:
+            dt: the step the engine will take, s.
+            force: driving force along the heading, N, shape (N,).
+            torque: driving torque, N m, shape (N,).
+            external_force: optional extra world-frame force (N, 2) in N (a push).
+        """
+        f = np.asarray(force, dtype=np.float64)
+        t = np.asarray(torque, dtype=np.float64)
+        th1 = self.theta + self.w * dt
+        c1 = np.cos(th1)
+        s1 = np.sin(th1)
+        vf = self.vx * self.cos_theta + self.vy * self.sin_theta
+        v1 = linear_speed_update(vf, f, dt, self.mass, self.b)
+        w1 = linear_speed_update(self.w, t, dt, self.moment, self.beta)
+        f_long = self.mass / dt * (v1 - (self.vx * c1 + self.vy * s1))
+        out = self._write
+        n = self.n
+        out[:n, 0] = self.theta
+        out[:n, 1] = f_long * c1
+        out[:n, 2] = f_long * s1
+        out[:n, 3] = self.moment / dt * (w1 - self.w)
+        out[n:2 * n, 0] = th1
+        if external_force is not None:
+            ext = np.asarray(external_force, dtype=np.float64).reshape(n, 2)
+            out[:n, 1] += ext[:, 0]
+            out[:n, 2] += ext[:, 1]
+        batch.set_space_bodies(self.space, _WRITE, self._write_buf)
+
+    def set_grip(self, grip: ArrayLike) -> None:
+        """Change the lateral Coulomb coefficient mu of every robot (N,)."""
+        mu = np.broadcast_to(np.asarray(grip, dtype=np.float64), (self.n,))
+        for joint, m, g in zip(self.joints, self.mass, mu, strict=True):
+            joint.max_force = float(g * m * GRAVITY)
+
+
+class EngineCart:
+    """One engine cylinder alone in an empty space, with the Cart2D interface.
+
+    A drop-in replacement for :class:`~robotarena.robots.cart2d.Cart2D` in the
+    slides' examples: ``evaluate(dt, force, torque)``, ``x``, ``y``, ``theta``,
+    ``v`` (heading speed), ``w``, ``get_pose()``, ``get_speed()``.
+    """
+
+    def __init__(self, _mass: float, _radius: float, _lin_friction: float,
+                 _ang_friction: float, grip: float = 0.8,
+                 pose: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        spec = RobotSpec(float(_mass), float(_radius), float(_lin_friction),
+                         float(_ang_friction), grip=float(grip))
+        self.robots = EngineCylinders(self.space, [spec], [pose])
+        self.M = spec.mass
+        self.b = spec.linear_friction
+        self.beta = spec.angular_friction
+        self.Iz = spec.moment
+
+    def evaluate(self, delta_t: float, _force: float, _torque: float,
+                 external_force: tuple[float, float] | None = None) -> None:
+        """Advance one step of ``delta_t`` s under force (N) and torque (N m)."""
+        ext = None if external_force is None else np.asarray([external_force], dtype=float)
+        self.robots.apply(delta_t, np.array([_force], dtype=float),
+                          np.array([_torque], dtype=float), ext)
+        self.space.step(delta_t)
+        self.robots.refresh()
+
+    @property
+    def x(self) -> float:
+        """Position x, m."""
+        return float(self.robots.x[0])
+
+    @property
+    def y(self) -> float:
+        """Position y, m."""
+        return float(self.robots.y[0])
+
+    @property
+    def theta(self) -> float:
+        """Heading, rad."""
+        return float(self.robots.theta[0])
+
+    @property
+    def v(self) -> float:
+        """Speed along the heading, m/s."""
+        return float(self.robots.heading_speed[0])
+
+    @property
+    def w(self) -> float:
+        """Turn rate, rad/s."""
+        return float(self.robots.w[0])
+
+    @property
+    def lateral_speed(self) -> float:
+        """Sideways speed, m/s."""
+        return float(self.robots.lateral_speed[0])
+
+    def get_pose(self) -> tuple[float, float, float]:
+        """``(x, y, theta)`` in m, m, rad."""
+        return (self.x, self.y, self.theta)
+
+    def get_speed(self) -> tuple[float, float]:
+        """``(v, w)`` in m/s, rad/s."""
+        return (self.v, self.w)
+
+
+def clamp_limits(value: FloatArray, limit: FloatArray) -> FloatArray:
+    """Clamp ``value`` to ``[-limit, limit]`` element-wise (limits may be inf)."""
+    return np.minimum(np.maximum(value, -limit), limit)
+
+
+__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE", "clamp_limits"]

@@ -1,0 +1,1 @@
+"""Scenario files and what runs them: schema, runner, compare, sweep, report, CLI."""
