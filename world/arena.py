@@ -1,0 +1,265 @@
+"""The arena: a pymunk space with border walls, static obstacles and robots.
+
+Two interchangeable worlds step N robots under force and torque:
+
+- :class:`Arena` runs the engine cylinders (collisions, Coulomb grip);
+- :class:`AnalyticWorld` runs the slides' Cart2D (no collisions), so any
+  scenario can be run on either model and compared.
+
+Both expose the state as arrays of shape (N,): ``x``, ``y``, ``theta`` (m, m,
+rad, world frame), ``v`` (heading speed, m/s), ``w`` (rad/s),
+``lateral_speed`` (m/s), and the contacts of the last step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pymunk
+import pymunk.batch as batch
+from numpy.typing import ArrayLike, NDArray
+
+from robotarena.robots.cart2d import CartState, cart2d_step
+from robotarena.robots.engine import EngineCylinders
+from robotarena.robots.spec import RobotSpec
+from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+WALL = -1
+"""Contact partner code of the border walls; obstacle i has code ``-2 - i``."""
+
+_WALL_THICKNESS = 0.05  # m, half-thickness of the border segments (placed outside)
+_ARBITER_FIELDS = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID
+                   | batch.ArbiterFields.TOTAL_IMPULSE)
+
+
+def partner_name(code: int, names: Sequence[str]) -> str:
+    """Name of a contact partner: a robot name, ``wall`` or ``obstacle[i]``."""
+    if code >= 0:
+        return names[code]
+    if code == WALL:
+        return "wall"
+    return f"obstacle[{-2 - code}]"
+
+
+@dataclass(frozen=True)
+class Contacts:
+    """Touching pairs after a step: ``a`` is a robot index, ``b`` a robot index or a
+    negative partner code (see :data:`WALL`); ``impulse`` is the magnitude of the
+    step's total contact impulse, N s. Pairs are sorted by ``key``."""
+
+    a: IntArray
+    b: IntArray
+    impulse: FloatArray
+
+    @property
+    def key(self) -> IntArray:
+        """One integer per pair, unique and sortable."""
+        return self.a * 1_000_003 + (self.b + 1_000)
+
+    @staticmethod
+    def empty() -> Contacts:
+        """No contacts."""
+        return Contacts(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0))
+
+
+class Arena:
+    """Engine world: border walls, static obstacles and N engine cylinders.
+
+    Args:
+        size: (width, height) in m; walls lie just outside the border.
+        obstacles: static obstacles (see :mod:`robotarena.world.obstacles`).
+        specs: the robots, in scenario order (this fixes the engine's add order,
+            and so determinism).
+        starts: (N, 3) start poses ``(x, y, theta)``.
+        iterations: contact solver iterations per step.
+        collision_slop: allowed overlap, m (pymunk's default 0.1 is for pixels).
+    """
+
+    def __init__(
+        self,
+        size: tuple[float, float],
+        obstacles: Sequence[Obstacle],
+        specs: Sequence[RobotSpec],
+        starts: ArrayLike,
+        iterations: int = 10,
+        collision_slop: float = 1e-4,
+    ) -> None:
+        self.size = (float(size[0]), float(size[1]))
+        self.obstacles = list(obstacles)
+        self.names = [s.name for s in specs]
+        self.space = pymunk.Space()
+        self.space.gravity = (0.0, 0.0)
+        self.space.iterations = iterations
+        self.space.collision_slop = collision_slop
+        self.robots = EngineCylinders(self.space, specs, starts)
+        self.n = self.robots.n
+        self._static_codes: dict[int, int] = {}
+        self._add_walls()
+        for index, obstacle in enumerate(self.obstacles):
+            self._add_obstacle(index, obstacle)
+        ids = [b.id for b in self.robots.bodies] + list(self._static_codes)
+        codes = list(range(self.n)) + list(self._static_codes.values())
+        order = np.argsort(np.array(ids, dtype=np.uint64), kind="stable")
+        self._id_sorted = np.array(ids, dtype=np.uint64)[order]
+        self._code_sorted = np.array(codes, dtype=np.int64)[order]
+        self._arb_buf = batch.Buffer()
+        self.contacts = Contacts.empty()
+        self.robots.refresh()
+
+    def _static_body(self, code: int) -> pymunk.Body:
+        body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        self._static_codes[body.id] = code
+        return body
+
+    def _add_walls(self) -> None:
+        w, h = self.size
+        t = _WALL_THICKNESS
+        body = self._static_body(WALL)
+        corners = [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)]
+        shapes = [pymunk.Segment(body, corners[i], corners[(i + 1) % 4], t) for i in range(4)]
+        for shape in shapes:
+            shape.friction = 0.3
+        self.space.add(body, *shapes)
+
+    def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
+        body = self._static_body(-2 - index)
+        shape: pymunk.Shape
+        if isinstance(obstacle, Circle):
+            body.position = obstacle.center
+            shape = pymunk.Circle(body, obstacle.radius)
+        elif isinstance(obstacle, Box | Polygon):
+            shape = pymunk.Poly(body, obstacle.vertices())
+        elif isinstance(obstacle, Segment):
+            shape = pymunk.Segment(body, obstacle.a, obstacle.b, obstacle.radius)
+        else:  # pragma: no cover - the union is closed
+            raise TypeError(f"unknown obstacle {obstacle!r}")
+        shape.friction = 0.3
+        self.space.add(body, shape)
+
+    # -- state -------------------------------------------------------------------------
+    @property
+    def x(self) -> FloatArray:
+        """x of every robot, m."""
+        return self.robots.x
+
+    @property
+    def y(self) -> FloatArray:
+        """y of every robot, m."""
+        return self.robots.y
+
+    @property
+    def theta(self) -> FloatArray:
+        """Heading of every robot, rad."""
+        return self.robots.theta
+
+    @property
+    def v(self) -> FloatArray:
+        """Speed along the heading, m/s."""
+        return self.robots.heading_speed
+
+    @property
+    def w(self) -> FloatArray:
+        """Turn rate, rad/s."""
+        return self.robots.w
+
+    @property
+    def lateral_speed(self) -> FloatArray:
+        """Sideways speed (left of the heading), m/s."""
+        return self.robots.lateral_speed
+
+    # -- stepping ----------------------------------------------------------------------
+    def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
+             external_force: ArrayLike | None = None) -> None:
+        """Advance the world by ``dt`` s.
+
+        Fixed order of work: (1) the engine cylinders turn force (N, along the
+        heading) and torque (N m) into engine forces and rail headings from the
+        current state; (2) ``space.step(dt)``: position update, collision
+        detection, velocity update, contact and grip impulses; (3) the new state is
+        read in one batch call; (4) the step's contacts are read in one batch call
+        into :attr:`contacts`.
+        """
+        self.robots.apply(dt, force, torque, external_force)
+        self.space.step(dt)
+        self.robots.refresh()
+        self.contacts = self._read_contacts()
+
+    def _read_contacts(self) -> Contacts:
+        buf = self._arb_buf
+        buf.clear()
+        batch.get_space_arbiters(self.space, _ARBITER_FIELDS, buf)
+        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
+        if ids.size == 0:
+            return Contacts.empty()
+        pairs = ids.reshape(-1, 2).astype(np.uint64)
+        imp = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 2)
+        pos = np.searchsorted(self._id_sorted, pairs)
+        codes = self._code_sorted[np.minimum(pos, self._id_sorted.size - 1)]
+        first = np.maximum(codes[:, 0], codes[:, 1])
+        second = np.minimum(codes[:, 0], codes[:, 1])
+        keep = first >= 0
+        a, b = first[keep], second[keep]
+        impulse = np.hypot(imp[keep, 0], imp[keep, 1])
+        order = np.argsort(a * 1_000_003 + (b + 1_000), kind="stable")
+        return Contacts(a[order], b[order], impulse[order])
+
+
+class AnalyticWorld:
+    """The slides' Cart2D for N robots with the :class:`Arena` interface (no contacts)."""
+
+    def __init__(self, size: tuple[float, float], specs: Sequence[RobotSpec],
+                 starts: ArrayLike) -> None:
+        pose = np.asarray(starts, dtype=np.float64).reshape(-1, 3)
+        self.size = (float(size[0]), float(size[1]))
+        self.names = [s.name for s in specs]
+        self.n = len(specs)
+        self.mass = np.array([s.mass for s in specs])
+        self.b = np.array([s.linear_friction for s in specs])
+        self.beta = np.array([s.angular_friction for s in specs])
+        self.moment = np.array([s.moment for s in specs])
+        zeros = np.zeros(self.n)
+        self.state = CartState(pose[:, 0].copy(), pose[:, 1].copy(), pose[:, 2].copy(),
+                               zeros.copy(), zeros.copy())
+        self.contacts = Contacts.empty()
+        self.lateral_speed = zeros.copy()
+
+    @property
+    def x(self) -> FloatArray:
+        """x of every robot, m."""
+        return self.state.x
+
+    @property
+    def y(self) -> FloatArray:
+        """y of every robot, m."""
+        return self.state.y
+
+    @property
+    def theta(self) -> FloatArray:
+        """Heading, rad."""
+        return self.state.theta
+
+    @property
+    def v(self) -> FloatArray:
+        """Speed along the heading, m/s."""
+        return self.state.v
+
+    @property
+    def w(self) -> FloatArray:
+        """Turn rate, rad/s."""
+        return self.state.w
+
+    def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
+             external_force: ArrayLike | None = None) -> None:
+        """Advance Cart2D by ``dt`` s (external forces have no meaning here and are refused)."""
+        if external_force is not None:
+            raise ValueError("AnalyticWorld has no external forces; use the engine Arena")
+        self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b, self.beta,
+                                 self.moment)
+
+
+World = Arena | AnalyticWorld
