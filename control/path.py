@@ -1,0 +1,188 @@
+"""Path2D: the slides' path follower (segments of StraightLine2DMotion), vectorised, with
+stall detection. World frame: x right, y up (m); theta CCW from +x (rad)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from robotarena.control._arrays import (
+    ArrayLikeFloat,
+    BoolArray,
+    FloatArray,
+    FloatOrArray,
+    check_dt,
+    is_scalar_params,
+    param,
+    points,
+)
+from robotarena.control.control2d import Pose, StraightLine2DMotion
+
+Point = Sequence[float]
+
+
+class Path2D:
+    """Follow waypoints one straight segment at a time; per robot status and stall detection.
+
+    ``set_path([(x, y), ...])`` (one robot) or ``set_paths([[...], ...])`` (N robots, ragged,
+    empty allowed), then ``start(start_pos)`` with ``(x, y)`` or (N, 2), then
+    ``evaluate(dt, pose)`` every step. As on the slides, the ROBOT position (from ``pose``)
+    is compared with the current waypoint; within ``threshold`` (m) the next segment starts
+    from the current virtual target point, after the last waypoint the robot is COMPLETED.
+    Repeated waypoints (zero-length segments) pass one step each.
+
+    Stall: per robot the distance to the current waypoint must shrink by at least
+    ``progress_distance`` (m) within ``stall_timeout`` (s, of evaluate time) or the robot is
+    STALLED; the clock restarts at each new waypoint and whenever such progress is made.
+    Completed robots keep their last waypoint as target, stalled ones their last target,
+    EMPTY ones (no path) their start position.
+
+    Scalar use (set_path, scalar parameters, start with (x, y)) returns ``(xt, yt)`` floats,
+    or None once completed or stalled (``status`` says which). Otherwise ``(xt, yt)`` arrays
+    (N,). Attributes (arrays): ``status`` int8 (ACTIVE, COMPLETED, STALLED, EMPTY),
+    ``waypoint_index``, ``goal`` (N, 2), and per step ``reached``, ``newly_completed``,
+    ``newly_stalled``.
+
+    >>> path = Path2D(1.0, 2.0, 2.0, 0.01)
+    >>> path.set_path([(1.0, 0.0), (1.0, 1.0)])
+    >>> path.start((0.0, 0.0))
+    >>> target = path.evaluate(1e-3, (1.0, 0.0, 0.0))   # robot on the first waypoint
+    >>> path.waypoint_index.tolist(), path.reached.tolist()
+    ([1], [True])
+    >>> path.evaluate(1e-3, (1.0, 1.0, 0.0)) is None, path.status.tolist()
+    (True, [1])
+    """
+
+    ACTIVE = 0
+    COMPLETED = 1
+    STALLED = 2
+    EMPTY = 3
+
+    def __init__(self, v_max: ArrayLikeFloat, accel: ArrayLikeFloat, decel: ArrayLikeFloat,
+                 threshold: ArrayLikeFloat, stall_timeout: ArrayLikeFloat = 3.0,
+                 progress_distance: ArrayLikeFloat = 0.01) -> None:
+        self.trajectory = StraightLine2DMotion(v_max, accel, decel)
+        self.threshold: FloatOrArray = param("threshold", threshold, positive=True)
+        self.stall_timeout: FloatOrArray = param("stall_timeout", stall_timeout, positive=True,
+                                                 allow_inf=True)
+        self.progress_distance: FloatOrArray = param("progress_distance", progress_distance,
+                                                     nonnegative=True)
+        self._scalar_params = self.trajectory._scalar_params and is_scalar_params(
+            self.threshold, self.stall_timeout, self.progress_distance)
+        self._waypoints: FloatArray | None = None
+        self._single = True
+        self._scalar = False
+        self._started = False
+
+    # -- setup (Python loops allowed) ------------------------------------------------------
+    def set_path(self, path: Sequence[Point]) -> None:
+        """Waypoints ``[(x, y), ...]`` (m) for a single robot."""
+        self._store([path], single=True)
+
+    def set_paths(self, paths: Sequence[Sequence[Point]]) -> None:
+        """Waypoint lists for N robots (ragged; an empty list means "no path: hold")."""
+        self._store(paths, single=False)
+
+    def _store(self, paths: Sequence[Sequence[Point]], single: bool) -> None:
+        if isinstance(paths, str | bytes) or len(paths) == 0:
+            raise ValueError("paths must be a non-empty list of waypoint lists")
+        arrays = []
+        for i, path in enumerate(paths):
+            arr = points(f"paths[{i}]", path) if len(path) else np.zeros((0, 2))
+            arrays.append(arr.reshape(-1, 2))
+        lengths = np.array([len(a) for a in arrays], dtype=np.int64)
+        waypoints = np.zeros((len(arrays), max(1, int(lengths.max())), 2))
+        for i, arr in enumerate(arrays):
+            waypoints[i, : len(arr)] = arr
+        self._waypoints, self.lengths, self._single = waypoints, lengths, single
+        self._started = False
+
+    @property
+    def n(self) -> int:
+        """Number of robots (paths set)."""
+        return 0 if self._waypoints is None else self._waypoints.shape[0]
+
+    def start(self, start_pos: object) -> None:
+        """Start every robot from ``start_pos`` ((x, y) or (N, 2), m) toward its first waypoint."""
+        if self._waypoints is None:
+            raise RuntimeError("call set_path() or set_paths() before start()")
+        n = self._waypoints.shape[0]
+        pos = points("start_pos", start_pos)
+        if pos.ndim == 2 and pos.shape[0] != n:
+            raise ValueError(f"start_pos has {pos.shape[0]} rows but {n} paths are set")
+        pos2 = np.broadcast_to(pos, (n, 2))
+        has_path = self.lengths > 0
+        self.goal: FloatArray = np.where(has_path[:, None], self._waypoints[:, 0], pos2)
+        self._gx, self._gy = self.goal[:, 0], self.goal[:, 1]
+        self.status: npt.NDArray[np.int8] = np.where(has_path, self.ACTIVE, self.EMPTY).astype(
+            np.int8)
+        self.waypoint_index: npt.NDArray[np.int64] = np.zeros(n, dtype=np.int64)
+        self._best = np.full(n, np.inf)
+        self._timer = np.zeros(n)
+        self._no_flags = np.zeros(n, dtype=bool)
+        self._no_flags.flags.writeable = False
+        self.reached: BoolArray = self._no_flags
+        self.newly_completed: BoolArray = self._no_flags
+        self.newly_stalled: BoolArray = self._no_flags
+        self.trajectory.start_motion(pos2.copy(), self.goal.copy())
+        self._scalar = self._single and pos.ndim == 1 and self._scalar_params
+        self._started = True
+
+    # -- hot loop ------------------------------------------------------------------------
+    def evaluate_arrays(self, dt: float, pose: Pose) -> tuple[FloatArray, FloatArray]:
+        """Advance by ``dt`` (s) for the robots at ``pose``; targets ``(xt, yt)`` as (N,) (m)."""
+        if not self._started:
+            raise RuntimeError("call start(start_pos) before evaluate()")
+        check_dt(dt)
+        x, y = pose[0], pose[1]
+        xt, yt = self.trajectory.evaluate_arrays(dt)
+        dist = np.hypot(np.subtract(x, self._gx), np.subtract(y, self._gy))
+        active = self.status == self.ACTIVE
+        reached = (dist < self.threshold) & active
+        progress = dist <= self._best - self.progress_distance
+        np.copyto(self._best, dist, where=progress)
+        self._timer += dt
+        np.copyto(self._timer, 0.0, where=progress)
+        stalled = (self._timer >= self.stall_timeout) & active
+        self.reached = reached
+        self.newly_completed = self.newly_stalled = self._no_flags
+        if reached.any():
+            stalled &= ~reached
+            self._on_reached(reached, xt, yt)
+        if stalled.any():
+            self.status[stalled] = self.STALLED
+            self.newly_stalled = stalled
+            here = np.stack((xt, yt), axis=1)
+            self.trajectory.start_motion(here, here, mask=stalled)
+        return xt, yt
+
+    def _on_reached(self, reached: BoolArray, xt: FloatArray, yt: FloatArray) -> None:
+        assert self._waypoints is not None
+        last = reached & (self.waypoint_index + 1 >= self.lengths)
+        advance = reached & ~last
+        if advance.any():
+            self.waypoint_index[advance] += 1
+            rows = np.flatnonzero(advance)
+            self.goal[rows] = self._waypoints[rows, self.waypoint_index[rows]]
+            self._best[rows] = np.inf
+            self._timer[rows] = 0.0
+            # the next segment starts from the current virtual target point (slides)
+            self.trajectory.start_motion(np.stack((xt, yt), axis=1), self.goal, mask=advance)
+        if last.any():
+            self.status[last] = self.COMPLETED
+            self.newly_completed = last
+            xt[last] = self._gx[last]
+            yt[last] = self._gy[last]
+            self.trajectory.start_motion(self.goal, self.goal, mask=last)
+
+    def evaluate(self, dt: float, pose: Pose
+                 ) -> tuple[FloatOrArray, FloatOrArray] | None:
+        """Advance by ``dt`` (s); target ``(xt, yt)`` (m), or None (scalar use) when finished."""
+        xt, yt = self.evaluate_arrays(dt, pose)
+        if not self._scalar:
+            return xt, yt
+        if self.status[0] in (self.COMPLETED, self.STALLED):
+            return None
+        return float(xt[0]), float(yt[0])
