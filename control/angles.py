@@ -9,6 +9,7 @@ import numpy as np
 from robotarena.control._arrays import FloatArray
 
 TWO_PI = 2.0 * np.pi
+INV_TWO_PI = 1.0 / TWO_PI
 
 
 @overload
@@ -29,10 +30,19 @@ def normalize_angle(a: float | FloatArray) -> float | FloatArray:
     [0.5, -0.716815]
     """
     arr = np.asarray(a, dtype=np.float64)
+    # fast path: one floor; exact (r == a) for in-range angles whenever r lands in range
+    r = arr - TWO_PI * np.floor((arr + np.pi) * INV_TWO_PI)
+    ok = (r >= -np.pi) & (r < np.pi)
+    if not ok.all():  # rounding at the edges, huge angles, NaN
+        r = np.where(ok, r, _wrap_exact(arr))
+    if r.ndim == 0 and not isinstance(a, np.ndarray):
+        return float(r)
+    return r
+
+
+def _wrap_exact(arr: FloatArray) -> FloatArray:
+    """Slow but always in range: in-range angles unchanged, others through fmod."""
     wrapped = np.mod(arr + np.pi, TWO_PI) - np.pi
     # mod can round up to exactly 2*pi for tiny negative arguments, which would give +pi
     wrapped = np.where(wrapped >= np.pi, -np.pi, wrapped)
-    out = np.where((arr >= -np.pi) & (arr < np.pi), arr, wrapped)
-    if out.ndim == 0 and not isinstance(a, np.ndarray):
-        return float(out)
-    return out
+    return np.where((arr >= -np.pi) & (arr < np.pi), arr, wrapped)

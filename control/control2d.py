@@ -21,36 +21,37 @@ from robotarena.control._arrays import (
     param,
     points,
 )
-from robotarena.control.angles import normalize_angle
 from robotarena.control.pid import PIDSat
 from robotarena.control.virtual_robot import SpeedProfileGenerator, VirtualRobot
 
 #: Below this distance (m) a target counts as reached and its bearing as undefined.
 REACHED_DISTANCE = 1e-9
-HALF_PI = 0.5 * np.pi
+INV_PI = 1.0 / np.pi
 
 Pose = Sequence[ArrayLikeFloat]
 
 
 def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
-                  ) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray, BoolArray]:
-    """Bearing, signed distance and heading error to (dx, dy) seen from heading ``theta``.
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Signed distance and heading error to (dx, dy) (m) seen from heading ``theta`` (rad).
 
-    When the target is behind (|heading error| > pi/2) the distance is negated and the
-    heading error turned by pi, as in the slides' polar controller. Returns
-    ``(bearing, distance, heading_error, behind, reached)``; at a reached target the heading
-    error is 0 (``atan2(0, 0)`` would otherwise make it jump).
+    As in the slides' polar controller: with ``e = normalize_angle(atan2(dy, dx) - theta)``,
+    a target behind (|e| > pi/2) gives a negative distance and ``e`` turned by pi, so the
+    error is always within [-pi/2, pi/2]. Computed in one step as ``e - pi*k`` with
+    ``k = round((atan2 - theta)/pi)`` (k odd: behind). At a reached target
+    (distance < REACHED_DISTANCE) the heading error is 0: ``atan2(0, 0)`` would make it jump.
+    Returns ``(bearing, distance, heading_error, sign)`` with sign -1.0 where behind.
     """
     bearing = np.arctan2(dy, dx)
-    distance = np.hypot(dx, dy)
-    heading_error = normalize_angle(bearing - theta)
-    behind = np.abs(heading_error) > HALF_PI
-    reached = distance < REACHED_DISTANCE
-    np.negative(distance, out=distance, where=behind)
-    np.subtract(heading_error, np.copysign(np.pi, heading_error), out=heading_error,
-                where=behind)
-    np.copyto(heading_error, 0.0, where=reached)
-    return bearing, distance, heading_error, behind, reached
+    distance = np.sqrt(dx * dx + dy * dy)
+    raw_error = bearing - theta
+    turns = np.rint(raw_error * INV_PI)
+    heading_error = raw_error - np.pi * turns
+    half = 0.5 * turns
+    sign = 1.0 - 4.0 * (half - np.floor(half))  # (-1)**turns, NaN-safe
+    heading_error *= distance >= REACHED_DISTANCE
+    distance *= sign
+    return bearing, distance, heading_error, sign
 
 
 def _deltas(xt: ArrayLikeFloat, yt: ArrayLikeFloat, pose: Pose
@@ -95,7 +96,7 @@ class Polar2DController:
                  ) -> tuple[FloatOrArray, FloatOrArray]:
         """Target speeds ``(v, w)`` (m/s, rad/s) toward ``(xt, yt)`` from ``pose``."""
         dx, dy, theta, scalar = _deltas(xt, yt, pose)
-        _, distance, heading_error, _, _ = _signed_polar(dx, dy, theta)
+        _, distance, heading_error, _ = _signed_polar(dx, dy, theta)
         v = self.linear.evaluate_error(dt, distance)
         w = self.angular.evaluate_error(dt, heading_error)
         if scalar and self._scalar_params:
@@ -234,10 +235,10 @@ class SpeedProfileGenerator2D:
         """Speed command (m/s, signed) for ``pose`` over the step ``dt`` (s)."""
         check_dt(dt)
         dx, dy, theta, scalar = _deltas(self._tx, self._ty, pose)
-        heading, distance, error, behind, reached = _signed_polar(dx, dy, theta)
+        heading, distance, error, sign = _signed_polar(dx, dy, theta)
         np.copyto(heading, np.where(heading >= 0.0, heading - np.pi, heading + np.pi),
-                  where=behind)
-        np.copyto(heading, theta, where=reached)
+                  where=sign < 0.0)
+        np.copyto(heading, theta, where=np.abs(distance) < REACHED_DISTANCE)
         v = self._profile.evaluate(dt, -distance)
         if scalar and self._profile._scalar_params:
             self.target_heading = float(heading[0])

@@ -138,7 +138,9 @@ class Path2D:
         check_dt(dt)
         x, y = pose[0], pose[1]
         xt, yt = self.trajectory.evaluate_arrays(dt)
-        dist = np.hypot(np.subtract(x, self._gx), np.subtract(y, self._gy))
+        ex = np.subtract(x, self._gx)
+        ey = np.subtract(y, self._gy)
+        dist = np.sqrt(ex * ex + ey * ey)
         active = self.status == self.ACTIVE
         reached = (dist < self.threshold) & active
         progress = dist <= self._best - self.progress_distance

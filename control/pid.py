@@ -55,7 +55,9 @@ class PIDSat:
         self._n = common_size({"kp": self.kp, "ki": self.ki, "kd": self.kd,
                                "saturation": self.saturation})
         self._neg_saturation = -self.saturation
+        # skip the work of zero scalar gains (same result: 0 * finite = 0)
         self._derivative = not (isinstance(self.kd, float) and self.kd == 0.0)
+        self._integrating = not (isinstance(self.ki, float) and self.ki == 0.0)
         self._scalar_out = self._scalar_params
         self._allocate(self._n)
 
@@ -103,12 +105,16 @@ class PIDSat:
             self._scalar_out = False
         else:
             self._scalar_out = self._scalar_params
-        integral = self._integral
-        if self.antiwindup:
-            np.add(integral, e * (self.ki * dt), out=integral, where=self._unsaturated)
-        else:
-            integral += e * (self.ki * dt)
-        u = self.kp * e + integral
+        u = self.kp * e
+        if self._integrating:
+            integral = self._integral
+            if self.antiwindup:
+                np.add(integral, e * (self.ki * dt), out=integral, where=self._unsaturated)
+            else:
+                integral += e * (self.ki * dt)
+            u = u + integral
+        elif u.ndim == 0 or u.shape[0] != self._n:
+            u = u + self._integral  # shape (N,) like the state
         if self._derivative:
             u += self.kd * ((e - self._prev_error) / dt)
         np.copyto(self._prev_error, e)

@@ -97,11 +97,12 @@ class VirtualRobot:
         v_brake = np.sqrt(self._two_decel * remaining)
         braking = v_brake < v_new
         np.minimum(v_new, v_brake, out=v_new)
-        phase = np.where(braking, self.DECEL, self.CRUISE - (v_new > v))
         p_new = p + v_new * dt
         arrived = p_new >= distance
-        phase[arrived] = self.TARGET
-        np.copyto(v_new, remaining / dt, where=arrived)
+        # phase by priority TARGET > DECEL > ACCEL (speed grew) > CRUISE, without where chains
+        phase = np.maximum(np.maximum(3 * arrived, 2 * braking), self.CRUISE - (v_new > v))
+        # the arriving step covers just the remaining distance (0 once at the target)
+        np.minimum(v_new, remaining / dt, out=v_new)
         np.minimum(p_new, distance, out=p_new)
         self._p, self._v, self._phase = p_new, v_new, phase
 
