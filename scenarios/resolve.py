@@ -1,0 +1,175 @@
+"""From scenario entries to fully specified robots: defaults merged, groups expanded."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
+from pydantic import BaseModel
+
+from robotarena.scenarios.components import (
+    PHYSICAL_FIELDS,
+    ControlConfig,
+    GroupEntry,
+    RobotDefaults,
+    RobotEntry,
+    RobotOverrides,
+)
+from robotarena.scenarios.groups import expand_group, palette_color
+
+if TYPE_CHECKING:
+    from robotarena.robots import RobotSpec
+
+ModelT = TypeVar("ModelT", bound=BaseModel)
+
+
+@dataclass(frozen=True)
+class ResolvedRobot:
+    """One robot with every parameter filled in (SI units, world frame).
+
+    Attributes:
+        name: unique robot name; color: ``#rrggbb``.
+        start: (x m, y m, theta rad); path: waypoints (x m, y m) in visiting order.
+        mass kg, radius m, linear_friction b N s/m, angular_friction beta N m s/rad,
+        grip (lateral Coulomb mu), max_force N and max_torque N m (``inf`` = unlimited).
+        control: the robot's full controller configuration.
+    """
+
+    name: str
+    color: str
+    start: tuple[float, float, float]
+    path: list[tuple[float, float]]
+    mass: float
+    radius: float
+    linear_friction: float
+    angular_friction: float
+    grip: float
+    max_force: float
+    max_torque: float
+    control: ControlConfig
+
+    @property
+    def moment(self) -> float:
+        """Moment of inertia M r^2 / 2, kg m^2."""
+        return 0.5 * self.mass * self.radius * self.radius
+
+    def spec(self) -> RobotSpec:
+        """The robot as a :class:`robotarena.robots.RobotSpec`."""
+        from robotarena.robots import RobotSpec
+
+        return RobotSpec(
+            mass=self.mass,
+            radius=self.radius,
+            linear_friction=self.linear_friction,
+            angular_friction=self.angular_friction,
+            grip=self.grip,
+            max_force=self.max_force,
+            max_torque=self.max_torque,
+            name=self.name,
+            color=self.color,
+        )
+
+    def to_entry(self) -> dict[str, Any]:
+        """The robot as a plain, complete ``robots`` entry (JSON/YAML types)."""
+        return {
+            "name": self.name,
+            "start": list(self.start),
+            "path": [list(p) for p in self.path],
+            "color": self.color,
+            "mass": self.mass,
+            "radius": self.radius,
+            "linear_friction": self.linear_friction,
+            "angular_friction": self.angular_friction,
+            "grip": self.grip,
+            "max_force": None if math.isinf(self.max_force) else self.max_force,
+            "max_torque": None if math.isinf(self.max_torque) else self.max_torque,
+            "control": self.control.model_dump(mode="json"),
+        }
+
+
+def overlay(base: ModelT, patch: BaseModel) -> ModelT:
+    """``base`` with the keys explicitly set in ``patch`` laid over it, recursively."""
+    updates: dict[str, Any] = {}
+    for name in patch.model_fields_set:
+        value = getattr(patch, name)
+        current = getattr(base, name)
+        if isinstance(value, BaseModel) and isinstance(current, BaseModel):
+            updates[name] = overlay(current, value)
+        else:
+            updates[name] = value
+    return base.model_copy(update=updates)
+
+
+def merged_parameters(defaults: RobotDefaults, entry: RobotOverrides) -> dict[str, Any]:
+    """Physical parameters and control of ``entry`` after inheriting ``defaults``."""
+    params: dict[str, Any] = {}
+    for name in PHYSICAL_FIELDS:
+        value = getattr(entry if name in entry.model_fields_set else defaults, name)
+        if name in ("max_force", "max_torque") and value is None:
+            value = math.inf
+        params[name] = value
+    control = defaults.control
+    if entry.control is not None:
+        control = overlay(control, entry.control)
+    params["control"] = control
+    return params
+
+
+class GroupExpansionError(ValueError):
+    """A group that cannot be expanded (e.g. a region too small for its random goals)."""
+
+    def __init__(self, path: str, message: str) -> None:
+        self.path = path
+        self.message = message
+        super().__init__(f"{path}: {message}")
+
+
+@dataclass(frozen=True)
+class Placed:
+    """A resolved robot and the scenario path of the entry it came from (``robots[3]``)."""
+
+    robot: ResolvedRobot
+    source: str
+
+
+def resolve_entries(
+    defaults: RobotDefaults,
+    entries: list[RobotEntry | GroupEntry],
+    arena_size: tuple[float, float],
+    seed: int,
+) -> list[Placed]:
+    """Every robot in scenario order, groups expanded (random goals from ``seed``).
+
+    Raises GroupExpansionError (a ValueError naming the entry) when a group cannot be expanded.
+    """
+    rng = np.random.default_rng(seed)
+    placed: list[Placed] = []
+    for index, entry in enumerate(entries):
+        source = f"robots[{index}]"
+        params = merged_parameters(defaults, entry)
+        if isinstance(entry, RobotEntry):
+            robot = ResolvedRobot(
+                name=entry.name,
+                color=entry.color or palette_color(len(placed)),
+                start=entry.start,
+                path=list(entry.path),
+                **params,
+            )
+            placed.append(Placed(robot, source))
+            continue
+        try:
+            members = expand_group(entry, arena_size, params["radius"], rng)
+        except ValueError as exc:
+            raise GroupExpansionError(f"{source}.goals", str(exc)) from exc
+        for member in members:
+            robot = ResolvedRobot(
+                name=member.name,
+                color=entry.color or palette_color(len(placed)),
+                start=member.start,
+                path=member.path,
+                **params,
+            )
+            placed.append(Placed(robot, source))
+    return placed

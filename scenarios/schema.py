@@ -1,0 +1,172 @@
+"""The scenario file format: :class:`Scenario`, validated by pydantic, cross-checked physically.
+
+A scenario is one YAML mapping (see DESIGN.md and ``robotarena schema`` for the JSON Schema).
+Units are SI; world frame: x right, y up, origin at the arena's lower-left corner, theta
+CCW from +x. Load files with :func:`robotarena.scenarios.loader.load_scenario`, which
+returns the resolved form (groups expanded, every default filled in).
+
+>>> s = Scenario.model_validate({"name": "one", "arena": {"size": [2, 2]},
+...                              "robots": [{"name": "r", "start": [1, 1, 0]}]})
+>>> [r.mass for r in s.robots_resolved()]
+[1.0]
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import yaml
+from pydantic import Field, Strict, model_validator
+
+from robotarena.scenarios.checks import CrossCheckError, Problem, check_robots, check_timing
+from robotarena.scenarios.components import (
+    AngularSpeedConfig,
+    ArenaConfig,
+    BoxObstacle,
+    CircleObstacle,
+    ControlConfig,
+    GroupEntry,
+    LinearSpeedConfig,
+    MotionConfig,
+    Name,
+    Obstacle,
+    PIDConfig,
+    PolarConfig,
+    PolygonObstacle,
+    Positive,
+    RecordConfig,
+    RenderConfig,
+    RobotDefaults,
+    RobotEntry,
+    RobotOrGroup,
+    SegmentObstacle,
+    SpeedProfileConfig,
+    StrictModel,
+)
+from robotarena.scenarios.resolve import (
+    GroupExpansionError,
+    Placed,
+    ResolvedRobot,
+    resolve_entries,
+)
+
+__all__ = [
+    "AngularSpeedConfig",
+    "ArenaConfig",
+    "BoxObstacle",
+    "CircleObstacle",
+    "ControlConfig",
+    "GroupEntry",
+    "LinearSpeedConfig",
+    "MotionConfig",
+    "Obstacle",
+    "PIDConfig",
+    "PolarConfig",
+    "PolygonObstacle",
+    "RecordConfig",
+    "RenderConfig",
+    "ResolvedRobot",
+    "RobotDefaults",
+    "RobotEntry",
+    "Scenario",
+    "SegmentObstacle",
+    "SpeedProfileConfig",
+]
+
+
+class _FlowDumper(yaml.SafeDumper):
+    """Writes lists of numbers (poses, points) and mappings of scalars (gains) on one line."""
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
+    flat = all(isinstance(v, int | float | str | bool) or v is None for v in data)
+    points = all(
+        isinstance(v, list) and all(isinstance(c, int | float) for c in v) for v in data
+    )
+    return dumper.represent_sequence(
+        "tag:yaml.org,2002:seq", data, flow_style=bool(data) and (flat or points)
+    )
+
+
+def _represent_dict(dumper: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
+    flat = all(isinstance(v, int | float | str | bool) or v is None for v in data.values())
+    return dumper.represent_mapping(
+        "tag:yaml.org,2002:map", data, flow_style=bool(data) and flat and len(data) <= 8
+    )
+
+
+_FlowDumper.add_representer(list, _represent_list)
+_FlowDumper.add_representer(dict, _represent_dict)
+
+
+class Scenario(StrictModel):
+    """A complete scenario: timing (s), arena, robot defaults, robots or groups, outputs.
+
+    ``dt`` is the physics and (unless ``control_dt`` is set, an integer multiple of ``dt``)
+    control step; ``duration`` the hard stop; ``seed`` drives every random choice.
+    """
+
+    name: Name
+    description: str = ""
+    dt: Positive = 0.001
+    control_dt: Positive | None = None
+    duration: Positive = 20.0
+    seed: Annotated[int, Strict(), Field(ge=0)] = 0
+    arena: ArenaConfig
+    defaults: RobotDefaults = Field(default_factory=RobotDefaults)
+    robots: Annotated[list[RobotOrGroup], Field(min_length=1)]
+    record: RecordConfig = Field(default_factory=RecordConfig)
+    render: RenderConfig = Field(default_factory=RenderConfig)
+
+    @model_validator(mode="after")
+    def _cross_check(self) -> Scenario:
+        problems = check_timing(self.dt, self.control_dt, self.duration, self.record.rate)
+        try:
+            placed = self._placed()
+        except GroupExpansionError as exc:
+            raise CrossCheckError([*problems, Problem(exc.path, exc.message)]) from exc
+        problems += check_robots(placed, self.robots, self.arena, self.dt)
+        if problems:
+            raise CrossCheckError(problems)
+        return self
+
+    def _placed(self) -> list[Placed]:
+        return resolve_entries(self.defaults, self.robots, self.arena.size, self.seed)
+
+    @property
+    def control_every(self) -> int:
+        """Physics steps per control update (``control_dt / dt``; 1 without control_dt)."""
+        if self.control_dt is None:
+            return 1
+        return round(self.control_dt / self.dt)
+
+    @property
+    def control_period(self) -> float:
+        """The control step, s (``control_dt`` or ``dt``)."""
+        return self.dt if self.control_dt is None else self.control_dt
+
+    def robots_resolved(self) -> list[ResolvedRobot]:
+        """Every robot in scenario order: groups expanded, defaults merged, colours chosen."""
+        return [p.robot for p in self._placed()]
+
+    def resolved_dict(self) -> dict[str, Any]:
+        """The scenario as plain data with every default filled in and groups expanded."""
+        data = self.model_dump(mode="json", exclude={"robots"})
+        data["robots"] = [robot.to_entry() for robot in self.robots_resolved()]
+        ordered = {key: data[key] for key in type(self).model_fields}
+        return ordered
+
+    def resolved(self) -> Scenario:
+        """This scenario in resolved form (only plain, complete robot entries)."""
+        return Scenario.model_validate(self.resolved_dict())
+
+    def to_yaml(self) -> str:
+        """The resolved scenario as YAML; loading it gives an equal, resolved Scenario."""
+        return yaml.dump(
+            self.resolved_dict(),
+            Dumper=_FlowDumper,
+            sort_keys=False,
+            allow_unicode=True,
+            width=120,
+        )
+
