@@ -22,25 +22,27 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
+
+
+@app.callback()
+def _root() -> None:
+    """Physics-engine-backed multi-robot 2D simulator (pymunk + the slides' controllers)."""
+
+
 # Modules that define commands, in the order they appear in --help.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("cli_run",)
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"robotarena.scenarios.{_name}").register(app)
 
 
 def main() -> None:
-    """Console entry point: run the app, map user errors to exit status 2."""
+    """Console entry point; a :class:`UserError` becomes a message and exit status 2.
+
+    Usage errors (unknown option, bad value type) exit 2 through typer itself.
+    """
     try:
-        app(standalone_mode=False)
+        app()
     except UserError as exc:
         typer.echo(f"error: {exc}", err=True)
         sys.exit(2)
-    except typer.Exit as exc:
-        sys.exit(exc.exit_code)
-    except typer.Abort:
-        typer.echo("aborted", err=True)
-        sys.exit(130)
-    except KeyboardInterrupt:
-        typer.echo("interrupted", err=True)
-        sys.exit(130)
