@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from robotarena.control import (
     PIDSat,
@@ -210,3 +212,36 @@ def test_profile2d_vectorised_equals_scalar_exactly() -> None:
         assert v.tolist() == out  # type: ignore[union-attr]
         assert vec.target_heading.tolist() == [s.target_heading  # type: ignore[union-attr]
                                                for s in singles]
+
+
+def slides_polar_errors(xt: float, yt: float, pose: tuple[float, float, float]
+                        ) -> tuple[float, float]:
+    """The slides' Polar2DController error computation, literally, with math."""
+    from robotarena.control import normalize_angle
+
+    x, y, theta = pose
+    dx, dy = xt - x, yt - y
+    distance = math.sqrt(dx * dx + dy * dy)
+    heading_error = normalize_angle(math.atan2(dy, dx) - theta)
+    if heading_error > math.pi / 2 or heading_error < -math.pi / 2:
+        distance = -distance
+        heading_error = normalize_angle(heading_error + math.pi)
+    return distance, heading_error
+
+
+coord = st.floats(-5.0, 5.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(coord, coord, coord, coord, st.floats(-30.0, 30.0))
+def test_polar_matches_the_slides_formula(xt: float, yt: float, x: float, y: float,
+                                          theta: float) -> None:
+    ctrl = Polar2DController(1.0, math.inf, 1.0, math.inf)  # P gain 1, no saturation
+    v, w = ctrl.evaluate(1e-3, xt, yt, (x, y, theta))
+    distance, heading_error = slides_polar_errors(xt, yt, (x, y, theta))
+    assert abs(v) == pytest.approx(abs(distance), abs=1e-12)  # type: ignore[arg-type]
+    assert -math.pi / 2 <= w <= math.pi / 2  # type: ignore[operator]
+    if abs(abs(heading_error) - math.pi / 2) > 1e-9:  # off the behind/ahead boundary
+        assert v == pytest.approx(distance, abs=1e-12)
+        if abs(distance) > 1e-9:
+            assert w == pytest.approx(heading_error, abs=1e-9)
