@@ -17,6 +17,7 @@ defaults:
   grip: 0.8
   control:
     mode: trajectory
+    polar: {kp_linear: 2.0, v_max: 2.0, kp_heading: 5.0, w_max: 2.0}  # stiffer than the slides' 0.5 / 2.0
     motion: {v_max: 1.0, accel: 1.0, decel: 1.0, threshold: 0.01}
 robots:
   - name: west

@@ -250,6 +250,14 @@ def error_items(exc: ValidationError, root: type[BaseModel]) -> list[tuple[str, 
         key = loc[-1] if loc else None
         if err["type"] in ("union_tag_invalid", "union_tag_not_found"):
             shown = [*shown, "type"]
+        args = typing.get_args(strip_type(parent))
+        if err["type"] == "missing" and isinstance(key, int) and args and args[-1] is not Ellipsis:
+            # a fixed-length list (pose, point, size) that is too short: one line for the list
+            item = (format_path(shown[:-1]), f"must have exactly {len(args)} items, got "
+                    f"{len(err.get('input') or [])}: {short(err.get('input'))}")
+            if item not in lines:
+                lines.append(item)
+            continue
         message = describe(dict(err), parent, tp, key)
         if err["type"] == "missing" and shown[:1] == ["robots"] and len(shown) == 3:
             message += " (a robot entry needs name and start; a group entry needs group, count "

@@ -5,7 +5,7 @@ description: >-
   The slides start at (0, 0, 0) with waypoints (0.5, 0.2), (0.5, 0.4), (0.2, 0.2); here
   everything is shifted by (0.5, 0.5) m so the start lies well inside the walls.
 dt: 0.001
-duration: 10.0
+duration: 25.0
 seed: 0
 arena:
   size: [2.0, 2.0]

@@ -6,7 +6,7 @@ description: >-
   The slides start at (0, 0, 0) and go to (0.5, 0.2); here everything is shifted by
   (0.5, 0.5) m so the start lies well inside the walls (world origin = lower-left corner).
 dt: 0.001
-duration: 5.0
+duration: 10.0
 seed: 0
 arena:
   size: [2.0, 2.0]
