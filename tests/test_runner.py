@@ -1,0 +1,251 @@
+"""Running scenarios into run directories: outputs, statuses, determinism, faults."""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from robotarena.scenarios.loader import load_scenario
+from robotarena.scenarios.runner import run_scenario
+from robotarena.scenarios.simulation import Simulation
+
+ROBOTARENA = [sys.executable, "-c", "from robotarena.scenarios.cli import main; main()"]
+
+
+def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*ROBOTARENA, *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=300, check=False)
+
+
+def _events(run_dir: Path) -> list[dict[str, str]]:
+    with (run_dir / "events.csv").open(encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def _columns(run_dir: Path) -> dict[str, np.ndarray]:
+    table = pq.read_table(run_dir / "trajectory.parquet")
+    return {name: table.column(name).to_numpy(zero_copy_only=False)
+            for name in table.column_names}
+
+
+def _two_robots(path_a: list[list[float]], path_b: list[list[float]], **extra: Any
+                ) -> dict[str, Any]:
+    data: dict[str, Any] = {
+        "name": "pair", "dt": 0.001, "duration": 6.0,
+        "arena": {"size": [4.0, 2.0]},
+        "robots": [
+            {"name": "a", "start": [0.5, 1.0, 0.0], "path": path_a},
+            {"name": "b", "start": [3.5, 1.0, math.pi], "path": path_b},
+        ],
+    }
+    data.update(extra)
+    return data
+
+
+def test_head_on_robots_collide_without_interpenetrating(
+        write_scenario: Callable[..., Path], tmp_path: Path) -> None:
+    path = write_scenario(_two_robots([[3.5, 1.0]], [[0.5, 1.0]], duration=4.0))
+    scenario = load_scenario(path)
+    worst = 0.0
+
+    def watch(sim: Simulation) -> None:
+        nonlocal worst
+        gap = math.hypot(sim.world.x[0] - sim.world.x[1], sim.world.y[0] - sim.world.y[1])
+        worst = max(worst, 0.30 - gap)
+
+    result = run_scenario(scenario, tmp_path / "run", on_step=watch)
+    assert worst < 2e-3
+    begins = [e for e in _events(result.run_dir) if e["kind"] == "contact_begin"]
+    assert {(e["robot"], e["other"]) for e in begins} >= {("b", "a")}
+    assert result.summary["robots"]["a"]["collisions"] >= 1
+    assert result.summary["robots"]["b"]["collisions"] >= 1
+    assert float(begins[0]["impulse"]) > 0
+
+
+def test_robot_pushed_into_a_wall_stays_inside(
+        write_scenario: Callable[..., Path], tmp_path: Path) -> None:
+    data = _two_robots([[3.85, 1.0]], [], duration=12.0)
+    # b is parked between a and the right wall, sideways, with little grip
+    data["robots"][1].update(start=[3.2, 1.0, math.pi / 2], grip=0.1)
+    data["robots"][0]["max_force"] = 5.0
+    result = run_scenario(load_scenario(write_scenario(data)), tmp_path / "run")
+    table = _columns(result.run_dir)
+    bx = table["x"][table["robot"] == "b"]
+    assert (bx + 0.15).max() < 4.0 + 1e-3
+    assert bx[-1] > 3.8  # it really was pushed to the wall
+    kinds = {(e["robot"], e["other"]) for e in _events(result.run_dir)
+             if e["kind"] == "contact_begin"}
+    assert ("b", "wall") in kinds
+
+
+def test_blocked_waypoint_ends_stalled_and_the_others_go_on(
+        write_scenario: Callable[..., Path], tmp_path: Path) -> None:
+    data = {
+        "name": "blocked", "duration": 12.0, "arena": {"size": [4.0, 4.0]},
+        "obstacles": None,
+        "robots": [
+            {"name": "mover", "start": [0.5, 1.0, 0.0], "path": [[3.0, 1.0]]},
+            {"name": "parked", "start": [3.0, 1.0, math.pi / 2], "path": []},  # grip holds
+            {"name": "free", "start": [0.5, 3.0, 0.0], "path": [[2.0, 3.0]]},
+        ],
+    }
+    del data["obstacles"]
+    result = run_scenario(load_scenario(write_scenario(data)), tmp_path / "run")
+    robots = result.summary["robots"]
+    assert robots["mover"]["status"] == "stalled"
+    assert robots["free"]["status"] == "completed"
+    assert robots["parked"]["status"] == "completed"
+    assert result.status == "stalled"
+    assert result.summary["run"]["sim_time"] < 12.0
+    assert any(e["kind"] == "stalled" and e["robot"] == "mover" for e in _events(result.run_dir))
+
+
+def test_run_directory_contents(tmp_path: Path) -> None:
+    result = run_scenario(load_scenario("seed_trajectory", ["duration=2"]), tmp_path / "run")
+    names = {p.name for p in result.run_dir.iterdir()}
+    assert names >= {"scenario.yaml", "summary.json", "trajectory.parquet", "events.csv"}
+    table = pq.read_table(result.run_dir / "trajectory.parquet")
+    assert table.column_names == ["t", "robot", "x", "y", "theta", "v", "w", "force", "torque",
+                                  "target_x", "target_y"]
+    assert str(table.schema.field("robot").type) == "string"
+    t = table.column("t").to_numpy()
+    assert t[0] == 0.0 and np.all(np.diff(t) > 0)
+    assert np.allclose(np.diff(t), 0.01)  # record rate 100 Hz
+    summary = json.loads((result.run_dir / "summary.json").read_text())
+    assert set(summary["run"]) >= {"status", "sim_time", "wall_time", "steps",
+                                   "real_time_factor", "seed", "model", "versions"}
+    robot = next(iter(summary["robots"].values()))
+    assert set(robot) >= {"status", "completion_time", "path_length", "collisions",
+                          "tracking_error_rms", "max_speed"}
+    assert summary["run"]["steps"] == 2000
+    assert not any(p.name.startswith(".") for p in tmp_path.iterdir())  # temp dir renamed
+    again = load_scenario(result.run_dir / "scenario.yaml")
+    assert again.to_yaml() == (result.run_dir / "scenario.yaml").read_text()
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_same_scenario_and_seed_give_identical_trajectory_bytes(tmp_path: Path) -> None:
+    scenario = load_scenario("crossing", ["duration=3"])
+    first = run_scenario(scenario, tmp_path / "one")
+    second = run_scenario(load_scenario("crossing", ["duration=3"]), tmp_path / "two")
+    assert _sha(first.run_dir / "trajectory.parquet") == _sha(second.run_dir / "trajectory.parquet")
+    assert _sha(first.run_dir / "events.csv") == _sha(second.run_dir / "events.csv")
+
+
+def test_analytic_and_engine_agree_when_nothing_touches(tmp_path: Path) -> None:
+    scenario = load_scenario("seed_path", ["duration=6"])
+    engine = run_scenario(scenario, tmp_path / "engine", model="engine")
+    analytic = run_scenario(scenario, tmp_path / "analytic", model="analytic")
+    a = _columns(engine.run_dir)
+    b = _columns(analytic.run_dir)
+    assert len(a["x"]) == len(b["x"]) > 100
+    assert np.max(np.hypot(a["x"] - b["x"], a["y"] - b["y"])) <= 1e-9
+    assert analytic.summary["run"]["model"] == "analytic"
+
+
+def test_divergence_is_reported_and_data_kept(tmp_path: Path) -> None:
+    scenario = load_scenario("seed_trajectory", ["duration=3"])
+
+    def poison(sim: Simulation) -> None:
+        if sim.steps == 500:
+            sim.world.robots.bodies[0].position = (float("nan"), 0.0)  # type: ignore[union-attr]
+
+    result = run_scenario(scenario, tmp_path / "run", on_step=poison)
+    assert result.status == "diverged"
+    assert "step 501" in result.message and "robot" in result.message
+    table = pq.read_table(result.run_dir / "trajectory.parquet")
+    assert table.num_rows >= 50
+    assert [r["status"] for r in result.summary["robots"].values()] == ["diverged"]
+    assert any(e["kind"] == "diverged" for e in _events(result.run_dir))
+
+
+def test_cli_run_with_set_overrides(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "1",
+                "--set", "defaults.mass=2", "--set", "robots[0].path=[[1.0, 0.6]]")
+    assert proc.returncode == 0, proc.stderr
+    resolved = load_scenario(out / "scenario.yaml")
+    robot = resolved.robots_resolved()[0]
+    assert robot.mass == 2.0
+    assert robot.path == [(1.0, 0.6)]
+    assert resolved.duration == 1.0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--set", "defaults.mas=2"], "mass"),
+        (["--set", "defaults.mass=-1"], "defaults.mass"),
+        (["--model", "quantum"], "analytic"),
+        (["--set", "dt=0.5"], "unstable"),
+    ],
+)
+def test_cli_run_bad_input_exits_2_and_writes_nothing(
+        tmp_path: Path, args: list[str], message: str) -> None:
+    out = tmp_path / "run"
+    proc = _cli("run", "seed_trajectory", "--out", str(out), *args)
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_existing_directory_is_refused_unless_forced(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "keep.txt").write_text("x")
+    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.5")
+    assert proc.returncode == 2 and "--force" in proc.stderr
+    assert (out / "keep.txt").exists()
+    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.5", "--force")
+    assert proc.returncode == 0, proc.stderr
+    assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
+
+
+def test_sigterm_keeps_the_data_and_marks_the_run_interrupted(
+        write_scenario: Callable[..., Path], tmp_path: Path) -> None:
+    # a robot that can never finish: its waypoint is behind a parked robot, no stall limit
+    data = {"name": "forever", "duration": 600.0, "arena": {"size": [4.0, 2.0]},
+            "defaults": {"control": {"stall_timeout": 1.0e6}},
+            "robots": [{"name": "mover", "start": [0.5, 1.0, 0.0], "path": [[3.0, 1.0]]},
+                       {"name": "parked", "start": [3.0, 1.0, math.pi / 2], "path": []}]}
+    path = write_scenario(data)
+    out = tmp_path / "run"
+    proc = subprocess.Popen([*ROBOTARENA, "run", str(path), "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    partial = None
+    while time.monotonic() < deadline:
+        found = [p for p in tmp_path.iterdir() if p.name.startswith(".run.partial")]
+        if found and (found[0] / "trajectory.parquet").exists():
+            partial = found[0]
+            break
+        time.sleep(0.05)
+    assert partial is not None
+    time.sleep(1.5)
+    os.kill(proc.pid, signal.SIGTERM)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["run"]["status"] == "interrupted"
+    assert summary["run"]["sim_time"] > 0
+    table = pq.read_table(out / "trajectory.parquet")
+    assert table.num_rows > 0
+    assert not partial.exists()
