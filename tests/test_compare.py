@@ -1,0 +1,197 @@
+"""``robotarena compare``: metrics, convergence order, the slides' example, the command line."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.cli import main
+from robotarena.scenarios.compare import (
+    COMPARISONS,
+    Poses,
+    check_dts,
+    convergence_order,
+    errors,
+    metrics,
+    parse_dts,
+    run_dt,
+)
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.loader import load_scenario
+from robotarena.scenarios.simulation import Simulation
+
+PNGS = ("paths.png", "error_vs_time.png", "convergence.png")
+
+
+def _cli(monkeypatch: pytest.MonkeyPatch, *args: str) -> int:
+    monkeypatch.setattr(sys, "argv", ["robotarena", *args])
+    try:
+        main()
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    return 0
+
+
+def test_parse_dts_accepts_positive_numbers() -> None:
+    assert parse_dts("2e-3, 1e-3,5e-4") == [2e-3, 1e-3, 5e-4]
+    assert parse_dts("0.001") == [1e-3]
+
+
+@pytest.mark.parametrize("text", ["", "1e-3,", "abc", "0", "-1e-3", "nan", "inf", "1e-3,1e-3"])
+def test_parse_dts_refuses_bad_values(text: str) -> None:
+    with pytest.raises(UserError, match="--dt"):
+        parse_dts(text)
+
+
+def test_check_dts_names_the_unstable_friction_update() -> None:
+    spec = RobotSpec(1.0, 0.15, 0.8, 0.8, name="r1")
+    check_dts([2e-3, 1e-3], [spec], 5.0)
+    with pytest.raises(UserError, match=r"beta\*dt/Iz"):
+        check_dts([1e-3, 0.02], [spec], 5.0)  # beta dt / Iz = 0.8 * 0.02 / 0.01125 > 1
+    heavy_friction = RobotSpec(1.0, 10.0, 800.0, 0.8, name="r2")
+    with pytest.raises(UserError, match=r"b\*dt/M"):
+        check_dts([2e-3], [heavy_friction], 5.0)  # b dt / M = 1.6
+
+
+def test_errors_and_metrics() -> None:
+    a = Poses(np.zeros((3, 1)), np.zeros((3, 1)), np.zeros((3, 1)))
+    b = Poses(np.array([[0.0], [3.0], [0.0]]), np.array([[0.0], [4.0], [1.0]]),
+              np.array([[0.0], [2 * np.pi - 0.1], [-0.2]]))
+    pos, head = errors(a, b)
+    np.testing.assert_allclose(pos[:, 0], [5.0, 1.0])
+    np.testing.assert_allclose(head[:, 0], [0.1, 0.2])  # wrapped: 2 pi - 0.1 is 0.1 away
+    m = metrics(pos[:, 0], head[:, 0])
+    assert m["max_position_error"] == 5.0
+    assert m["rms_position_error"] == pytest.approx(math.sqrt(13.0))
+    assert m["max_heading_error"] == pytest.approx(0.2)
+
+
+def test_convergence_order_is_the_log_log_slope() -> None:
+    dts = [2e-3, 1e-3, 5e-4, 2.5e-4]
+    assert convergence_order(dts, [3.0 * d**1.5 for d in dts]) == pytest.approx(1.5)
+    assert convergence_order([1e-3], [1e-4]) is None
+    assert convergence_order(dts[:2], [1e-4, 0.0]) is None
+
+
+def test_slides_trajectory_engine_matches_analytic_closed_and_open_loop() -> None:
+    scenario = load_scenario("seed_trajectory")
+    run = run_dt(scenario, 1e-3)
+    assert 1000 < run.steps <= round(scenario.duration / 1e-3)
+    for poses in (run.analytic, run.engine, run.replay, run.continuous):
+        assert poses.x.shape == (run.steps + 1, 1)  # the same horizon for every model
+    assert run.position_error["closed_loop"].max() <= 1e-9
+    assert run.position_error["open_loop"].max() <= 1e-9
+    assert run.heading_error["closed_loop"].max() <= 1e-9
+    cont = run.position_error["analytic_vs_continuous"].max()
+    assert 1e-5 < cont < 1e-3  # first-order discretisation error, far above rounding
+    travelled = math.hypot(run.analytic.x[-1, 0] - run.analytic.x[0, 0],
+                           run.analytic.y[-1, 0] - run.analytic.y[0, 0])
+    assert travelled > 0.4  # it really drove towards (1.0, 0.7)
+    if run.steps < round(scenario.duration / 1e-3):  # stopped where the analytic run is done
+        sim = Simulation(scenario, "analytic", 1e-3)
+        for _ in range(run.steps - 1):
+            sim.step()
+        assert not sim.all_done
+        sim.step()
+        assert sim.all_done
+
+
+def _assert_real_png(path: Path) -> None:
+    assert path.stat().st_size > 0
+    with Image.open(path) as img:
+        img.load()
+        assert img.width > 100 and img.height > 100
+        gray = np.asarray(img.convert("L"), dtype=np.float64)
+    assert gray.std() > 1.0  # not blank
+    assert (gray < 128).mean() > 0.001  # something dark was drawn
+
+
+def test_compare_end_to_end_from_the_command_line(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cmp"
+    code = _cli(monkeypatch, "compare", "seed_trajectory", "--duration", "0.4",
+                "--dt", "2e-3,1e-3", "--out", str(out))
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "convergence order" in captured.out and "closed_loop" in captured.out
+    report = json.loads((out / "compare.json").read_text())
+    assert report["scenario"] == "seed_trajectory"
+    assert report["dts"] == [2e-3, 1e-3]
+    assert report["duration"] == 0.4
+    assert [(r["dt"], r["robot"], r["steps"]) for r in report["results"]] == [
+        (2e-3, "robot", 200), (1e-3, "robot", 400)]
+    for r in report["results"]:
+        for key in COMPARISONS:
+            assert set(r[key]) == {"max_position_error", "rms_position_error",
+                                   "max_heading_error"}
+            assert 0 <= r[key]["rms_position_error"] <= r[key]["max_position_error"]
+        assert r["closed_loop"]["max_position_error"] <= 1e-9
+        assert r["open_loop"]["max_position_error"] <= 1e-9
+        assert r["analytic_vs_continuous"]["max_position_error"] > 1e-7
+    coarse, fine = (r["analytic_vs_continuous"]["max_position_error"] for r in report["results"])
+    assert 1.8 < coarse / fine < 2.2
+    order = report["convergence_order"]
+    assert order["analytic"] == pytest.approx(1.0, abs=0.1)
+    assert order["engine"] == pytest.approx(1.0, abs=0.1)
+    assert {"python", "robotarena", "pymunk", "numpy", "scipy"} <= set(report["versions"])
+    for name in PNGS:
+        _assert_real_png(out / name)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cmp"]  # no leftover temp dir
+
+
+def test_compare_with_one_dt_reports_no_order(tmp_path: Path,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "one"
+    assert _cli(monkeypatch, "compare", "seed_speed_profile", "--duration", "0.1",
+                "--dt", "1e-3", "--out", str(out)) == 0
+    report = json.loads((out / "compare.json").read_text())
+    assert report["convergence_order"] == {"analytic": None, "engine": None}
+    assert len(report["results"]) == 1
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--dt", "0,1e-3"], "--dt"),
+    (["--dt", "abc"], "not a number"),
+    (["--dt", "-1e-3"], "> 0"),
+    (["--dt", "1e-3,0.02"], "unstable"),
+    (["--duration", "0"], "--duration"),
+])
+def test_bad_input_exits_2_and_writes_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                              capsys: pytest.CaptureFixture[str],
+                                              args: list[str], message: str) -> None:
+    out = tmp_path / "cmp"
+    code = _cli(monkeypatch, "compare", "seed_trajectory", "--out", str(out), *args)
+    assert code == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_missing_scenario_file_exits_2(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cmp"
+    missing = tmp_path / "nope.yaml"
+    assert _cli(monkeypatch, "compare", str(missing), "--out", str(out)) == 2
+    assert "nope.yaml" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_non_empty_out_needs_force(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                   capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "cmp"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    args = ["compare", "seed_trajectory", "--duration", "0.05", "--dt", "1e-3", "--out",
+            str(out)]
+    assert _cli(monkeypatch, *args) == 2
+    assert "--force" in capsys.readouterr().err
+    assert (out / "keep.txt").read_text() == "mine"
+    assert _cli(monkeypatch, *args, "--force") == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(["compare.json", *PNGS])
