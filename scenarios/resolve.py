@@ -89,8 +89,17 @@ class ResolvedRobot:
         }
 
 
+def _complete(model: BaseModel) -> bool:
+    """True when every field of ``model`` (and of its sub-models) was given explicitly."""
+    if len(model.model_fields_set) < len(type(model).model_fields):
+        return False
+    return all(_complete(v) for v in model.__dict__.values() if isinstance(v, BaseModel))
+
+
 def overlay(base: ModelT, patch: BaseModel) -> ModelT:
     """``base`` with the keys explicitly set in ``patch`` laid over it, recursively."""
+    if type(patch) is type(base) and _complete(patch):
+        return patch
     updates: dict[str, Any] = {}
     for name in patch.model_fields_set:
         value = getattr(patch, name)
