@@ -1,0 +1,296 @@
+"""Headless renderer: draws a :class:`FrameState` snapshot on an off-screen ``pygame.Surface``.
+
+It never touches a pymunk space; a recording or a live arena hands it plain
+arrays. Importing this module sets ``SDL_VIDEODRIVER=dummy`` and
+``SDL_AUDIODRIVER=dummy`` (unless already set) and the renderer initialises
+only ``pygame.display`` and ``pygame.font``, so it works with no screen and no
+sound device.
+
+Speed: the arena, obstacles, planned paths and scale bar are drawn once into
+a static layer that each frame starts from; name labels are rendered once;
+per frame only trails, targets, robots, flashes and the time are drawn with
+``pygame.draw`` (a few calls per robot, no per-pixel Python).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import numpy as np  # noqa: E402
+import pygame  # noqa: E402
+
+from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.render_scene import (  # noqa: E402
+    FloatArray,
+    FrameState,
+    RenderScene,
+    WorldToPixel,
+    default_margin,
+    fit_arena,
+)
+from robotarena.world.render_style import (  # noqa: E402
+    RGB,
+    RenderStyle,
+    blend,
+    contrast_color,
+    parse_color,
+)
+
+TRAIL_BANDS = 4  # a trail is drawn as this many polylines, older ones paler
+MAX_TRAIL_POINTS = 48  # longer trails are subsampled to this many points
+LABEL_MIN_RADIUS_PX = 6  # labels="auto" shows names only for robots at least this large
+PATH_ALPHA = 0.45  # planned paths: robot colour blended this much over the background
+# 24-bit surfaces whose bytes are R, G, B in memory: frames leave as numpy views, no conversion.
+RGB_MASKS = (0x0000FF, 0x00FF00, 0xFF0000, 0)
+
+
+def init_pygame_headless() -> None:
+    """Initialise only pygame's display and font modules (idempotent); never ``pygame.init()``."""
+    if not pygame.display.get_init():
+        pygame.display.init()
+    if not pygame.font.get_init():
+        pygame.font.init()
+
+
+def scale_bar_length(arena_width: float) -> float:
+    """Length (m) of the scale bar: 1 m, or a shorter round length when the arena is narrower.
+
+    >>> scale_bar_length(4.0), scale_bar_length(0.8), scale_bar_length(0.15)
+    (1.0, 0.5, 0.1)
+    """
+    for length in (1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01):
+        if length <= arena_width:
+            return length
+    return 0.01
+
+
+class Renderer:
+    """Draws frames of one scene in one style; reuse it for every frame of a video.
+
+    ``draw(state)`` returns the renderer's own surface (overwritten by the next
+    call); ``rgb()`` copies the last frame out as an (height, width, 3) uint8 array.
+    """
+
+    def __init__(self, scene: RenderScene, style: RenderStyle, *, margin: int | None = None):
+        init_pygame_headless()
+        self.scene = scene
+        self.style = style
+        self.size = style.size
+        self.margin = default_margin(style.size) if margin is None else margin
+        self.transform: WorldToPixel = fit_arena(scene.arena_size, style.size, self.margin)
+        self.surface = self._new_surface()
+        self._background = style.rgb("background")
+        self._text_color = style.rgb("text_color")
+        self._flash_color = style.rgb("flash_color")
+        n = len(scene.robots)
+        self._colors: list[RGB] = [
+            parse_color(r.color, f"robots[{i}].color") for i, r in enumerate(scene.robots)
+        ]
+        self._heading_colors = [contrast_color(c) for c in self._colors]
+        self._trail_colors = [
+            [blend(c, self._background, 0.15 + 0.6 * (b + 1) / TRAIL_BANDS) for c in self._colors]
+            for b in range(TRAIL_BANDS)
+        ]
+        scale = self.transform.scale
+        self._radius_px = [max(2, round(r.radius * scale)) for r in scene.robots]
+        self._radius_arr = np.array(self._radius_px, dtype=np.float64).reshape(n)
+        mean_r = float(np.mean(self._radius_arr)) if n else 5.0
+        self._line_width = max(1, min(4, round(mean_r / 6)))
+        self._flash_radius = max(4.0, 0.9 * mean_r)
+        self._text_font = pygame.font.Font(None, max(12, round(0.035 * min(style.size))))
+        self._labels = self._make_labels()
+        self._static = self._draw_static()
+
+    # ----------------------------------------------------------------- static layer
+    def _new_surface(self) -> pygame.Surface:
+        return pygame.Surface(self.size, 0, 24, RGB_MASKS)
+
+    def _make_labels(self) -> list[pygame.Surface | None]:
+        mode = self.style.labels
+        fonts: dict[int, pygame.font.Font] = {}
+        labels: list[pygame.Surface | None] = []
+        for robot, r_px in zip(self.scene.robots, self._radius_px, strict=True):
+            show = mode == "all" or (mode == "auto" and r_px >= LABEL_MIN_RADIUS_PX)
+            if not show:
+                labels.append(None)
+                continue
+            size = int(min(18, max(11, round(1.1 * r_px))))
+            if size not in fonts:
+                fonts[size] = pygame.font.Font(None, size)
+            labels.append(fonts[size].render(robot.name, True, self._text_color))
+        return labels
+
+    def _px(self, point: tuple[float, float]) -> tuple[int, int]:
+        px, py = self.transform.to_pixel(point[0], point[1])
+        return (round(px), round(py))
+
+    def arena_rect(self) -> pygame.Rect:
+        """The arena's pixel rectangle (inside the border)."""
+        left, top = self._px((0.0, self.scene.arena_size[1]))
+        right, bottom = self._px((self.scene.arena_size[0], 0.0))
+        return pygame.Rect(left, top, right - left, bottom - top)
+
+    def _draw_obstacle(self, surface: pygame.Surface, obstacle: Obstacle, color: RGB) -> None:
+        scale = self.transform.scale
+        if isinstance(obstacle, Circle):
+            r = max(1, round(obstacle.radius * scale))
+            pygame.draw.circle(surface, color, self._px(obstacle.center), r)
+        elif isinstance(obstacle, Box | Polygon):
+            pygame.draw.polygon(surface, color, [self._px(p) for p in obstacle.vertices()])
+        elif isinstance(obstacle, Segment):
+            half = obstacle.radius * scale
+            a, b = self._px(obstacle.a), self._px(obstacle.b)
+            pygame.draw.line(surface, color, a, b, max(1, round(2 * half)))
+            if half >= 1:
+                pygame.draw.circle(surface, color, a, round(half))
+                pygame.draw.circle(surface, color, b, round(half))
+
+    def _draw_static(self) -> pygame.Surface:
+        layer = self._new_surface()
+        layer.fill(self._background)
+        obstacle_color = self.style.rgb("obstacle_color")
+        for obstacle in self.scene.obstacles:
+            self._draw_obstacle(layer, obstacle, obstacle_color)
+        rect = self.arena_rect()
+        border = max(2, round(0.004 * min(self.size)))
+        outline = rect.inflate(2 * border, 2 * border)
+        pygame.draw.rect(layer, self.style.rgb("border_color"), outline, width=border)
+        if self.style.paths:
+            self._draw_paths(layer)
+        self._draw_scale_bar(layer, rect)
+        return layer
+
+    def _draw_paths(self, layer: pygame.Surface) -> None:
+        looks = zip(self.scene.robots, self._colors, self._radius_px, strict=True)
+        for robot, color, r_px in looks:
+            if not robot.path:
+                continue
+            faded = blend(color, self._background, PATH_ALPHA)
+            points = ([robot.start] if robot.start is not None else []) + list(robot.path)
+            pixels = [self._px(p) for p in points]
+            if len(pixels) >= 2:
+                pygame.draw.lines(layer, faded, False, pixels, 1)
+            marker = max(3, r_px // 3)
+            for p in pixels[1:] if robot.start is not None else pixels:
+                pygame.draw.circle(layer, faded, p, marker, width=1)
+
+    def _draw_scale_bar(self, layer: pygame.Surface, arena: pygame.Rect) -> None:
+        length = scale_bar_length(self.scene.arena_size[0])
+        length_px = max(1, round(self.transform.length(length)))
+        y = min(arena.bottom + max(6, self.margin // 2), self.size[1] - 4)
+        x0 = arena.left
+        tick = max(3, self.margin // 6)
+        pygame.draw.line(layer, self._text_color, (x0, y), (x0 + length_px, y), 2)
+        pygame.draw.line(layer, self._text_color, (x0, y - tick), (x0, y + tick), 2)
+        pygame.draw.line(layer, self._text_color, (x0 + length_px, y - tick),
+                         (x0 + length_px, y + tick), 2)  # fmt: skip
+        label = f"{length:g} m"
+        text = self._text_font.render(label, True, self._text_color)
+        layer.blit(text, (x0 + length_px + 8, y - text.get_height() // 2))
+
+    # ----------------------------------------------------------------- per frame
+    def draw(self, state: FrameState) -> pygame.Surface:
+        """Draw ``state`` and return the (reused) surface."""
+        n = len(self.scene.robots)
+        for name in ("x", "y", "theta"):
+            if getattr(state, name).shape != (n,):
+                raise ValueError(
+                    f"FrameState.{name}: shape {getattr(state, name).shape} does not match "
+                    f"the scene's {n} robots"
+                )
+        surface = self.surface
+        surface.blit(self._static, (0, 0))
+        if state.trail_age.size >= 2:
+            self._draw_trails(state)
+        if self.style.targets and state.target_x.size == n:
+            self._draw_targets(state.target_x, state.target_y)
+        self._draw_robots(state)
+        if state.flash_age.size and self.style.flash > 0:
+            self._draw_flashes(state)
+        text = self._text_font.render(f"t = {state.t:.2f} s", True, self._text_color)
+        arena = self.arena_rect()
+        top = arena.top - max(6, self.margin // 2) - text.get_height() // 2
+        surface.blit(text, (arena.left, max(2, top)))
+        return surface
+
+    def rgb(self) -> np.ndarray:
+        """The last drawn frame as a new (height, width, 3) uint8 array, rows top to bottom."""
+        w, h = self.size
+        buffer: Any = self.surface.get_buffer()  # BufferProxy: buffer protocol, untyped in stubs
+        rows = np.frombuffer(buffer, dtype=np.uint8)
+        rows = rows.reshape(h, self.surface.get_pitch())  # rows may be padded to 4 bytes
+        return rows[:, : 3 * w].reshape(h, w, 3).copy()
+
+    def _pixels(self, x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
+        px, py = self.transform.to_pixel(x, y)
+        return np.rint(px), np.rint(py)
+
+    def _draw_trails(self, state: FrameState) -> None:
+        k = state.trail_age.size
+        index = np.arange(k)
+        if k > MAX_TRAIL_POINTS:
+            index = np.unique(np.rint(np.linspace(0, k - 1, MAX_TRAIL_POINTS)).astype(np.int64))
+        px, py = self._pixels(state.trail_x[index], state.trail_y[index])
+        finite = np.isfinite(px) & np.isfinite(py)
+        bounds = np.linspace(0, index.size - 1, TRAIL_BANDS + 1)
+        surface, width = self.surface, self._line_width
+        for band in range(TRAIL_BANDS):
+            lo, hi = int(math.floor(bounds[band])), int(math.ceil(bounds[band + 1]))
+            if hi - lo < 1:
+                continue
+            sl = slice(lo, hi + 1)
+            ok = finite[sl].all(axis=0)
+            points = np.stack((px[sl], py[sl]), axis=-1).transpose(1, 0, 2).astype(np.int64)
+            colors = self._trail_colors[band]
+            for j in np.flatnonzero(ok).tolist():
+                pygame.draw.lines(surface, colors[j], False, points[j].tolist(), width)
+
+    def _draw_targets(self, target_x: FloatArray, target_y: FloatArray) -> None:
+        px, py = self._pixels(target_x, target_y)
+        ok = np.flatnonzero(np.isfinite(px) & np.isfinite(py)).tolist()
+        xs, ys = px.tolist(), py.tolist()
+        surface = self.surface
+        for j in ok:
+            h = max(3, self._radius_px[j] // 2)
+            cx, cy, color = xs[j], ys[j], self._colors[j]
+            pygame.draw.line(surface, color, (cx - h, cy - h), (cx + h, cy + h), 2)
+            pygame.draw.line(surface, color, (cx - h, cy + h), (cx + h, cy - h), 2)
+
+    def _draw_robots(self, state: FrameState) -> None:
+        px, py = self._pixels(state.x, state.y)
+        ok_pos = np.isfinite(px) & np.isfinite(py)
+        theta = np.where(np.isfinite(state.theta), state.theta, np.nan)
+        hx = np.rint(px + self._radius_arr * np.cos(theta))
+        hy = np.rint(py - self._radius_arr * np.sin(theta))
+        ok_heading = (np.isfinite(hx) & np.isfinite(hy)).tolist()
+        xs, ys, hxs, hys = px.tolist(), py.tolist(), hx.tolist(), hy.tolist()
+        surface = self.surface
+        labels: list[tuple[pygame.Surface, tuple[float, float]]] = []
+        for j in np.flatnonzero(ok_pos).tolist():
+            r = self._radius_px[j]
+            center = (xs[j], ys[j])
+            pygame.draw.circle(surface, self._colors[j], center, r)
+            if ok_heading[j]:
+                pygame.draw.line(surface, self._heading_colors[j], center, (hxs[j], hys[j]),
+                                 max(1, round(r / 5)))  # fmt: skip
+            label = self._labels[j]
+            if label is not None:
+                labels.append((label, (xs[j] + 0.8 * r, ys[j] - 0.8 * r - label.get_height())))
+        if labels:
+            surface.blits(labels, doreturn=False)
+
+    def _draw_flashes(self, state: FrameState) -> None:
+        px, py = self._pixels(state.flash_x, state.flash_y)
+        frac = state.flash_age / self.style.flash
+        ok = np.isfinite(px) & np.isfinite(py) & (frac >= 0) & (frac < 1)
+        for j in np.flatnonzero(ok).tolist():
+            f = float(frac[j])
+            color = blend(self._flash_color, self._background, 1.0 - 0.7 * f)
+            radius = round(self._flash_radius * (1.0 + f))
+            pygame.draw.circle(self.surface, color, (px[j], py[j]), radius, width=2)

@@ -1,0 +1,135 @@
+"""What the renderer draws: a static scene, per-frame snapshots, and the world-to-pixel map.
+
+Everything here is plain data (dataclasses and numpy arrays), never a live
+pymunk space, so a recorded run and a running simulation draw the same way.
+World frame: metres, x right, y up, origin at the arena's lower-left corner,
+theta counter-clockwise from +x in radians. Pixel frame: x right, y down,
+origin at the image's top-left corner; pixel (i, j) covers [i, i+1) x [j, j+1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.world.obstacles import Obstacle
+
+FloatArray = NDArray[np.float64]
+Point = tuple[float, float]
+_T = TypeVar("_T", float, FloatArray)
+
+
+@dataclass(frozen=True)
+class RobotLook:
+    """A robot's static look: name, colour string, radius (m), start and planned waypoints (m)."""
+
+    name: str
+    color: str
+    radius: float
+    start: Point | None = None
+    path: tuple[Point, ...] = ()
+
+
+@dataclass(frozen=True)
+class RenderScene:
+    """The static part of a frame: arena size (width, height) in m, obstacles, robots in order.
+
+    Obstacles are :mod:`robotarena.world.obstacles` values (Box, Circle, Polygon, Segment).
+    """
+
+    arena_size: Point
+    obstacles: tuple[Obstacle, ...] = ()
+    robots: tuple[RobotLook, ...] = ()
+
+    def __post_init__(self) -> None:
+        w, h = self.arena_size
+        if not (math.isfinite(w) and math.isfinite(h) and w > 0 and h > 0):
+            raise ValueError(f"arena.size: {self.arena_size!r} is not allowed; use positive m")
+
+
+def _empty() -> FloatArray:
+    return np.zeros(0, dtype=np.float64)
+
+
+def _empty2() -> FloatArray:
+    return np.zeros((0, 0), dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class FrameState:
+    """One snapshot at simulated time ``t`` (s), robots in scene order.
+
+    ``x``, ``y`` (m), ``theta`` (rad), ``target_x``, ``target_y`` (m): shape (N,);
+    a non-finite entry hides that robot (or its target). ``trail_x``, ``trail_y``:
+    shape (K, N), oldest row first, with ``trail_age`` (K,) in s before ``t``.
+    ``flash_x``, ``flash_y``, ``flash_age``: contact points (m) and their age (s).
+    """
+
+    t: float
+    x: FloatArray
+    y: FloatArray
+    theta: FloatArray
+    target_x: FloatArray = field(default_factory=_empty)
+    target_y: FloatArray = field(default_factory=_empty)
+    trail_x: FloatArray = field(default_factory=_empty2)
+    trail_y: FloatArray = field(default_factory=_empty2)
+    trail_age: FloatArray = field(default_factory=_empty)
+    flash_x: FloatArray = field(default_factory=_empty)
+    flash_y: FloatArray = field(default_factory=_empty)
+    flash_age: FloatArray = field(default_factory=_empty)
+
+
+@dataclass(frozen=True)
+class WorldToPixel:
+    """Maps world metres (y up) to pixel coordinates (y down): a scale and an offset.
+
+    ``origin_px`` is where the world origin (the arena's lower-left corner) lands.
+
+    >>> tf = fit_arena((4.0, 2.0), (400, 300), margin=20)
+    >>> tf.scale
+    90.0
+    >>> tf.to_pixel(0.0, 0.0), tf.to_pixel(4.0, 2.0)
+    ((20.0, 240.0), (380.0, 60.0))
+    """
+
+    scale: float
+    origin_px: Point
+
+    def to_pixel(self, x: _T, y: _T) -> tuple[_T, _T]:
+        """Pixel coordinates (continuous) of world point(s) ``x``, ``y`` in m."""
+        return self.origin_px[0] + x * self.scale, self.origin_px[1] - y * self.scale
+
+    def to_world(self, px: _T, py: _T) -> tuple[_T, _T]:
+        """World coordinates (m) of pixel coordinate(s); the inverse of :meth:`to_pixel`."""
+        return (px - self.origin_px[0]) / self.scale, (self.origin_px[1] - py) / self.scale
+
+    def length(self, metres: float) -> float:
+        """A length in m as pixels."""
+        return metres * self.scale
+
+
+def default_margin(image_size: tuple[int, int]) -> int:
+    """Pixels kept free around the arena for the time text and the scale bar."""
+    return max(16, round(0.06 * min(image_size)))
+
+
+def fit_arena(
+    arena_size: Point, image_size: tuple[int, int], margin: int | None = None
+) -> WorldToPixel:
+    """The transform that fits the arena into the image, aspect ratio kept, centred, with a margin.
+
+    ``arena_size`` is (width, height) in m, ``image_size`` (width, height) in px.
+    """
+    w_img, h_img = image_size
+    m = default_margin(image_size) if margin is None else margin
+    if w_img - 2 * m <= 0 or h_img - 2 * m <= 0:
+        raise ValueError(f"render.size: {image_size!r} is too small for a {m} px margin")
+    aw, ah = arena_size
+    scale = min((w_img - 2 * m) / aw, (h_img - 2 * m) / ah)
+    left = (w_img - aw * scale) / 2
+    bottom = (h_img + ah * scale) / 2
+    return WorldToPixel(scale=scale, origin_px=(left, bottom))
