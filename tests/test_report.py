@@ -1,0 +1,173 @@
+"""report.html: per-robot rows, embedded plots and frames, offline-safe; the compare report."""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+import shutil
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from render_support import moving_pair
+
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.recording import RunRecording
+from robotarena.scenarios.report import write_report
+from robotarena.scenarios.report_plots import contact_intervals, tracking_error
+
+CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
+                 if Path(p).exists()), None)  # fmt: skip
+
+
+class Collector(HTMLParser):
+    """Collects table rows (cell texts) and every URL-bearing attribute."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rows: list[list[str]] = []
+        self.urls: list[str] = []
+        self._row: list[str] | None = None
+        self._cell: list[str] | None = None
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.urls += [v or "" for k, v in attrs if k in ("src", "href")]
+        if tag == "tr":
+            self._row = []
+        elif tag in ("td", "th"):
+            self._cell = []
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag in ("td", "th") and self._row is not None and self._cell is not None:
+            self._row.append("".join(self._cell).strip())
+            self._cell = None
+        elif tag == "tr" and self._row is not None:
+            self.rows.append(self._row)
+            self._row = None
+
+    def handle_data(self, data: str) -> None:
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    run_dir = moving_pair(
+        tmp_path_factory.mktemp("rep") / "run",
+        obstacles=[{"type": "box", "center": [2.0, 2.0], "size": [0.4, 0.4], "angle": 0.0}],
+        events=[(0.30, "contact_begin", "red", "blue", 0.2), (0.30, "contact_begin", "blue",
+                 "red", 0.2), (0.40, "contact_end", "red", "blue", 0.0),
+                (0.80, "completed", "red", "", 0.0)],
+    )  # fmt: skip
+    path = write_report(run_dir)
+    return path, path.read_text(encoding="utf-8")
+
+
+def test_report_has_parameters_and_robot_rows(report: tuple[Path, str]) -> None:
+    path, html = report
+    assert path.name == "report.html"
+    parser = Collector()
+    parser.feed(html)
+    rows = {r[0]: r for r in parser.rows}
+    assert rows["red"][1:] == ["completed", "0.8", "1", "0", "0.01", "0.5"]
+    assert rows["blue"][1:] == ["completed", "0.9", "2", "1", "0.01", "0.5"]
+    assert rows["robots"][1] == "2" and rows["dt (s)"][1] == "0.001"
+    assert "<h1>handmade</h1>" in html and "A run written by the test itself." in html
+
+
+def test_report_images_are_embedded_pngs_and_nothing_external(report: tuple[Path, str]) -> None:
+    _, html = report
+    parser = Collector()
+    parser.feed(html)
+    assert parser.urls and all(u.startswith("data:image/png;base64,") for u in parser.urls)
+    assert not re.search(r"https?://", html)
+    images = [base64.b64decode(u.split(",", 1)[1]) for u in parser.urls]
+    assert len(images) == 3 + 5  # frames: first, first contact, last; five plots
+    for data in images:
+        assert data.startswith(b"\x89PNG\r\n\x1a\n")
+    assert "first contact: red - blue (t = 0.30 s)" in html
+    assert "last frame (t = 1.00 s)" in html
+
+
+def test_report_frames_show_the_robots(report: tuple[Path, str], tmp_path: Path) -> None:
+    _, html = report
+    parser = Collector()
+    parser.feed(html)
+    first = base64.b64decode(parser.urls[0].split(",", 1)[1])
+    (tmp_path / "f.png").write_bytes(first)
+    img = np.asarray(Image.open(tmp_path / "f.png").convert("RGB"))
+    assert np.any(np.all(img == (0xD6, 0x27, 0x28), axis=-1))  # red robot's colour present
+    assert np.any(np.all(img == (0x1F, 0x77, 0xB4), axis=-1))
+
+
+def test_contact_intervals_and_tracking_error(report: tuple[Path, str]) -> None:
+    path, _ = report
+    rec = RunRecording(path.parent)
+    spans = contact_intervals(rec)
+    assert spans["red"] == [(0.30, 0.40, "blue")]
+    assert spans["blue"] == [(0.30, 1.0, "red")]  # never ended: lasts to the end of the run
+    assert np.allclose(tracking_error(rec), 0.05)  # target 5 cm ahead in the test data
+
+
+def test_compare_report(tmp_path: Path) -> None:
+    results = [{"dt": dt, "robot": "r1", "steps": int(1 / dt), "new_field": "kept",
+                "closed_loop": {"max_position_error": 1e-15, "rms_position_error": 1e-16,
+                                "max_heading_error": 2e-16},
+                "open_loop": {"max_position_error": 3e-14},
+                "analytic_vs_continuous": {"max_position_error": 4.6e-4 * dt / 2e-3},
+                "engine_vs_continuous": {"max_position_error": 4.6e-4 * dt / 2e-3}}
+               for dt in (2e-3, 1e-3)]  # fmt: skip
+    data = {"scenario": "seed_trajectory", "dts": [2e-3, 1e-3], "duration": 5.0,
+            "results": results, "convergence_order": {"analytic": 1.0, "engine": None},
+            "versions": {"pymunk": "7.4.0"}, "unexpected": {"nested": 1}}  # fmt: skip
+    (tmp_path / "compare.json").write_text(json.dumps(data))
+    Image.new("RGB", (20, 10), "red").save(tmp_path / "convergence.png")
+    Image.new("RGB", (20, 10), "blue").save(tmp_path / "extra_plot.png")
+    html = write_report(tmp_path).read_text()
+    parser = Collector()
+    parser.feed(html)
+    header = next(r for r in parser.rows if r and r[0] == "dt")
+    assert header[:4] == ["dt", "robot", "steps", "new_field"]
+    assert "closed_loop: max position error" in header
+    row = next(r for r in parser.rows if r and r[0] == "0.001")
+    assert row[1] == "r1" and row[header.index("engine_vs_continuous: max position error")] == \
+        "0.00023"  # fmt: skip
+    assert ["analytic", "1"] in parser.rows and ["engine", "n/a"] in parser.rows
+    assert len(parser.urls) == 2 and parser.urls[0].startswith("data:image/png;base64,")
+    assert "seed_trajectory" in html
+
+
+def test_compare_report_bad_json(tmp_path: Path) -> None:
+    (tmp_path / "compare.json").write_text("[1, 2]")
+    with pytest.raises(UserError, match="expected a JSON object"):
+        write_report(tmp_path)
+
+
+def test_report_cli(report: tuple[Path, str], tmp_path: Path) -> None:
+    out = tmp_path / "elsewhere" / "r.html"
+    done = subprocess.run([sys.executable, "-c", "from robotarena.scenarios.cli import main; "
+                           "main()", "report", str(report[0].parent), "--out", str(out)],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert out.is_file() and "report:" in done.stdout
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed here "
+                    "(/usr/bin/chromium); the offline-load check needs a real browser")
+def test_report_opens_in_headless_chromium(report: tuple[Path, str], tmp_path: Path) -> None:
+    assert CHROMIUM is not None and shutil.which(CHROMIUM)
+    path, _ = report
+    done = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+                           f"--user-data-dir={tmp_path}", "--enable-logging=stderr", "--v=0",
+                           "--dump-dom", path.resolve().as_uri()],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "<h1>handmade</h1>" in done.stdout
+    # the page has no scripts, so any console message (an error, a blocked load) is a defect
+    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
+    assert not console
