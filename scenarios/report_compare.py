@@ -90,7 +90,9 @@ def compare_report_html(directory: Path) -> str:
         parts.append("<h2>Errors per dt and robot</h2>")
         parts.append('<p class="note">Position errors in m, heading errors in rad.</p>')
         parts.append(table(headers, rows))
-    pngs = sorted(directory.glob("*.png"), key=lambda p: (p.name not in PLOT_CAPTIONS, p.name))
+    known = list(PLOT_CAPTIONS)
+    pngs = sorted(directory.glob("*.png"),
+                  key=lambda p: (known.index(p.name) if p.name in known else len(known), p.name))
     if pngs:
         parts.append("<h2>Plots</h2>")
         for path in pngs:

@@ -128,6 +128,7 @@ def test_compare_report(tmp_path: Path) -> None:
     (tmp_path / "compare.json").write_text(json.dumps(data))
     Image.new("RGB", (20, 10), "red").save(tmp_path / "convergence.png")
     Image.new("RGB", (20, 10), "blue").save(tmp_path / "extra_plot.png")
+    Image.new("RGB", (20, 10), "lime").save(tmp_path / "paths.png")
     html = write_report(tmp_path).read_text()
     parser = Collector()
     parser.feed(html)
@@ -138,7 +139,11 @@ def test_compare_report(tmp_path: Path) -> None:
     assert row[1] == "r1" and row[header.index("engine_vs_continuous: max position error")] == \
         "0.00023"  # fmt: skip
     assert ["analytic", "1"] in parser.rows and ["engine", "n/a"] in parser.rows
-    assert len(parser.urls) == 2 and parser.urls[0].startswith("data:image/png;base64,")
+    colors = []
+    for url in parser.urls:
+        (tmp_path / "decoded.png").write_bytes(base64.b64decode(url.split(",", 1)[1]))
+        colors.append(Image.open(tmp_path / "decoded.png").convert("RGB").getpixel((0, 0)))
+    assert colors == [(0, 255, 0), (255, 0, 0), (0, 0, 255)]  # paths, convergence, then others
     assert "seed_trajectory" in html
 
 

@@ -176,7 +176,7 @@ class Renderer:
             pixels = [self._px(p) for p in points]
             if len(pixels) >= 2:
                 pygame.draw.lines(layer, faded, False, pixels, 1)
-            marker = max(3, r_px // 3)
+            marker = max(2, r_px // 3)
             for p in pixels[1:] if robot.start is not None else pixels:
                 pygame.draw.circle(layer, faded, p, marker, width=1)
 
@@ -257,10 +257,11 @@ class Renderer:
         xs, ys = px.tolist(), py.tolist()
         surface = self.surface
         for j in ok:
-            h = max(3, self._radius_px[j] // 2)
+            r = self._radius_px[j]
+            h, width = max(2, r // 2), 1 if r < 8 else 2  # a cross about the robot's radius
             cx, cy, color = xs[j], ys[j], self._colors[j]
-            pygame.draw.line(surface, color, (cx - h, cy - h), (cx + h, cy + h), 2)
-            pygame.draw.line(surface, color, (cx - h, cy + h), (cx + h, cy - h), 2)
+            pygame.draw.line(surface, color, (cx - h, cy - h), (cx + h, cy + h), width)
+            pygame.draw.line(surface, color, (cx - h, cy + h), (cx + h, cy - h), width)
 
     def _draw_robots(self, state: FrameState) -> None:
         px, py = self._pixels(state.x, state.y)
