@@ -60,12 +60,8 @@ def register(app: typer.Typer) -> None:
         if video or frames:
             from robotarena.scenarios.video import render_run
 
-            if video:
-                render_run(result.run_dir, fps=fps, size=None, fmt=video_format, frames=False,
-                           t_from=None, t_to=None)
-            if frames:
-                render_run(result.run_dir, fps=fps, size=None, fmt="png", frames=True,
-                           t_from=None, t_to=None)
+            render_run(result.run_dir, fps=fps, size=None, fmt=video_format if video else "png",
+                       frames=frames, t_from=None, t_to=None, progress=progress)
         if report:
             from robotarena.scenarios.report import write_report
 

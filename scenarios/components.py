@@ -372,9 +372,20 @@ class RecordConfig(StrictModel):
 
 
 class RenderConfig(StrictModel):
-    """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none)."""
+    """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none),
+    ``flash`` (s a contact flash stays visible), colours of border, obstacles, text and
+    flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius), and
+    whether planned ``paths`` and moving ``targets`` are drawn."""
 
     fps: Positive = 30.0
     size: tuple[PositiveInt, PositiveInt] = (800, 800)
     background: Color = "#ffffff"
     trail: NonNegative = 2.0
+    flash: NonNegative = 0.3
+    border_color: Color = "#222222"
+    obstacle_color: Color = "#9e9e9e"
+    text_color: Color = "#111111"
+    flash_color: Color = "#ff3b1f"
+    labels: Literal["auto", "all", "none"] = "auto"
+    paths: bool = True
+    targets: bool = True
