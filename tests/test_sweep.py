@@ -1,0 +1,340 @@
+"""robotarena sweep: grids, run directories, the results table, resume, failures, Dask."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from robotarena.scenarios import sweep_exec
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.sweep import SweepConfig, SweepResult, run_sweep
+from robotarena.scenarios.sweep_grid import parse_grid, parse_grids, plan_runs, split_values
+from robotarena.scenarios.sweep_worker import RunTask, execute_run
+
+TINY = {
+    "name": "tiny",
+    "dt": 0.005,
+    "duration": 4.0,
+    "arena": {"size": [2.0, 2.0]},
+    "robots": [{"name": "r1", "start": [0.5, 0.5, 0.0], "path": [[0.8, 0.5]]}],
+    "record": {"rate": 20},
+}
+MASSES = [1, 2]
+GAINS = [1.0, 2.0]
+GRID = ["defaults.mass=1,2", "defaults.control.polar.kp_linear=1.0,2.0"]
+COMPARED = ["run_id", "defaults.mass", "defaults.control.polar.kp_linear", "repeat", "seed",
+            "status", "robots", "robots_completed", "completion_time_mean",
+            "completion_time_max", "collisions", "tracking_error_rms_mean",
+            "path_length_mean", "sim_time", "run_dir", "message"]
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("scenario") / "tiny.yaml"
+    path.write_text(yaml.safe_dump(TINY, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def sweep(scenario: Path, out: Path, grid: list[str] = GRID, **kw: Any) -> SweepResult:
+    kw.setdefault("workers", 2)
+    return run_sweep(SweepConfig(str(scenario), grid, out, progress=False, **kw))
+
+
+def table(out: Path) -> list[dict[str, Any]]:
+    return pq.read_table(out / "results.parquet").to_pylist()
+
+
+def compared(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [{k: row[k] for k in COMPARED} for row in rows]
+
+
+@pytest.fixture(scope="module")
+def local_sweep(tiny: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("local") / "sweep"
+    sweep(tiny, out)
+    return out
+
+
+# ------------------------------------------------------------------ grid syntax and plan
+
+
+def test_values_split_at_top_level_commas_only() -> None:
+    assert split_values("1,2.5,x") == ["1", "2.5", "x"]
+    assert split_values("[2,2],[3,3]") == ["[2,2]", "[3,3]"]
+    assert split_values("'a,b',{k: 1, j: 2}") == ["'a,b'", "{k: 1, j: 2}"]
+    with pytest.raises(ValueError, match="unclosed bracket"):
+        split_values("[1,2")
+
+
+def test_grid_values_parse_like_set_values() -> None:
+    axis = parse_grid("arena.size=[2,2],[3, 3]")
+    assert axis.key == "arena.size"
+    assert axis.values == ([2, 2], [3, 3])
+    assert parse_grid("control_dt=null,0.002").values == (None, 0.002)
+    with pytest.raises(UserError, match="given twice"):
+        parse_grid("defaults.mass=1,1")
+    with pytest.raises(UserError, match="empty value"):
+        parse_grid("defaults.mass=1,,2")
+    with pytest.raises(UserError, match="at least one --grid"):
+        parse_grids([])
+
+
+def test_run_ids_are_stable_readable_and_order_independent(tiny: Path) -> None:
+    raw = yaml.safe_load(tiny.read_text())
+    a = plan_runs(raw, "tiny", parse_grids(GRID), repeat=2)
+    b = plan_runs(raw, "tiny", parse_grids(list(reversed(GRID))), repeat=2)
+    assert sorted(s.run_id for s in a) == sorted(s.run_id for s in b)
+    assert len({s.run_id for s in a}) == 8
+    first = a[0]
+    assert first.run_id.startswith("kp_linear-1.0_mass-1_r0-")
+    assert [(s.repeat, s.seed) for s in a[:2]] == [(0, 0), (1, 1)]
+    assert "seed=1" in a[1].overrides
+    same_name = parse_grids(["robots[0].mass=1", "defaults.mass=2"])
+    ids = plan_runs(raw, "tiny", same_name, repeat=1)
+    assert ids[0].run_id.startswith("defaults.mass-2_robots0.mass-1_r0-")
+
+
+# ------------------------------------------------------------------ runs and table
+
+
+def test_2x2_grid_gives_four_run_dirs_and_a_matching_table(local_sweep: Path) -> None:
+    rows = table(local_sweep)
+    assert len(rows) == 4
+    assert len(list((local_sweep / "runs").iterdir())) == 4
+    combos = {(r["defaults.mass"], r["defaults.control.polar.kp_linear"]) for r in rows}
+    assert combos == set(itertools.product(MASSES, GAINS))
+    for row in rows:
+        run_dir = local_sweep / row["run_dir"]
+        scenario = yaml.safe_load((run_dir / "scenario.yaml").read_text())
+        robot = scenario["robots"][0]
+        assert robot["mass"] == row["defaults.mass"]
+        assert robot["control"]["polar"]["kp_linear"] == row["defaults.control.polar.kp_linear"]
+        summary = json.loads((run_dir / "summary.json").read_text())
+        assert row["status"] == summary["run"]["status"]
+        assert row["tracking_error_rms_mean"] == summary["robots"]["r1"]["tracking_error_rms"]
+        assert row["robots"] == 1 and row["collisions"] == 0
+    # stronger gain reaches the target sooner
+    fast = [r for r in rows if r["defaults.control.polar.kp_linear"] == 2.0]
+    assert all(r["status"] == "completed" and r["completion_time_max"] > 0 for r in fast)
+    csv_lines = (local_sweep / "results.csv").read_text().splitlines()
+    assert csv_lines[0].split(",")[:3] == ["run_id", "defaults.mass",
+                                          "defaults.control.polar.kp_linear"]
+    assert len(csv_lines) == 5
+    page = (local_sweep / "sweep.html").read_text()
+    assert page.count("data:image/png;base64,") == 2
+    assert all(r["run_id"] in page for r in rows)
+
+
+def test_resume_skips_finished_runs_and_redoes_unfinished(tiny: Path, tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    sweep(tiny, out)
+    runs = sorted((out / "runs").iterdir())
+    mtimes = {p.name: (p / "summary.json").stat().st_mtime_ns for p in runs}
+    deleted, unfinished = runs[0], runs[1]
+    subprocess.run(["rm", "-r", str(deleted)], check=True)
+    summary = json.loads((unfinished / "summary.json").read_text())
+    summary["run"]["status"] = "interrupted"
+    (unfinished / "summary.json").write_text(json.dumps(summary))
+    result = sweep(tiny, out)
+    assert (result.skipped, result.ran, len(result.rows)) == (2, 2, 4)
+    after = {p.name: (p / "summary.json").stat().st_mtime_ns for p in (out / "runs").iterdir()}
+    assert set(after) == set(mtimes)
+    for name in mtimes:
+        if name in (deleted.name, unfinished.name):
+            continue
+        assert after[name] == mtimes[name]
+    assert json.loads((unfinished / "summary.json").read_text())["run"]["status"] != (
+        "interrupted")
+    # a changed fixed override changes every run's scenario, so nothing is reused
+    changed = sweep(tiny, out, overrides=["duration=3.0"])
+    assert (changed.skipped, changed.ran) == (0, 4)
+
+
+def test_a_diverging_variant_is_recorded_and_the_others_go_on(tiny: Path,
+                                                              tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    result = sweep(tiny, out, grid=["defaults.control.linear_speed.kp=10,1e9"],
+                   overrides=["defaults.control.linear_speed.saturation=1e9"])
+    rows = {r["defaults.control.linear_speed.kp"]: r for r in table(out)}
+    assert rows[1e9]["status"] == "diverged"
+    assert "left the arena" in rows[1e9]["message"]
+    assert rows[10.0]["status"] in ("completed", "timed_out")
+    assert rows[10.0]["message"] == ""
+    assert len(result.rows) == 2
+
+
+def test_a_run_that_raises_comes_back_failed(tiny: Path, tmp_path: Path,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    def broken(*_: Any, **__: Any) -> None:
+        raise RuntimeError("solver exploded")
+
+    monkeypatch.setattr("robotarena.scenarios.runner.run_scenario", broken)
+    raw = yaml.safe_load(tiny.read_text())
+    outcome = execute_run(RunTask("x", str(tmp_path / "x"), raw, "tiny", ("defaults.mass=2",)))
+    assert outcome.status == "failed"
+    assert outcome.message == "RuntimeError: solver exploded"
+    assert outcome.summary is None
+
+
+def test_interrupt_keeps_finished_runs_and_a_rerun_completes(
+        tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    real_add = sweep_exec.SweepProgress.add
+
+    def add_then_interrupt(self: sweep_exec.SweepProgress, outcome: Any) -> None:
+        real_add(self, outcome)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_exec.SweepProgress, "add", add_then_interrupt)
+    out = tmp_path / "sweep"
+    result = sweep(tiny, out, workers=1)
+    assert result.interrupted
+    assert len(result.rows) == 1 and len(table(out)) == 1
+    monkeypatch.undo()
+    again = sweep(tiny, out, workers=1)
+    assert not again.interrupted
+    assert (again.skipped, again.ran, len(table(out))) == (1, 3, 4)
+
+
+# ------------------------------------------------------------------ Dask
+
+
+def test_dask_local_cluster_gives_the_local_table(tiny: Path, tmp_path: Path,
+                                                  local_sweep: Path) -> None:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        sweep(tiny, tmp_path / "sweep", workers=None, scheduler=cluster.scheduler_address)
+    assert compared(table(tmp_path / "sweep")) == compared(table(local_sweep))
+
+
+def test_a_raising_run_is_recorded_failed_while_the_others_succeed(
+        tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """In-process Dask workers see the monkeypatch: the mass=2 runs raise mid-way."""
+    distributed = pytest.importorskip("distributed")
+    from robotarena.scenarios import runner
+
+    real = runner.run_scenario
+
+    def flaky(scenario: Any, out: Path, **kw: Any) -> Any:
+        if scenario.defaults.mass == 2:
+            raise FloatingPointError("solver exploded")
+        return real(scenario, out, **kw)
+
+    monkeypatch.setattr(runner, "run_scenario", flaky)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster:
+        result = sweep(tiny, tmp_path / "sweep", workers=None,
+                       scheduler=cluster.scheduler_address)
+    rows = table(tmp_path / "sweep")
+    assert len(rows) == 4 and result.counts["failed"] == 2
+    for row in rows:
+        if row["defaults.mass"] == 2:
+            assert row["status"] == "failed"
+            assert row["message"] == "FloatingPointError: solver exploded"
+            assert row["tracking_error_rms_mean"] is None and row["wall_time"] >= 0
+        else:
+            assert row["status"] in ("completed", "timed_out") and row["message"] == ""
+    # failed runs without a run directory are retried by the next sweep
+    monkeypatch.undo()
+    again = sweep(tiny, tmp_path / "sweep")
+    assert (again.skipped, again.ran) == (2, 2)
+    assert all(r["status"] != "failed" for r in table(tmp_path / "sweep"))
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture
+def dask_processes(tmp_path: Path) -> Iterator[str]:
+    """A scheduler and one worker as separate processes on 127.0.0.1."""
+    pytest.importorskip("distributed")
+    from distributed import Client
+
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    log = (tmp_path / "dask.log").open("w")
+    procs: list[subprocess.Popen[bytes]] = []
+    try:
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+             "--port", str(port), "--dashboard-address", "127.0.0.1:0"],
+            cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT))
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "1",
+             "--nthreads", "1", "--no-nanny", "--host", "127.0.0.1", "--no-dashboard"],
+            cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT))
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with Client(address, timeout=5) as client:
+                    client.wait_for_workers(1, timeout=60)
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.5)
+        yield address
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+        for proc in reversed(procs):
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        log.close()
+
+
+def test_dask_scheduler_and_worker_processes_give_the_local_table(
+        tiny: Path, tmp_path: Path, local_sweep: Path, dask_processes: str) -> None:
+    sweep(tiny, tmp_path / "sweep", workers=None, scheduler=dask_processes)
+    assert compared(table(tmp_path / "sweep")) == compared(table(local_sweep))
+
+
+# ------------------------------------------------------------------ bad input: exit 2
+
+
+def cli(args: list[str], monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    from robotarena.scenarios.cli import main
+
+    monkeypatch.setattr(sys, "argv", ["robotarena", *args])
+    with pytest.raises(SystemExit) as exc:
+        main()
+    code = exc.value.code
+    return (code if isinstance(code, int) else 1), capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("grid", "expected"), [
+    (["--grid", "defaults.mas=1,2"], "did you mean 'mass'"),
+    (["--grid", "defaults.mass=1,-2"], "run defaults.mass=-2"),
+    ([], "at least one --grid"),
+    (["--grid", "defaults.mass="], "no values"),
+    (["--grid", "defaults.mass=1", "--scheduler", "tcp://127.0.0.1:{port}",
+      "--scheduler-timeout", "1"], "cannot reach the Dask scheduler at tcp://127.0.0.1:"),
+])
+def test_bad_input_exits_2_and_writes_nothing(
+        grid: list[str], expected: str, tiny: Path, tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    port = _free_port()  # nothing listens there
+    out = tmp_path / "sweep"
+    args = ["sweep", str(tiny), *(g.format(port=port) for g in grid), "--out", str(out)]
+    code, err = cli(args, monkeypatch, capsys)
+    assert code == 2
+    assert expected in err
+    assert not out.exists()
