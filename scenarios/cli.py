@@ -30,7 +30,8 @@ def _root() -> None:
 
 
 # Modules that define commands, in the order they appear in --help.
-COMMAND_MODULES: tuple[str, ...] = ("cli_run", "cli_compare", "cli_scenarios", "cli_render")
+COMMAND_MODULES: tuple[str, ...] = ("cli_run", "cli_compare", "cli_scenarios", "cli_render",
+                                     "cli_sweep")
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"robotarena.scenarios.{_name}").register(app)
