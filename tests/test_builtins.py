@@ -22,10 +22,17 @@ def test_every_builtin_runs(name: str, tmp_path: Path) -> None:
     assert (result.run_dir / "trajectory.parquet").stat().st_size > 0
 
 
-@pytest.mark.parametrize("name", ["crossing", "swap_circle", "corridor"])
+@pytest.mark.parametrize("name", ["crossing", "swap_circle", "corridor", "pileup"])
 def test_multi_robot_builtins_complete(name: str, tmp_path: Path) -> None:
     result = run_scenario(load_scenario(name), tmp_path / name)
     statuses = {r["status"] for r in result.summary["robots"].values()}
     assert statuses == {"completed"}
     assert result.status == "completed"
     assert len(result.summary["robots"]) >= 4
+
+
+def test_pileup_robots_collide_and_still_get_through(tmp_path: Path) -> None:
+    result = run_scenario(load_scenario("pileup"), tmp_path / "pileup")
+    robots = result.summary["robots"].values()
+    assert all(r["collisions"] >= 1 for r in robots)
+    assert result.status == "completed"

@@ -33,6 +33,7 @@ EXPECTED_BUILTINS = {
     "corridor": 8,
     "warehouse": 12,
     "swarm": 1000,
+    "pileup": 6,
 }
 
 
