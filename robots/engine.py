@@ -31,7 +31,6 @@ import pymunk
 import pymunk.batch as batch
 from numpy.typing import ArrayLike, NDArray
 
-from robotarena.robots.cart2d import linear_speed_update
 from robotarena.robots.spec import GRAVITY, RobotSpec
 
 FloatArray = NDArray[np.float64]
@@ -111,6 +110,11 @@ class EngineCylinders:
         self._write = np.zeros(0)
         self._rows = 0
         self.body_ids = np.array([b.id for b in self.bodies], dtype=np.uint64)
+        # hot-path scratch (apply() writes into these instead of allocating temporaries)
+        self._scratch = np.zeros((6, self.n))
+        self._coef_dt = 0.0
+        self._lin_keep = self._ang_keep = self._mass_dt = self._moment_dt = np.zeros(self.n)
+        self._trig_ahead = False  # scratch rows 1, 2 hold cos/sin of the rails' headings
         self._check_layout()
         self.refresh()
 
@@ -126,41 +130,68 @@ class EngineCylinders:
 
     def _sync_rows(self) -> None:
         """(Re)build the write buffer when the space's body count changed."""
-        self._buf.clear()
-        batch.get_space_bodies(self.space, _READ, self._buf)
         raw = np.frombuffer(self._buf.float_buf(), dtype=np.float64)
         rows = raw.size // _READ_STRIDE
-        if rows != self._rows:
-            self._check_layout()
-            table = raw.reshape(rows, _READ_STRIDE)
-            self._write = np.zeros((rows, _WRITE_STRIDE))
-            self._write[:, 0] = table[:, 0]
-            self._rows = rows
-            self._write_buf.set_float_buf(self._write)
+        self._check_layout()
+        table = raw.reshape(rows, _READ_STRIDE)
+        self._write = np.zeros((rows, _WRITE_STRIDE))
+        self._write[:, 0] = table[:, 0]
+        self._rows = rows
+        self._write_buf.set_float_buf(self._write)
+        self._trig_ahead = False
 
     def refresh(self) -> None:
-        """Read the state of every robot from the engine into the state arrays."""
-        self._sync_rows()
-        table = np.frombuffer(self._buf.float_buf(), dtype=np.float64).reshape(
-            self._rows, _READ_STRIDE)[: self.n]
-        self.theta = table[:, 0].copy()
-        self.x = table[:, 1].copy()
-        self.y = table[:, 2].copy()
-        self.vx = table[:, 3].copy()
-        self.vy = table[:, 4].copy()
-        self.w = table[:, 5].copy()
-        self.cos_theta = np.cos(self.theta)
-        self.sin_theta = np.sin(self.theta)
+        """Read the state of every robot from the engine into the state arrays.
+
+        One batch read; the state arrays are fresh each call (earlier ones stay valid).
+        """
+        buf = self._buf
+        buf.clear()
+        batch.get_space_bodies(self.space, _READ, buf)
+        raw = np.frombuffer(buf.float_buf(), dtype=np.float64)
+        if raw.size != self._rows * _READ_STRIDE:
+            self._sync_rows()
+        n = self.n
+        # one transposing copy: rows angle, x, y, vx, vy, w, then cos, sin, heading speed
+        state = np.empty((9, n))
+        state[:6] = raw[: n * _READ_STRIDE].reshape(n, _READ_STRIDE).T
+        self.theta, self.x, self.y, self.vx, self.vy, self.w = state[:6]
+        scratch = self._scratch
+        if self._trig_ahead and (self.theta == self._write[n:2 * n, 0]).all():
+            # the engine reached the predicted headings (always so unless a contact's
+            # position correction turned a robot): reuse apply()'s cos and sin
+            state[6:8] = scratch[1:3]
+        else:
+            np.cos(self.theta, out=state[6])
+            np.sin(self.theta, out=state[7])
+        self._trig_ahead = False
+        self.cos_theta, self.sin_theta = state[6], state[7]
+        speed = np.multiply(self.vx, self.cos_theta, out=state[8])
+        speed += np.multiply(self.vy, self.sin_theta, out=scratch[0])
+        self._heading_speed = speed
 
     @property
     def heading_speed(self) -> FloatArray:
         """Speed along the heading, m/s (the slides' v)."""
-        return self.vx * self.cos_theta + self.vy * self.sin_theta
+        return self._heading_speed
 
     @property
     def lateral_speed(self) -> FloatArray:
         """Speed to the left of the heading, m/s (zero while the grip holds)."""
         return -self.vx * self.sin_theta + self.vy * self.cos_theta
+
+    def _coefficients(self, dt: float) -> None:
+        """Per-robot factors of the speed updates for step ``dt``, computed once per dt.
+
+        Same arithmetic as :func:`linear_speed_update` (``1 - b dt / M``), so ``v1`` and
+        ``w1`` stay bitwise equal to Cart2D's speed updates.
+        """
+        if dt != self._coef_dt:
+            self._lin_keep = 1 - self.b * dt / self.mass
+            self._ang_keep = 1 - self.beta * dt / self.moment
+            self._mass_dt = self.mass / dt
+            self._moment_dt = self.moment / dt
+            self._coef_dt = dt
 
     def apply(
         self,
@@ -179,20 +210,30 @@ class EngineCylinders:
         """
         f = np.asarray(force, dtype=np.float64)
         t = np.asarray(torque, dtype=np.float64)
-        th1 = self.theta + self.w * dt
-        c1 = np.cos(th1)
-        s1 = np.sin(th1)
-        vf = self.vx * self.cos_theta + self.vy * self.sin_theta
-        v1 = linear_speed_update(vf, f, dt, self.mass, self.b)
-        w1 = linear_speed_update(self.w, t, dt, self.moment, self.beta)
-        f_long = self.mass / dt * (v1 - (self.vx * c1 + self.vy * s1))
-        out = self._write
+        self._coefficients(dt)
         n = self.n
+        out = self._write
+        c1, s1, v1, w1, tmp = self._scratch[1:]
+        # heading after the engine's position update; written straight into the rail rows
+        th1 = np.add(self.theta, np.multiply(self.w, dt, out=tmp), out=out[n:2 * n, 0])
+        np.cos(th1, out=c1)
+        np.sin(th1, out=s1)
+        self._trig_ahead = True
+        # v1 = vf (1 - b dt / M) + dt F / M and w1 likewise (linear_speed_update's order)
+        np.multiply(self.heading_speed, self._lin_keep, out=v1)
+        v1 += np.divide(np.multiply(f, dt, out=tmp), self.mass, out=tmp)
+        np.multiply(self.w, self._ang_keep, out=w1)
+        w1 += np.divide(np.multiply(t, dt, out=tmp), self.moment, out=tmp)
+        # longitudinal force that makes the speed along th1 equal v1
+        f_long = np.multiply(self.vx, c1, out=tmp)
+        f_long += np.multiply(self.vy, s1, out=out[:n, 1])
+        np.subtract(v1, f_long, out=f_long)
+        f_long *= self._mass_dt
         out[:n, 0] = self.theta
-        out[:n, 1] = f_long * c1
-        out[:n, 2] = f_long * s1
-        out[:n, 3] = self.moment / dt * (w1 - self.w)
-        out[n:2 * n, 0] = th1
+        np.multiply(f_long, c1, out=out[:n, 1])
+        np.multiply(f_long, s1, out=out[:n, 2])
+        np.subtract(w1, self.w, out=w1)
+        np.multiply(self._moment_dt, w1, out=out[:n, 3])
         if external_force is not None:
             ext = np.asarray(external_force, dtype=np.float64).reshape(n, 2)
             out[:n, 1] += ext[:, 0]
