@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pymunk
@@ -24,6 +25,13 @@ from numpy.typing import ArrayLike, NDArray
 from robotarena.robots.cart2d import CartState, cart2d_step
 from robotarena.robots.engine import EngineCylinders
 from robotarena.robots.spec import RobotSpec
+from robotarena.world.contacts import (
+    NO_EVENTS,
+    ContactEvents,
+    ContactTracker,
+    group_pairs,
+    pair_key,
+)
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
 
 FloatArray = NDArray[np.float64]
@@ -50,16 +58,18 @@ def partner_name(code: int, names: Sequence[str]) -> str:
 class Contacts:
     """Touching pairs after a step: ``a`` is a robot index, ``b`` a robot index or a
     negative partner code (see :data:`WALL`); ``impulse`` is the magnitude of the
-    step's total contact impulse, N s. Pairs are sorted by ``key``."""
+    step's total contact impulse, N s. Pairs are sorted by ``key`` and unique (a robot
+    touching two shapes of one partner, such as two wall segments in a corner, is one
+    pair with the summed impulse)."""
 
     a: IntArray
     b: IntArray
     impulse: FloatArray
 
-    @property
+    @cached_property
     def key(self) -> IntArray:
         """One integer per pair, unique and sortable."""
-        return self.a * 1_000_003 + (self.b + 1_000)
+        return pair_key(self.a, self.b)
 
     @staticmethod
     def empty() -> Contacts:
@@ -86,7 +96,7 @@ class Arena:
         obstacles: Sequence[Obstacle],
         specs: Sequence[RobotSpec],
         starts: ArrayLike,
-        iterations: int = 10,
+        iterations: int = 5,
         collision_slop: float = 1e-4,
     ) -> None:
         self.size = (float(size[0]), float(size[1]))
@@ -108,7 +118,10 @@ class Arena:
         self._id_sorted = np.array(ids, dtype=np.uint64)[order]
         self._code_sorted = np.array(codes, dtype=np.int64)[order]
         self._arb_buf = batch.Buffer()
-        self.contacts = Contacts.empty()
+        self._raw_pairs = b""  # body ids (low, high) per arbiter, engine order (bytes of uintp)
+        self._raw_impulses = b""  # their total impulses (x, y), bytes of float64
+        self._tracker = ContactTracker(self._id_sorted, self._code_sorted)
+        self._contacts: Contacts | None = Contacts.empty()
         self.robots.refresh()
 
     def _static_body(self, code: int) -> pymunk.Body:
@@ -172,6 +185,13 @@ class Arena:
         """Sideways speed (left of the heading), m/s."""
         return self.robots.lateral_speed
 
+    @property
+    def contacts(self) -> Contacts:
+        """Touching pairs after the last step (see :class:`Contacts`), built on first access."""
+        if self._contacts is None:
+            self._contacts = self._map_contacts()
+        return self._contacts
+
     # -- stepping ----------------------------------------------------------------------
     def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
              external_force: ArrayLike | None = None) -> None:
@@ -182,31 +202,45 @@ class Arena:
         current state; (2) ``space.step(dt)``: position update, collision
         detection, velocity update, contact and grip impulses; (3) the new state is
         read in one batch call; (4) the step's contacts are read in one batch call
-        into :attr:`contacts`.
+        (mapped to :attr:`contacts` on first access; :meth:`contact_changes` tells
+        which pairs began and ended).
         """
         self.robots.apply(dt, force, torque, external_force)
         self.space.step(dt)
         self.robots.refresh()
-        self.contacts = self._read_contacts()
+        self._read_arbiters()
 
-    def _read_contacts(self) -> Contacts:
+    def _read_arbiters(self) -> None:
+        """Keep the step's raw arbiter data; :attr:`contacts` is mapped from it when read."""
         buf = self._arb_buf
         buf.clear()
         batch.get_space_arbiters(self.space, _ARBITER_FIELDS, buf)
-        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
+        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 2)
         if ids.size == 0:
+            self._raw_pairs = self._raw_impulses = b""
+        else:
+            # the engine may swap a pair's bodies from one step to the next: keep (low, high)
+            pairs = np.empty_like(ids)
+            np.minimum(ids[:, 0], ids[:, 1], out=pairs[:, 0])
+            np.maximum(ids[:, 0], ids[:, 1], out=pairs[:, 1])
+            self._raw_pairs = pairs.tobytes()
+            self._raw_impulses = bytes(buf.float_buf())
+        self._contacts = None
+
+    def contact_changes(self) -> ContactEvents:
+        """Pairs that began and that ended touching since the previous call (or since the
+        arena was built), sorted by key; a begun pair comes with its impulse, N s."""
+        return self._tracker.update(self._raw_pairs, self._raw_impulses)
+
+    def _map_contacts(self) -> Contacts:
+        if not self._raw_pairs:
             return Contacts.empty()
-        pairs = ids.reshape(-1, 2).astype(np.uint64)
-        imp = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 2)
-        pos = np.searchsorted(self._id_sorted, pairs)
-        codes = self._code_sorted[np.minimum(pos, self._id_sorted.size - 1)]
-        first = np.maximum(codes[:, 0], codes[:, 1])
-        second = np.minimum(codes[:, 0], codes[:, 1])
-        keep = first >= 0
-        a, b = first[keep], second[keep]
-        impulse = np.hypot(imp[keep, 0], imp[keep, 1])
-        order = np.argsort(a * 1_000_003 + (b + 1_000), kind="stable")
-        return Contacts(a[order], b[order], impulse[order])
+        table = self._tracker.table_for(self._raw_pairs)
+        impulses = np.frombuffer(self._raw_impulses, dtype=np.float64).reshape(-1, 2)
+        a, b, key, impulse = group_pairs(table, impulses)
+        contacts = Contacts(a, b, impulse)
+        contacts.__dict__["key"] = key  # already computed: prime the cached property
+        return contacts
 
 
 class AnalyticWorld:
@@ -260,6 +294,10 @@ class AnalyticWorld:
             raise ValueError("AnalyticWorld has no external forces; use the engine Arena")
         self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b, self.beta,
                                  self.moment)
+
+    def contact_changes(self) -> ContactEvents:
+        """Nothing ever touches in the analytic world."""
+        return NO_EVENTS
 
 
 World = Arena | AnalyticWorld
