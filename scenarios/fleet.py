@@ -110,6 +110,9 @@ class Fleet:
         self.angular = _pid([c.angular_speed for c in ctl])  # type: ignore[attr-defined]
         self.max_force = _limit([r.max_force for r in robots])
         self.max_torque = _limit([r.max_torque for r in robots])
+        # clamping to +-inf changes nothing (NaN stays NaN), so skip it when unlimited
+        self._limit_force = bool(np.isfinite(self.max_force).any())
+        self._limit_torque = bool(np.isfinite(self.max_torque).any())
         self.target_x = starts[:, 0].copy()
         self.target_y = starts[:, 1].copy()
         self.v_target = np.zeros(self.n)
@@ -125,10 +128,11 @@ class Fleet:
         """Force (N) and torque (N m) for every robot from its state; ``dt`` in s."""
         pose = (x, y, theta)
         xt, yt = self.path.evaluate_arrays(dt, pose)
-        v_t = np.zeros(self.n)
-        w_t = np.zeros(self.n)
         if self.any_trajectory:
-            v_t, w_t = (np.asarray(a) for a in self.polar.evaluate(dt, xt, yt, pose))
+            v_pol, w_pol = self.polar.evaluate(dt, xt, yt, pose)
+            v_t, w_t = np.asarray(v_pol), np.asarray(w_pol)
+        else:
+            v_t, w_t = np.zeros(self.n), np.zeros(self.n)
         if self.any_profiled:
             goal = self.path.goal
             self.profile.set_target(goal)
@@ -140,12 +144,15 @@ class Fleet:
             xt = np.where(self.profiled, goal[:, 0], xt)
             yt = np.where(self.profiled, goal[:, 1], yt)
         holding = self.path.status != Path2D.ACTIVE
-        v_t = np.where(holding, 0.0, v_t)
-        w_t = np.where(holding, 0.0, w_t)
+        if holding.any():
+            v_t = np.where(holding, 0.0, v_t)
+            w_t = np.where(holding, 0.0, w_t)
         force = np.asarray(self.linear.evaluate(dt, v_t, v))
         torque = np.asarray(self.angular.evaluate(dt, w_t, w))
         self.target_x, self.target_y = xt, yt
         self.v_target, self.w_target = v_t, w_t
-        force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
-        torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
+        if self._limit_force:
+            force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
+        if self._limit_torque:
+            torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque

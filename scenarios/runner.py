@@ -229,7 +229,8 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
             _record(traj, sim)
             while sim.steps < total_steps:
                 change = sim.step()
-                _events(events, sim, change)
+                if change.begin_a.size or change.end_a.size or sim.path_events:
+                    _events(events, sim, change)
                 problem = sim.divergence()
                 if problem is not None:
                     stopped, message = "diverged", problem
@@ -248,7 +249,8 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
                     if sim.steps % record_every:
                         _record(traj, sim)
                     break
-                bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
+                if bar.enabled:
+                    bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
     except KeyboardInterrupt:
         stopped, message = "interrupted", "stopped by SIGINT"
     except Exception as exc:  # keep what was recorded and say what happened

@@ -16,6 +16,7 @@ Recording and output files are the runner's business (scenarios.runner).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,7 +26,7 @@ from numpy.typing import NDArray
 from robotarena.control import Path2D
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.fleet import Fleet
-from robotarena.world import AnalyticWorld, Arena, Contacts, World, obstacle_from_dict
+from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
 
 FloatArray = NDArray[np.float64]
 
@@ -100,11 +101,20 @@ class Simulation:
         self.metrics = Metrics(np.zeros(self.n), np.zeros(self.n), 0, np.zeros(self.n),
                                np.zeros(self.n, dtype=np.int64), np.full(self.n, np.nan))
         self._prev_xy = (self.world.x.copy(), self.world.y.copy())
-        self._contact_keys = np.zeros(0, dtype=np.int64)
-        self._contacts = Contacts.empty()
-        self.reached = np.zeros(self.n, dtype=bool)
-        self.newly_completed = np.zeros(self.n, dtype=bool)
-        self.newly_stalled = np.zeros(self.n, dtype=bool)
+        self._no_flags = np.zeros(self.n, dtype=bool)
+        self._no_flags.flags.writeable = False
+        none = np.zeros(0, dtype=np.int64)
+        self._no_change = ContactChange(none, none, np.zeros(0), none, none)
+        self._scratch = np.zeros((2, self.n))
+        self.reached = self._no_flags
+        self.newly_completed = self._no_flags
+        self.newly_stalled = self._no_flags
+        self._all_done = not bool((self.fleet.status == Path2D.ACTIVE).any())
+        self._path_events = False
+        # robot i is inside while -r_i <= x_i <= width + r_i (same for y); with the
+        # smallest radius these bounds are sufficient for every robot at once
+        r_min = float(self.radius.min()) if self.n else 0.0
+        self._inside = (-r_min, self.size[0] + r_min, self.size[1] + r_min)
         empty = self.fleet.status == Path2D.EMPTY
         self.metrics.completion_time[empty] = 0.0
 
@@ -116,11 +126,18 @@ class Simulation:
     @property
     def all_done(self) -> bool:
         """True when no robot is still following its path."""
-        return not bool((self.fleet.status == Path2D.ACTIVE).any())
+        return self._all_done
+
+    @property
+    def path_events(self) -> bool:
+        """True when the last step reached a waypoint or stalled a robot (see ``reached``,
+        ``newly_completed``, ``newly_stalled``)."""
+        return self._path_events
 
     def step(self) -> ContactChange:
         """Advance one physics step; return the contacts that began or ended."""
         world = self.world
+        self._path_events = False
         if self.steps % self.control_every == 0:
             self.force, self.torque = self.fleet.control(
                 self.control_dt, world.x, world.y, world.theta, world.v, world.w)
@@ -128,10 +145,16 @@ class Simulation:
             self.reached = path.reached
             self.newly_completed = path.newly_completed
             self.newly_stalled = path.newly_stalled
-            if self.newly_completed.any():
-                self.metrics.completion_time[self.newly_completed] = self.t
+            # completion needs a reached waypoint; status changes only with these flags
+            reached = bool(self.reached.any())
+            stalled = bool(self.newly_stalled.any())
+            if reached or stalled:
+                self._path_events = True
+                if reached and self.newly_completed.any():
+                    self.metrics.completion_time[self.newly_completed] = self.t
+                self._all_done = not bool((self.fleet.status == Path2D.ACTIVE).any())
         else:
-            self.reached = self.newly_completed = self.newly_stalled = np.zeros(self.n, bool)
+            self.reached = self.newly_completed = self.newly_stalled = self._no_flags
         world.step(self.dt, self.force, self.torque)
         self.steps += 1
         self.t = self.steps * self.dt
@@ -142,37 +165,42 @@ class Simulation:
         world, m = self.world, self.metrics
         x, y = world.x, world.y
         px, py = self._prev_xy
-        m.path_length += np.hypot(x - px, y - py)
-        self._prev_xy = (x, y)
-        ex = x - self.fleet.target_x
-        ey = y - self.fleet.target_y
-        m.tracking_sq += ex * ex + ey * ey
+        dx, dy = self._scratch
+        np.subtract(x, px, out=dx)
+        np.subtract(y, py, out=dy)
+        m.path_length += np.hypot(dx, dy, out=dx)
+        self._prev_xy = (x, y)  # the worlds make fresh state arrays every step
+        ex = np.subtract(x, self.fleet.target_x, out=dx)
+        ey = np.subtract(y, self.fleet.target_y, out=dy)
+        ex *= ex
+        ey *= ey
+        ex += ey
+        m.tracking_sq += ex
         m.tracking_steps += 1
-        np.maximum(m.max_speed, np.abs(world.v), out=m.max_speed)
+        np.maximum(m.max_speed, np.abs(world.v, out=dx), out=m.max_speed)
 
     def _contact_change(self) -> ContactChange:
-        contacts = self.world.contacts
-        keys = contacts.key
-        old = self._contact_keys
-        if keys.size == 0 and old.size == 0:
-            z = np.zeros(0, dtype=np.int64)
-            return ContactChange(z, z, np.zeros(0), z, z)
-        began = ~np.isin(keys, old, assume_unique=True)
-        ended = ~np.isin(old, keys, assume_unique=True)
-        prev = self._contacts
-        change = ContactChange(contacts.a[began], contacts.b[began], contacts.impulse[began],
-                               prev.a[ended], prev.b[ended])
-        np.add.at(self.metrics.collisions, change.begin_a, 1)
-        robot_b = change.begin_b[change.begin_b >= 0]
-        np.add.at(self.metrics.collisions, robot_b, 1)
-        self._contact_keys = keys
-        self._contacts = contacts
+        events = self.world.contact_changes()
+        if events.empty:
+            return self._no_change
+        change = ContactChange(events.begin_a, events.begin_b, events.begin_impulse,
+                               events.end_a, events.end_b)
+        if change.begin_a.size:
+            np.add.at(self.metrics.collisions, change.begin_a, 1)
+            robot_b = change.begin_b[change.begin_b >= 0]
+            np.add.at(self.metrics.collisions, robot_b, 1)
         return change
 
     def divergence(self) -> str | None:
         """A message naming the first diverged robot, or None while the state is sound."""
         world = self.world
         x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
+        low, high_x, high_y = self._inside
+        # fast path: everyone inside and finite (NaN fails every comparison)
+        if (self.n == 0 or (x.min() >= low and x.max() <= high_x and y.min() >= low
+                            and y.max() <= high_y
+                            and math.isfinite(th.sum() + v.sum() + w.sum()))):
+            return None
         total = x + y + th + v + w
         width, height = self.size
         r = self.radius
