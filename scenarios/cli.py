@@ -31,7 +31,7 @@ def _root() -> None:
 
 # Modules that define commands, in the order they appear in --help.
 COMMAND_MODULES: tuple[str, ...] = ("cli_run", "cli_compare", "cli_scenarios", "cli_render",
-                                     "cli_sweep")
+                                     "cli_sweep", "cli_bench")
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"robotarena.scenarios.{_name}").register(app)

@@ -1,0 +1,275 @@
+"""``robotarena bench``: how fast the full stack runs, next to the engine alone and a per-robot
+Python loop.
+
+For each robot count N, in one process:
+
+- ``arena``: :meth:`Simulation.step` of a swarm-like scenario (:func:`bench_scenario`):
+  trajectory mode (Path2D, polar controller, both PI speed loops), engine cylinders with
+  their Coulomb grip rails, border walls, robot-robot contacts happening, and the contact
+  begin/end bookkeeping. Robot-steps per second.
+- ``engine_only``: the same pymunk bodies and shapes, no grip rails or joints, put in the
+  arena's state (poses, velocities, so the same crowd and contacts) after each arena
+  measurement and stepped as many times as the arena was (reset to that state every
+  ENGINE_CHUNK steps so the contacts stay), with no controllers and no forces: the
+  physical limit of the engine.
+- ``seed_style``: one Python object per robot, as the slides write it (a
+  :class:`~robotarena.robots.RoboticSystem` with a scalar Cart2D, Path2D, polar controller
+  and two PIDSat), no physics: what a student has today.
+- ``render_fps``: frames per second drawing and encoding (MP4) 800 x 800 frames of N
+  robots (N <= :data:`RENDER_MAX_ROBOTS`), from :func:`robotarena.scenarios.video.render_benchmark`.
+
+Every figure is the median of ``repeats`` measurements of about ``seconds`` of wall time
+each (at least one step; a seed_style step is one pass over all N robots).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.control import Path2D, PIDSat, Polar2DController
+from robotarena.robots import Cart2D, RoboticSystem
+from robotarena.scenarios.loader import scenario_from_dict
+from robotarena.scenarios.schema import ResolvedRobot, Scenario
+from robotarena.scenarios.simulation import Simulation
+from robotarena.world import Arena
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_ROBOTS = (1, 10, 100, 1000, 10000)
+BENCH_DT = 1e-3
+"""Physics and control step of the benchmark, s."""
+RADIUS = 0.15
+"""Robot radius, m."""
+GAP = 0.01
+"""Clearance between neighbours on the start grid, m: contacts begin within half a second."""
+WARMUP_STEPS = 500
+"""Steps run before measuring, so robots are moving and touching (0.5 s at BENCH_DT)."""
+GOAL_DISTANCE = (1.0, 3.0)
+"""Each goal lies this far (m) from its start in a random direction: paths cross."""
+ENGINE_CHUNK = 50
+"""engine_only steps between two resets to the arena's state (see :func:`engine_rate`)."""
+RENDER_MAX_ROBOTS = 1000
+RENDER_SIZE = (800, 800)
+RENDER_FPS = 30.0
+
+
+@dataclass(frozen=True)
+class BenchRow:
+    """One robot count: robot-steps per second (``render_fps``: frames per second, None when
+    not measured); ``contacts_per_robot``: touching pairs per robot in the arena run."""
+
+    n: int
+    arena: float
+    engine_only: float
+    seed_style: float
+    render_fps: float | None
+    contacts_per_robot: float
+
+    def as_json(self) -> dict[str, Any]:
+        """The row as plain data (the JSON list entry)."""
+        return asdict(self)
+
+
+def bench_scenario(n: int, seed: int = 0) -> Scenario:
+    """N robots on a square grid, GAP apart, in an arena just large enough, each driving to a
+    random goal 1-3 m away (seeded), facing it: neighbours head different ways and collide."""
+    if n < 1:
+        raise ValueError(f"n must be >= 1 robot, got {n}")
+    spacing = 2.0 * RADIUS + GAP
+    cols = math.ceil(math.sqrt(n))
+    rows = math.ceil(n / cols)
+    margin = 2.0 * RADIUS
+    width, height = cols * spacing + 2 * margin, rows * spacing + 2 * margin
+    index = np.arange(n)
+    x = margin + (index % cols + 0.5) * spacing
+    y = margin + (index // cols + 0.5) * spacing
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(-math.pi, math.pi, n)
+    dist = rng.uniform(*GOAL_DISTANCE, n)
+    inset = RADIUS + 0.05
+    gx = np.clip(x + dist * np.cos(angle), inset, width - inset)
+    gy = np.clip(y + dist * np.sin(angle), inset, height - inset)
+    heading = np.arctan2(gy - y, gx - x)
+    robots = [{"name": f"r{i:05d}", "start": [float(x[i]), float(y[i]), float(heading[i])],
+               "path": [[float(gx[i]), float(gy[i])]]} for i in range(n)]
+    raw = {"name": "bench", "description": "robotarena bench: dense grid, crossing goals",
+           "dt": BENCH_DT, "duration": 3600.0, "seed": seed,
+           "arena": {"size": [width, height]}, "defaults": {"radius": RADIUS},
+           "robots": robots}
+    return scenario_from_dict(raw, "<bench>")
+
+
+def timed_rate(step: Callable[[], object], robots: int, seconds: float) -> tuple[float, int]:
+    """Robot-steps per second of ``step`` (one call = one step of ``robots`` robots), calling
+    it for about ``seconds`` of wall time and at least once; also the number of calls."""
+    steps = 0
+    start = time.perf_counter()
+    deadline = start + seconds
+    while True:
+        step()
+        steps += 1
+        now = time.perf_counter()
+        if now >= deadline:
+            break
+    return robots * steps / (now - start), steps
+
+
+def engine_rate(sim: Simulation, bare: Arena, steps: int) -> float:
+    """Robot-steps per second of ``bare.space.step`` from ``sim``'s current state.
+
+    Without forces the crowd would drift apart and lose its contacts, so every
+    ENGINE_CHUNK steps the bodies are put back into ``sim``'s state (not timed): the engine
+    sees the arena's contacts throughout.
+    """
+    space, dt = bare.space, sim.dt
+    elapsed, done = 0.0, 0
+    while done < steps:
+        chunk = min(ENGINE_CHUNK, steps - done)
+        copy_state(sim, bare)
+        start = time.perf_counter()
+        for _ in range(chunk):
+            space.step(dt)
+        elapsed += time.perf_counter() - start
+        done += chunk
+    return sim.n * done / elapsed
+
+
+class SeedRobot(RoboticSystem):
+    """The slides' path example for one robot (their argument slips fixed): scalar Cart2D,
+    Path2D, Polar2DController and the two PIDSat speed loops; holds once the path is done."""
+
+    def __init__(self, robot: ResolvedRobot, dt: float) -> None:
+        super().__init__(dt)
+        ctl = robot.control
+        self.cart = Cart2D(robot.mass, robot.radius, robot.linear_friction,
+                           robot.angular_friction)
+        self.cart.set_pose(*robot.start)
+        m, p = ctl.motion, ctl.polar
+        self.path_controller = Path2D(m.v_max, m.accel, m.decel, m.threshold,
+                                      ctl.stall_timeout, ctl.progress_distance)
+        self.path_controller.set_path(robot.path)
+        self.path_controller.start(robot.start[:2])
+        self.polar_controller = Polar2DController(p.kp_linear, p.v_max, p.kp_heading, p.w_max)
+        lin, ang = ctl.linear_speed, ctl.angular_speed
+        self.linear_speed_controller = PIDSat(lin.kp, lin.ki, lin.kd, lin.saturation)
+        self.angular_speed_controller = PIDSat(ang.kp, ang.ki, ang.kd, ang.saturation)
+
+    def run(self) -> bool:
+        pose = self.cart.get_pose()
+        target = self.path_controller.evaluate(self.delta_t, pose)
+        v_target: float | FloatArray = 0.0
+        w_target: float | FloatArray = 0.0
+        if target is not None:
+            v_target, w_target = self.polar_controller.evaluate(
+                self.delta_t, target[0], target[1], pose)
+        force = self.linear_speed_controller.evaluate(self.delta_t, v_target, self.cart.v)
+        torque = self.angular_speed_controller.evaluate(self.delta_t, w_target, self.cart.w)
+        self.cart.evaluate(self.delta_t, force, torque)
+        return True
+
+
+def engine_only_arena(sim: Simulation) -> Arena:
+    """An arena with the same bodies and shapes as ``sim``'s, in its current state, with the
+    grip rails and joints removed: only the engine is left (see :func:`copy_state`)."""
+    world = sim.world
+    if not isinstance(world, Arena):
+        raise TypeError("engine_only_arena needs a simulation on the engine model")
+    starts = np.column_stack([world.x, world.y, world.theta])
+    arena = Arena(world.size, world.obstacles, sim.specs, starts,
+                  iterations=world.space.iterations,
+                  collision_slop=world.space.collision_slop)
+    cyl = arena.robots
+    arena.space.remove(*cyl.joints, *cyl.rails)
+    copy_state(sim, arena)
+    return arena
+
+
+def copy_state(sim: Simulation, bare: Arena) -> None:
+    """Put ``bare``'s robots at the poses and velocities of ``sim``'s robots (one by one)."""
+    world = sim.world
+    if not isinstance(world, Arena):
+        raise TypeError("copy_state needs a simulation on the engine model")
+    state = zip(bare.robots.bodies, world.x, world.y, world.theta, world.robots.vx,
+                world.robots.vy, world.w, strict=True)
+    for body, x, y, theta, vx, vy, w in state:
+        body.position = (float(x), float(y))
+        body.angle = float(theta)
+        body.velocity = (float(vx), float(vy))
+        body.angular_velocity = float(w)
+
+
+def _median(values: Sequence[float]) -> float:
+    return float(statistics.median(values))
+
+
+def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
+              log: Callable[[str], None] | None = None) -> BenchRow:
+    """Measure one robot count (see the module docstring)."""
+    say = log or (lambda _text: None)
+    scenario = bench_scenario(n)
+    sim = Simulation(scenario)
+    for _ in range(WARMUP_STEPS):
+        sim.step()
+    bare = engine_only_arena(sim)
+    arena_rates, engine_rates, contacts = [], [], []
+    for _ in range(repeats):
+        rate, steps = timed_rate(sim.step, n, seconds)
+        arena_rates.append(rate)
+        contacts.append(sim.world.contacts.a.size / n)
+        engine_rates.append(engine_rate(sim, bare, max(steps, ENGINE_CHUNK)))
+    say(f"N={n}: arena {_median(arena_rates):,.0f}, engine_only {_median(engine_rates):,.0f} "
+        f"robot-steps/s ({_median(contacts):.2f} contacts per robot)")
+    seeds = [SeedRobot(robot, sim.dt) for robot in sim.robots]
+
+    def seed_step() -> None:
+        for robot in seeds:
+            robot.step()
+
+    seed_rates = [timed_rate(seed_step, n, seconds)[0] for _ in range(repeats)]
+    say(f"N={n}: seed_style {_median(seed_rates):,.0f} robot-steps/s")
+    render_fps: float | None = None
+    if render and n <= RENDER_MAX_ROBOTS:
+        from robotarena.scenarios.video import render_benchmark
+
+        frames = max(15, math.ceil(RENDER_FPS * seconds))
+        render_fps = _median([render_benchmark(n, frames, RENDER_SIZE)
+                              for _ in range(repeats)])
+        say(f"N={n}: render {render_fps:.1f} frames/s")
+    return BenchRow(n, _median(arena_rates), _median(engine_rates), _median(seed_rates),
+                    render_fps, _median(contacts))
+
+
+def run_bench(robots: Sequence[int], seconds: float, repeats: int, render: bool = True,
+              log: Callable[[str], None] | None = None) -> list[BenchRow]:
+    """:func:`bench_one` for every robot count, in order."""
+    if not robots or any(int(n) < 1 for n in robots):
+        raise ValueError(f"robots must be robot counts >= 1, got {list(robots)}")
+    if not seconds > 0:
+        raise ValueError(f"seconds must be > 0, got {seconds!r}")
+    if repeats < 1:
+        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
+    return [bench_one(int(n), seconds, repeats, render, log) for n in robots]
+
+
+def format_table(rows: Sequence[BenchRow], seconds: float, repeats: int) -> str:
+    """The bench table: rates, the two ratios and the contact density, one line per N."""
+    head = (f"robotarena bench: dt = {BENCH_DT:g} s, one process; median of {repeats} runs "
+            f"of ~{seconds:g} s each; robot-steps/s (render: frames/s at "
+            f"{RENDER_SIZE[0]}x{RENDER_SIZE[1]})")
+    cols = (f"{'N':>6} {'arena':>12} {'engine_only':>12} {'seed_style':>11} {'render':>7} "
+            f"{'arena/engine':>12} {'arena/seed':>10} {'contacts/robot':>14}")
+    lines = [head, cols]
+    for r in rows:
+        render = "-" if r.render_fps is None else f"{r.render_fps:.1f}"
+        lines.append(f"{r.n:>6} {r.arena:>12,.0f} {r.engine_only:>12,.0f} {r.seed_style:>11,.0f} "
+                     f"{render:>7} {r.arena / r.engine_only:>12.2f} "
+                     f"{r.arena / r.seed_style:>10.1f} {r.contacts_per_robot:>14.2f}")
+    return "\n".join(lines)
