@@ -24,6 +24,7 @@ each (at least one step; a seed_style step is one pass over all N robots).
 
 from __future__ import annotations
 
+import gc
 import math
 import statistics
 import time
@@ -214,6 +215,7 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
               log: Callable[[str], None] | None = None) -> BenchRow:
     """Measure one robot count (see the module docstring)."""
     say = log or (lambda _text: None)
+    gc.collect()  # garbage of earlier robot counts must not be collected inside a measurement
     scenario = bench_scenario(n)
     sim = Simulation(scenario)
     for _ in range(WARMUP_STEPS):
@@ -221,6 +223,7 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
     bare = engine_only_arena(sim)
     arena_rates, engine_rates, contacts = [], [], []
     for _ in range(repeats):
+        gc.collect()
         rate, steps = timed_rate(sim.step, n, seconds)
         arena_rates.append(rate)
         contacts.append(sim.world.contacts.a.size / n)
@@ -249,14 +252,23 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
 
 def run_bench(robots: Sequence[int], seconds: float, repeats: int, render: bool = True,
               log: Callable[[str], None] | None = None) -> list[BenchRow]:
-    """:func:`bench_one` for every robot count, in order."""
+    """:func:`bench_one` for every robot count; rows in the order given.
+
+    The largest counts are measured first: the engine allocates every body, shape and
+    joint separately, and a heap already fragmented by an earlier large run scatters them
+    (measured: N = 10000 about 20 % slower after an N = 1000 run in the same process),
+    which a user's own run in a fresh process does not see.
+    """
     if not robots or any(int(n) < 1 for n in robots):
         raise ValueError(f"robots must be robot counts >= 1, got {list(robots)}")
     if not seconds > 0:
         raise ValueError(f"seconds must be > 0, got {seconds!r}")
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats!r}")
-    return [bench_one(int(n), seconds, repeats, render, log) for n in robots]
+    counts = [int(n) for n in robots]
+    measured = {n: bench_one(n, seconds, repeats, render, log)
+                for n in sorted(set(counts), reverse=True)}
+    return [measured[n] for n in counts]
 
 
 def format_table(rows: Sequence[BenchRow], seconds: float, repeats: int) -> str:
