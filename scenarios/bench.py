@@ -12,9 +12,9 @@ For each robot count N, in one process:
   measurement and stepped as many times as the arena was (reset to that state every
   ENGINE_CHUNK steps so the contacts stay), with no controllers and no forces: the
   physical limit of the engine.
-- ``seed_style``: one Python object per robot, as the slides write it (a
-  :class:`~robotarena.robots.RoboticSystem` with a scalar Cart2D, Path2D, polar controller
-  and two PIDSat), no physics: what a student has today.
+- ``seed_style``: one Python object per robot running the slides' controllers and Cart2D
+  in plain Python floats (:mod:`robotarena.scenarios.seed_baseline`), no physics: what a
+  student has today.
 - ``render_fps``: frames per second drawing and encoding (MP4) 800 x 800 frames of N
   robots (N <= :data:`RENDER_MAX_ROBOTS`), from :func:`robotarena.scenarios.video.render_benchmark`.
 
@@ -35,10 +35,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import Path2D, PIDSat, Polar2DController
-from robotarena.robots import Cart2D, RoboticSystem
 from robotarena.scenarios.loader import scenario_from_dict
 from robotarena.scenarios.schema import ResolvedRobot, Scenario
+from robotarena.scenarios.seed_baseline import SeedStyleRobot
 from robotarena.scenarios.simulation import Simulation
 from robotarena.world import Arena
 
@@ -143,38 +142,16 @@ def engine_rate(sim: Simulation, bare: Arena, steps: int) -> float:
     return sim.n * done / elapsed
 
 
-class SeedRobot(RoboticSystem):
-    """The slides' path example for one robot (their argument slips fixed): scalar Cart2D,
-    Path2D, Polar2DController and the two PIDSat speed loops; holds once the path is done."""
-
-    def __init__(self, robot: ResolvedRobot, dt: float) -> None:
-        super().__init__(dt)
-        ctl = robot.control
-        self.cart = Cart2D(robot.mass, robot.radius, robot.linear_friction,
-                           robot.angular_friction)
-        self.cart.set_pose(*robot.start)
-        m, p = ctl.motion, ctl.polar
-        self.path_controller = Path2D(m.v_max, m.accel, m.decel, m.threshold,
-                                      ctl.stall_timeout, ctl.progress_distance)
-        self.path_controller.set_path(robot.path)
-        self.path_controller.start(robot.start[:2])
-        self.polar_controller = Polar2DController(p.kp_linear, p.v_max, p.kp_heading, p.w_max)
-        lin, ang = ctl.linear_speed, ctl.angular_speed
-        self.linear_speed_controller = PIDSat(lin.kp, lin.ki, lin.kd, lin.saturation)
-        self.angular_speed_controller = PIDSat(ang.kp, ang.ki, ang.kd, ang.saturation)
-
-    def run(self) -> bool:
-        pose = self.cart.get_pose()
-        target = self.path_controller.evaluate(self.delta_t, pose)
-        v_target: float | FloatArray = 0.0
-        w_target: float | FloatArray = 0.0
-        if target is not None:
-            v_target, w_target = self.polar_controller.evaluate(
-                self.delta_t, target[0], target[1], pose)
-        force = self.linear_speed_controller.evaluate(self.delta_t, v_target, self.cart.v)
-        torque = self.angular_speed_controller.evaluate(self.delta_t, w_target, self.cart.w)
-        self.cart.evaluate(self.delta_t, force, torque)
-        return True
+def seed_robot(robot: ResolvedRobot, dt: float) -> SeedStyleRobot:
+    """The plain-Python slides robot with ``robot``'s parameters (the seed_style baseline)."""
+    ctl = robot.control
+    lin, ang, p, m = ctl.linear_speed, ctl.angular_speed, ctl.polar, ctl.motion
+    return SeedStyleRobot(robot.start, robot.path, dt, mass=robot.mass, radius=robot.radius,
+                          b=robot.linear_friction, beta=robot.angular_friction,
+                          linear=(lin.kp, lin.ki, lin.kd, lin.saturation),
+                          angular=(ang.kp, ang.ki, ang.kd, ang.saturation),
+                          polar=(p.kp_linear, p.v_max, p.kp_heading, p.w_max),
+                          motion=(m.v_max, m.accel, m.decel, m.threshold))
 
 
 def engine_only_arena(sim: Simulation) -> Arena:
@@ -230,7 +207,7 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
         engine_rates.append(engine_rate(sim, bare, max(steps, ENGINE_CHUNK)))
     say(f"N={n}: arena {_median(arena_rates):,.0f}, engine_only {_median(engine_rates):,.0f} "
         f"robot-steps/s ({_median(contacts):.2f} contacts per robot)")
-    seeds = [SeedRobot(robot, sim.dt) for robot in sim.robots]
+    seeds = [seed_robot(robot, sim.dt) for robot in sim.robots]
 
     def seed_step() -> None:
         for robot in seeds:

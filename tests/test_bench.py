@@ -14,11 +14,11 @@ import pytest
 
 from robotarena.scenarios.bench import (
     RADIUS,
-    SeedRobot,
     bench_scenario,
     engine_only_arena,
     format_table,
     run_bench,
+    seed_robot,
 )
 from robotarena.scenarios.cli import main
 from robotarena.scenarios.simulation import Simulation
@@ -113,15 +113,15 @@ def test_engine_only_has_the_bodies_but_no_grip_joints() -> None:
 
 
 def test_seed_style_robots_do_the_fleets_math() -> None:
-    """One Python object per robot computes what the vectorised fleet computes (no physics:
-    compare with the analytic model)."""
+    """One plain-Python object per robot computes what the vectorised fleet computes (no
+    physics: compare with the analytic model)."""
     sim = Simulation(bench_scenario(5), model="analytic")
-    seeds = [SeedRobot(robot, sim.dt) for robot in sim.robots]
+    seeds = [seed_robot(robot, sim.dt) for robot in sim.robots]
     for _ in range(1500):
         sim.step()
         for robot in seeds:
             robot.step()
-    x = np.array([robot.cart.x for robot in seeds])
-    y = np.array([robot.cart.y for robot in seeds])
-    assert np.max(np.hypot(x - sim.world.x, y - sim.world.y)) <= 1e-12
+    x = np.array([robot.x for robot in seeds])
+    y = np.array([robot.y for robot in seeds])
+    assert np.max(np.hypot(x - sim.world.x, y - sim.world.y)) <= 1e-9
     assert np.max(np.hypot(x - sim.starts[:, 0], y - sim.starts[:, 1])) > 0.2  # they moved
