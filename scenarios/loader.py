@@ -43,13 +43,19 @@ def builtin_path(name: str) -> Path:
 
 
 def resolve_source(source: str | Path) -> Path:
-    """The file a SCENARIO argument means: an existing path, else a built-in name."""
+    """The file a SCENARIO argument means: an existing file, else a built-in name.
+
+    A directory that happens to carry a built-in's name (``runs/``-style output folders
+    such as ``swarm/``) does not hide the built-in.
+    """
     path = Path(source)
-    if path.exists() or isinstance(source, Path):
+    if path.is_file() or isinstance(source, Path):
         return path
     text = str(source)
     if text in builtin_names():
         return builtin_path(text)
+    if path.exists():
+        return path  # reading it reports what it is
     if path.suffix in (".yaml", ".yml") or "/" in text or "\\" in text:
         return path  # reading it reports "no such file"
     names = builtin_names()

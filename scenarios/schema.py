@@ -74,7 +74,11 @@ __all__ = [
 ]
 
 
-class _FlowDumper(yaml.SafeDumper):
+_SafeDumper: type[yaml.SafeDumper] = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+"""libyaml's emitter when PyYAML has it (about 3x faster for 1000-robot scenarios)."""
+
+
+class _FlowDumper(_SafeDumper):  # type: ignore[valid-type,misc]
     """Writes lists of numbers (poses, points) and mappings of scalars (gains) on one line."""
 
 

@@ -44,7 +44,7 @@ class TrajectoryRecorder:
         self._fill = 0
         self._names_full = pa.array(list(names) * ticks_per_group, type=pa.string())
         self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
-            str(path), SCHEMA, compression="zstd")
+            str(path), SCHEMA, compression="zstd", use_dictionary=["robot"])
         self.rows_written = 0
 
     def record(self, t: float, columns: Sequence[NDArray[np.float64]]) -> None:
