@@ -37,8 +37,8 @@ def linear_speed_update(
 ) -> FloatArray:
     """``v (1 - b dt / M) + dt F / M``: the slides' speed update, m/s.
 
-    Shared by Cart2D and the engine cylinder so both do the same arithmetic in
-    the same order (bitwise-equal results).
+    The engine cylinder (robots/engine.py) repeats this arithmetic inline, in the
+    same order, so both models get bitwise-equal speeds from equal inputs.
     """
     return v * (1 - b * dt / mass) + dt * force / mass
 
