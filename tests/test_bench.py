@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pymunk
 import pytest
+from cli_support import run_cli
 
 from robotarena.scenarios.bench import (
     RADIUS,
@@ -20,22 +19,11 @@ from robotarena.scenarios.bench import (
     run_bench,
     seed_robot,
 )
-from robotarena.scenarios.cli import main
 from robotarena.scenarios.simulation import Simulation
 
 KEYS = {"n", "arena", "engine_only", "seed_style", "render_fps", "contacts_per_robot"}
 
 
-def run_cli(args: list[str], monkeypatch: pytest.MonkeyPatch,
-            capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    monkeypatch.setattr(sys, "argv", ["robotarena", *args])
-    code: Any = 0
-    try:
-        main()
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return (0 if code is None else int(code)), out, err
 
 
 def test_bench_command_prints_the_table_and_writes_json(

@@ -10,24 +10,13 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from cli_support import run_cli
 
-from robotarena.scenarios.cli import main
 from robotarena.scenarios.loader import builtin_names, load_scenario
 
 Writer = Callable[..., Path]
 
 
-def run_cli(args: list[str], monkeypatch: pytest.MonkeyPatch,
-            capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
-    """Run the console entry point in-process; (exit code, stdout, stderr)."""
-    monkeypatch.setattr(sys, "argv", ["robotarena", *args])
-    code: Any = 0
-    try:
-        main()
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return (0 if code is None else int(code)), out, err
 
 
 def good() -> dict[str, Any]:
