@@ -121,6 +121,7 @@ class Path2D:
         self.waypoint_index: npt.NDArray[np.int64] = np.zeros(n, dtype=np.int64)
         self._best = np.full(n, np.inf)
         self._timer = np.zeros(n)
+        self._status_changed()
         self._no_flags = np.zeros(n, dtype=bool)
         self._no_flags.flags.writeable = False
         self.reached: BoolArray = self._no_flags
@@ -138,27 +139,38 @@ class Path2D:
         check_dt(dt)
         x, y = pose[0], pose[1]
         xt, yt = self.trajectory.evaluate_arrays(dt)
-        ex = np.subtract(x, self._gx)
-        ey = np.subtract(y, self._gy)
+        # operators and new arrays rather than in-place updates: cheaper at small N
+        ex = x - self._gx
+        ey = y - self._gy
         dist = np.sqrt(ex * ex + ey * ey)
-        active = self.status == self.ACTIVE
-        reached = (dist < self.threshold) & active
+        reached = dist < self.threshold
         progress = dist <= self._best - self.progress_distance
         np.copyto(self._best, dist, where=progress)
-        self._timer += dt
-        np.copyto(self._timer, 0.0, where=progress)
-        stalled = (self._timer >= self.stall_timeout) & active
+        timer = self._timer + dt
+        np.copyto(timer, 0.0, where=progress)
+        self._timer = timer
+        stalled = timer >= self.stall_timeout
+        if not self._all_active:  # the active mask only changes with the status
+            reached &= self._active
+            stalled &= self._active
         self.reached = reached
         self.newly_completed = self.newly_stalled = self._no_flags
+        if not (reached | stalled).any():  # the common step: nothing happened
+            return xt, yt
         if reached.any():
             stalled &= ~reached
             self._on_reached(reached, xt, yt)
         if stalled.any():
             self.status[stalled] = self.STALLED
+            self._status_changed()
             self.newly_stalled = stalled
             here = np.stack((xt, yt), axis=1)
             self.trajectory.start_motion(here, here, mask=stalled)
         return xt, yt
+
+    def _status_changed(self) -> None:
+        self._active: BoolArray = self.status == self.ACTIVE
+        self._all_active = bool(self._active.all())
 
     def _on_reached(self, reached: BoolArray, xt: FloatArray, yt: FloatArray) -> None:
         assert self._waypoints is not None
@@ -174,6 +186,7 @@ class Path2D:
             self.trajectory.start_motion(np.stack((xt, yt), axis=1), self.goal, mask=advance)
         if last.any():
             self.status[last] = self.COMPLETED
+            self._status_changed()
             self.newly_completed = last
             xt[last] = self._gx[last]
             yt[last] = self._gy[last]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from robotarena.control._arrays import (
@@ -55,10 +57,12 @@ class PIDSat:
         self._n = common_size({"kp": self.kp, "ki": self.ki, "kd": self.kd,
                                "saturation": self.saturation})
         self._neg_saturation = -self.saturation
-        # skip the work of zero scalar gains (same result: 0 * finite = 0)
-        self._derivative = not (isinstance(self.kd, float) and self.kd == 0.0)
-        self._integrating = not (isinstance(self.ki, float) and self.ki == 0.0)
+        # skip the work of gains that are zero for every robot (same result: 0 * finite = 0)
+        self._derivative = bool(np.any(np.asarray(self.kd) != 0.0))
+        self._integrating = bool(np.any(np.asarray(self.ki) != 0.0))
         self._scalar_out = self._scalar_params
+        self._ki_dt: FloatOrArray = 0.0
+        self._ki_dt_for = math.nan  # the dt that _ki_dt was computed for
         self._allocate(self._n)
 
     def _allocate(self, n: int) -> None:
@@ -97,31 +101,38 @@ class PIDSat:
 
     def evaluate_error(self, dt: float, error: ArrayLikeFloat) -> FloatOrArray:
         """Control output for the error ``error`` over the step ``dt`` (s)."""
-        check_dt(dt)
-        e = np.asarray(error, dtype=np.float64)
+        if not 0.0 < dt < math.inf:
+            check_dt(dt)
+        # the hot loop passes float64 arrays of shape (N,): skip the conversion then
+        e = error if type(error) is np.ndarray and error.dtype == np.float64 else np.asarray(
+            error, dtype=np.float64)
         if e.ndim:
             if e.shape[0] != self._n:
                 self._resize(e)
             self._scalar_out = False
         else:
             self._scalar_out = self._scalar_params
+        # new arrays rather than in-place updates: cheaper at small N, equal results
         u = self.kp * e
         if self._integrating:
-            integral = self._integral
+            if dt != self._ki_dt_for:  # ki*dt once per time step size, not per call
+                self._ki_dt, self._ki_dt_for = self.ki * dt, dt
+            increment = e * self._ki_dt
             if self.antiwindup:
-                np.add(integral, e * (self.ki * dt), out=integral, where=self._unsaturated)
-            else:
-                integral += e * (self.ki * dt)
-            u = u + integral
+                # no update where the previous output was saturated: adding exactly 0 there
+                # (a 0/1 multiply is cheaper than a masked add)
+                increment = increment * self._unsaturated
+            self._integral = self._integral + increment
+            u = u + self._integral
         elif u.ndim == 0 or u.shape[0] != self._n:
             u = u + self._integral  # shape (N,) like the state
         if self._derivative:
-            u += self.kd * ((e - self._prev_error) / dt)
-        np.copyto(self._prev_error, e)
-        np.less_equal(np.abs(u), self.saturation, out=self._unsaturated)
-        np.minimum(u, self.saturation, out=u)
-        np.maximum(u, self._neg_saturation, out=u)
-        return float(u[0]) if self._scalar_out else u
+            u = u + self.kd * ((e - self._prev_error) / dt)
+        self._prev_error[...] = e
+        out = np.maximum(np.minimum(u, self.saturation), self._neg_saturation)
+        # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
+        self._unsaturated = out == u
+        return float(out[0]) if self._scalar_out else out
 
     def _resize(self, e: FloatArray) -> None:
         if e.ndim != 1:

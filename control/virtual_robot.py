@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -63,6 +65,11 @@ class VirtualRobot:
         self._v: FloatArray = np.zeros(n)
         self._phase: npt.NDArray[np.int64] = np.where(self.distance == 0.0, self.TARGET,
                                                       self.ACCEL)
+        # phase inputs of the last step (old speed, capped speed, braking speed, new speed):
+        # the phase is derived from them only when read
+        self._pending: tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None = None
+        self._accel_dt: FloatOrArray = 0.0
+        self._accel_dt_for = math.nan  # the dt that _accel_dt was computed for
 
     @property
     def p(self) -> FloatOrArray:
@@ -77,34 +84,47 @@ class VirtualRobot:
     @property
     def phase(self) -> int | npt.NDArray[np.int64]:
         """ACCEL, CRUISE, DECEL or TARGET (int, or array of them)."""
-        return int(self._phase[0]) if self._scalar else self._phase
+        phase = self._phase_array()
+        return int(phase[0]) if self._scalar else phase
+
+    def _phase_array(self) -> npt.NDArray[np.int64]:
+        if self._pending is not None:
+            v_old, v_capped, v_brake, v_new = self._pending
+            # the step arrived iff it was clamped onto the target (p_new >= distance)
+            arrived = self._p == self.distance
+            braking = v_brake < v_capped
+            # by priority TARGET > DECEL > ACCEL (speed grew) > CRUISE, without where chains
+            self._phase = np.maximum(np.maximum(3 * arrived, 2 * braking),
+                                     self.CRUISE - (v_new > v_old))
+            self._pending = None
+        return self._phase
 
     def restart(self, distance: ArrayLikeFloat, mask: BoolArray | None = None) -> None:
         """Start a new motion of ``distance`` (m) from p = 0, v = 0; only ``mask`` rows if given."""
         dist = np.asarray(param("distance", distance, nonnegative=True), dtype=np.float64)
         sel = slice(None) if mask is None else mask
+        phase = self._phase_array()  # before p and distance change
         self.distance[sel] = dist
         self._p[sel] = 0.0
         self._v[sel] = 0.0
-        self._phase[sel] = np.where(dist == 0.0, self.TARGET, self.ACCEL)
+        phase[sel] = np.where(dist == 0.0, self.TARGET, self.ACCEL)
 
     def evaluate(self, dt: float) -> None:
         """Advance the profile by ``dt`` (s)."""
-        check_dt(dt)
+        if not 0.0 < dt < math.inf:
+            check_dt(dt)
+        if dt != self._accel_dt_for:  # accel*dt once per time step size, not per call
+            self._accel_dt, self._accel_dt_for = self.accel * dt, dt
         p, v, distance = self._p, self._v, self.distance
         remaining = distance - p
-        v_new = np.minimum(v + self.accel * dt, self.v_max)
+        v_capped = np.minimum(v + self._accel_dt, self.v_max)
         v_brake = np.sqrt(self._two_decel * remaining)
-        braking = v_brake < v_new
-        np.minimum(v_new, v_brake, out=v_new)
-        p_new = p + v_new * dt
-        arrived = p_new >= distance
-        # phase by priority TARGET > DECEL > ACCEL (speed grew) > CRUISE, without where chains
-        phase = np.maximum(np.maximum(3 * arrived, 2 * braking), self.CRUISE - (v_new > v))
-        # the arriving step covers just the remaining distance (0 once at the target)
-        np.minimum(v_new, remaining / dt, out=v_new)
-        np.minimum(p_new, distance, out=p_new)
-        self._p, self._v, self._phase = p_new, v_new, phase
+        v_new = np.minimum(v_capped, v_brake)
+        # the arriving step covers just the remaining distance (0 once at the target);
+        # new arrays rather than in-place updates: cheaper at small N, equal results
+        self._p = np.minimum(p + v_new * dt, distance)
+        self._v = np.minimum(v_new, remaining / dt)
+        self._pending = (v, v_capped, v_brake, v_new)
 
 
 class SpeedProfileGenerator:
