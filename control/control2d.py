@@ -42,21 +42,24 @@ def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
     (distance < REACHED_DISTANCE) the heading error is 0: ``atan2(0, 0)`` would make it jump.
     Returns ``(bearing, distance, heading_error, sign)`` with sign -1.0 where behind.
     """
+    # operators and new arrays rather than in-place updates: cheaper at small N
     bearing = np.arctan2(dy, dx)
     distance = np.sqrt(dx * dx + dy * dy)
     raw_error = bearing - theta
     turns = np.rint(raw_error * INV_PI)
-    heading_error = raw_error - np.pi * turns
     half = 0.5 * turns
     sign = 1.0 - 4.0 * (half - np.floor(half))  # (-1)**turns, NaN-safe
-    heading_error *= distance >= REACHED_DISTANCE
-    distance *= sign
-    return bearing, distance, heading_error, sign
+    heading_error = (raw_error - np.pi * turns) * (distance >= REACHED_DISTANCE)
+    return bearing, distance * sign, heading_error, sign
 
 
 def _deltas(xt: ArrayLikeFloat, yt: ArrayLikeFloat, pose: Pose
             ) -> tuple[FloatArray, FloatArray, ArrayLikeFloat, bool]:
     x, y, theta = pose
+    if type(x) is type(y) is type(xt) is type(yt) is np.ndarray:  # the hot loop
+        dx, dy = xt - x, yt - y
+        if dx.dtype == dy.dtype == np.float64 and dx.ndim == dy.ndim == 1:
+            return dx, dy, theta, False
     dx = np.asarray(np.subtract(xt, x), dtype=np.float64)
     dy = np.asarray(np.subtract(yt, y), dtype=np.float64)
     scalar = dx.ndim == 0 and dy.ndim == 0 and np.ndim(theta) == 0

@@ -43,7 +43,8 @@ class Path2D:
     or None once completed or stalled (``status`` says which). Otherwise ``(xt, yt)`` arrays
     (N,). Attributes (arrays): ``status`` int8 (ACTIVE, COMPLETED, STALLED, EMPTY),
     ``waypoint_index``, ``goal`` (N, 2), and per step ``reached``, ``newly_completed``,
-    ``newly_stalled``.
+    ``newly_stalled``; ``active`` (status == ACTIVE) and ``all_active`` are cached, so
+    ``status`` is changed only by ``start`` and ``evaluate`` (read it, do not write it).
 
     >>> path = Path2D(1.0, 2.0, 2.0, 0.01)
     >>> path.set_path([(1.0, 0.0), (1.0, 1.0)])
@@ -103,6 +104,16 @@ class Path2D:
     def n(self) -> int:
         """Number of robots (paths set)."""
         return 0 if self._waypoints is None else self._waypoints.shape[0]
+
+    @property
+    def active(self) -> BoolArray:
+        """(N,) bool: ``status == ACTIVE``, kept until a status changes (do not modify)."""
+        return self._active
+
+    @property
+    def all_active(self) -> bool:
+        """True while every robot is ACTIVE."""
+        return self._all_active
 
     def start(self, start_pos: object) -> None:
         """Start every robot from ``start_pos`` ((x, y) or (N, 2), m) toward its first waypoint."""

@@ -69,13 +69,23 @@ class PIDSat:
         self._n = n
         self._integral: FloatArray = np.zeros(n)
         self._prev_error: FloatArray = np.zeros(n)
-        self._unsaturated: BoolArray = np.ones(n, dtype=bool)
+        # the flags of the last output, or None: derive them from the unclamped output
+        # ``_raw`` when needed (the anti-windup loop needs them every step, others rarely)
+        self._unsat: BoolArray | None = np.ones(n, dtype=bool)
+        self._raw: FloatArray = np.zeros(n)
 
     def reset(self) -> None:
         """Zero the integral and the previous error; clear the saturation flags."""
         self._integral.fill(0.0)
         self._prev_error.fill(0.0)
-        self._unsaturated.fill(True)
+        self._unsat = np.ones(self._n, dtype=bool)
+
+    @property
+    def _unsaturated(self) -> BoolArray:
+        """True where the last unclamped output was within the saturation limit."""
+        if self._unsat is None:
+            self._unsat = np.abs(self._raw) <= self.saturation
+        return self._unsat
 
     @property
     def integral(self) -> FloatOrArray:
@@ -130,8 +140,11 @@ class PIDSat:
             u = u + self.kd * ((e - self._prev_error) / dt)
         self._prev_error[...] = e
         out = np.maximum(np.minimum(u, self.saturation), self._neg_saturation)
-        # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
-        self._unsaturated = out == u
+        if self._integrating and self.antiwindup:
+            # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
+            self._unsat = out == u
+        else:
+            self._unsat, self._raw = None, u
         return float(out[0]) if self._scalar_out else out
 
     def _resize(self, e: FloatArray) -> None:
@@ -145,4 +158,4 @@ class PIDSat:
         self._allocate(n)
         self._integral[:] = integral
         self._prev_error[:] = prev
-        self._unsaturated[:] = unsat
+        self._unsat = np.broadcast_to(unsat, (n,)).copy()

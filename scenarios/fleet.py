@@ -143,8 +143,8 @@ class Fleet:
             w_t = np.where(self.profiled, w_p, w_t)
             xt = np.where(self.profiled, goal[:, 0], xt)
             yt = np.where(self.profiled, goal[:, 1], yt)
-        holding = self.path.status != Path2D.ACTIVE
-        if holding.any():
+        if not self.path.all_active:  # cached by the path until a status changes
+            holding = ~self.path.active
             v_t = np.where(holding, 0.0, v_t)
             w_t = np.where(holding, 0.0, w_t)
         force = np.asarray(self.linear.evaluate(dt, v_t, v))

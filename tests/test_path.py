@@ -70,6 +70,7 @@ def test_empty_path_holds_start_and_completed_keeps_waypoint() -> None:
     start = np.array([[1.0, 1.0], [0.0, 0.0]])
     path.start(start)
     assert path.status.tolist() == [Path2D.EMPTY, Path2D.ACTIVE]
+    assert path.active.tolist() == [False, True] and not path.all_active
     completions = 0
     x, y = start[:, 0].copy(), start[:, 1].copy()
     for _ in range(2000):
@@ -78,6 +79,7 @@ def test_empty_path_holds_start_and_completed_keeps_waypoint() -> None:
         x, y = np.asarray(xt), np.asarray(yt)
     assert completions == 1
     assert path.status.tolist() == [Path2D.EMPTY, Path2D.COMPLETED]
+    assert path.active.tolist() == [False, False]
     assert x.tolist() == [1.0, 0.2] and y.tolist() == [1.0, 0.0]
     assert path.goal.tolist() == [[1.0, 1.0], [0.2, 0.0]]
 

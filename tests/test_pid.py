@@ -118,3 +118,23 @@ def test_bad_dt_and_mismatched_lengths() -> None:
         PIDSat(np.ones(3), np.ones(2), 0.0, 1.0)
     with pytest.raises(ValueError, match="entries"):
         PIDSat(np.ones(3), 0.0, 0.0, 1.0).evaluate_error(0.1, np.ones(4))
+
+
+@pytest.mark.parametrize(("ki", "antiwindup"), [(0.0, True), (1.0, True), (1.0, False)])
+def test_saturation_flag_at_the_limit_and_for_nan(ki: float, antiwindup: bool) -> None:
+    """|u| == saturation is not saturated, NaN is; same for every gain combination."""
+    pid = PIDSat(np.full(3, 2.0 - ki), ki, 0.0, 2.0, antiwindup=antiwindup)
+    assert pid.evaluate_error(1.0, np.array([1.0, -3.0, np.nan]))[0] == 2.0  # type: ignore[index]
+    assert pid.saturated.tolist() == [False, True, True]  # type: ignore[union-attr]
+    pid.reset()
+    assert pid.saturated.tolist() == [False, False, False]  # type: ignore[union-attr]
+
+
+def test_zero_gain_arrays_behave_like_zero_scalars() -> None:
+    vec = PIDSat(np.array([2.0, 3.0]), np.zeros(2), np.zeros(2), 10.0)
+    scalars = [PIDSat(kp, 0.0, 0.0, 10.0) for kp in (2.0, 3.0)]
+    for e in (0.5, -1.0, 4.0):
+        out = vec.evaluate_error(0.01, np.array([e, e]))
+        assert out.tolist() == [s.evaluate_error(0.01, e) for s in scalars]  # type: ignore[union-attr]
+    assert vec.integral.tolist() == [0.0, 0.0]  # type: ignore[union-attr]
+    assert vec.prev_error.tolist() == [4.0, 4.0]  # type: ignore[union-attr]

@@ -164,3 +164,21 @@ def test_speed_profile_bad_values() -> None:
         SpeedProfileGenerator(0.0, 1.0, 0.0, 1.0)
     with pytest.raises(ValueError, match="target"):
         SpeedProfileGenerator(float("nan"), 1.0, 1.0, 1.0)
+
+
+def test_phase_read_late_equals_phase_read_every_step() -> None:
+    """The phase is derived lazily; a masked restart in between must not change it."""
+    args = (np.array([0.3, 1.0, 0.0]), 0.8, np.array([2.0, 1.0, 1.0]), 1.5)
+    eager, lazy = VirtualRobot(*args), VirtualRobot(*args)
+    mask = np.array([True, False, False])
+    for step in range(3000):
+        if step == 200:
+            eager.restart(np.array([0.05]), mask)
+            lazy.restart(np.array([0.05]), mask)
+        eager.evaluate(1e-3)
+        lazy.evaluate(1e-3)
+        phase = eager.phase.copy()  # type: ignore[union-attr]
+        if step % 97 == 0 or step == 199:
+            assert lazy.phase.tolist() == phase.tolist()  # type: ignore[union-attr]
+    assert lazy.phase.tolist() == [VR.TARGET] * 3  # type: ignore[union-attr]
+    assert lazy.p.tolist() == eager.p.tolist() == [0.05, 1.0, 0.0]  # type: ignore[union-attr]
