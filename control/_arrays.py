@@ -101,3 +101,19 @@ def rows(value: object) -> FloatArray:
     """An input as a float64 array of shape (N,) (a scalar becomes shape (1,))."""
     arr = np.asarray(value, dtype=np.float64)
     return arr.reshape(1) if arr.ndim == 0 else arr
+
+
+def const(value: float) -> FloatArray:
+    """A read-only 0-d float64 array holding ``value``.
+
+    As an operand of a ufunc on float64 arrays it gives the same result as the Python
+    float, but is cheaper (no conversion on every call): the hot loops use these.
+    """
+    arr = np.array(value, dtype=np.float64)
+    arr.flags.writeable = False
+    return arr
+
+
+def operand(value: FloatOrArray) -> FloatArray:
+    """A parameter as a hot-loop operand: arrays unchanged, floats as :func:`const`."""
+    return const(value) if isinstance(value, float) else value

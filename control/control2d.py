@@ -17,6 +17,7 @@ from robotarena.control._arrays import (
     FloatOrArray,
     check_dt,
     common_size,
+    const,
     is_scalar_params,
     param,
     points,
@@ -27,6 +28,9 @@ from robotarena.control.virtual_robot import SpeedProfileGenerator, VirtualRobot
 #: Below this distance (m) a target counts as reached and its bearing as undefined.
 REACHED_DISTANCE = 1e-9
 INV_PI = 1.0 / np.pi
+# the same numbers as read-only 0-d arrays: cheaper ufunc operands than Python floats
+_REACHED, _INV_PI, _PI = const(REACHED_DISTANCE), const(INV_PI), const(np.pi)
+_HALF, _ONE, _FOUR = const(0.5), const(1.0), const(4.0)
 
 Pose = Sequence[ArrayLikeFloat]
 
@@ -46,10 +50,10 @@ def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
     bearing = np.arctan2(dy, dx)
     distance = np.sqrt(dx * dx + dy * dy)
     raw_error = bearing - theta
-    turns = np.rint(raw_error * INV_PI)
-    half = 0.5 * turns
-    sign = 1.0 - 4.0 * (half - np.floor(half))  # (-1)**turns, NaN-safe
-    heading_error = (raw_error - np.pi * turns) * (distance >= REACHED_DISTANCE)
+    turns = np.rint(raw_error * _INV_PI)
+    half = _HALF * turns
+    sign = _ONE - _FOUR * (half - np.floor(half))  # (-1)**turns, NaN-safe
+    heading_error = (raw_error - _PI * turns) * (distance >= _REACHED)
     return bearing, distance * sign, heading_error, sign
 
 

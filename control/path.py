@@ -3,6 +3,7 @@ stall detection. World frame: x right, y up (m); theta CCW from +x (rad)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -14,7 +15,9 @@ from robotarena.control._arrays import (
     FloatArray,
     FloatOrArray,
     check_dt,
+    const,
     is_scalar_params,
+    operand,
     param,
     points,
 )
@@ -72,6 +75,11 @@ class Path2D:
                                                      nonnegative=True)
         self._scalar_params = self.trajectory._scalar_params and is_scalar_params(
             self.threshold, self.stall_timeout, self.progress_distance)
+        # hot-loop operands (0-d arrays for scalar parameters: same results, cheaper)
+        self._threshold = operand(self.threshold)
+        self._stall_timeout = operand(self.stall_timeout)
+        self._progress_distance = operand(self.progress_distance)
+        self._dt, self._dt_for = const(math.nan), math.nan
         self._waypoints: FloatArray | None = None
         self._single = True
         self._scalar = False
@@ -147,20 +155,22 @@ class Path2D:
         """Advance by ``dt`` (s) for the robots at ``pose``; targets ``(xt, yt)`` as (N,) (m)."""
         if not self._started:
             raise RuntimeError("call start(start_pos) before evaluate()")
-        check_dt(dt)
+        if dt != self._dt_for:
+            check_dt(dt)
+            self._dt, self._dt_for = const(dt), dt
         x, y = pose[0], pose[1]
         xt, yt = self.trajectory.evaluate_arrays(dt)
         # operators and new arrays rather than in-place updates: cheaper at small N
         ex = x - self._gx
         ey = y - self._gy
         dist = np.sqrt(ex * ex + ey * ey)
-        reached = dist < self.threshold
-        progress = dist <= self._best - self.progress_distance
+        reached = dist < self._threshold
+        progress = dist <= self._best - self._progress_distance
         np.copyto(self._best, dist, where=progress)
-        timer = self._timer + dt
+        timer = self._timer + self._dt
         np.copyto(timer, 0.0, where=progress)
         self._timer = timer
-        stalled = timer >= self.stall_timeout
+        stalled = timer >= self._stall_timeout
         if not self._all_active:  # the active mask only changes with the status
             reached &= self._active
             stalled &= self._active

@@ -13,7 +13,9 @@ from robotarena.control._arrays import (
     FloatOrArray,
     check_dt,
     common_size,
+    const,
     is_scalar_params,
+    operand,
     param,
 )
 
@@ -56,13 +58,17 @@ class PIDSat:
         self._scalar_params = is_scalar_params(self.kp, self.ki, self.kd, self.saturation)
         self._n = common_size({"kp": self.kp, "ki": self.ki, "kd": self.kd,
                                "saturation": self.saturation})
-        self._neg_saturation = -self.saturation
+        # hot-loop operands (0-d arrays for scalar parameters: same results, cheaper)
+        self._kp, self._kd = operand(self.kp), operand(self.kd)
+        self._saturation = operand(self.saturation)
+        self._neg_saturation = operand(-self.saturation)
         # skip the work of gains that are zero for every robot (same result: 0 * finite = 0)
         self._derivative = bool(np.any(np.asarray(self.kd) != 0.0))
         self._integrating = bool(np.any(np.asarray(self.ki) != 0.0))
         self._scalar_out = self._scalar_params
-        self._ki_dt: FloatOrArray = 0.0
-        self._ki_dt_for = math.nan  # the dt that _ki_dt was computed for
+        self._ki_dt: FloatArray = const(0.0)
+        self._dt: FloatArray = const(math.nan)
+        self._dt_for = math.nan  # the dt that _ki_dt and _dt hold
         self._allocate(self._n)
 
     def _allocate(self, n: int) -> None:
@@ -84,7 +90,7 @@ class PIDSat:
     def _unsaturated(self) -> BoolArray:
         """True where the last unclamped output was within the saturation limit."""
         if self._unsat is None:
-            self._unsat = np.abs(self._raw) <= self.saturation
+            self._unsat = np.abs(self._raw) <= self._saturation
         return self._unsat
 
     @property
@@ -111,8 +117,9 @@ class PIDSat:
 
     def evaluate_error(self, dt: float, error: ArrayLikeFloat) -> FloatOrArray:
         """Control output for the error ``error`` over the step ``dt`` (s)."""
-        if not 0.0 < dt < math.inf:
+        if dt != self._dt_for:  # ki*dt once per time step size, not per call
             check_dt(dt)
+            self._ki_dt, self._dt, self._dt_for = operand(self.ki * dt), const(dt), dt
         # the hot loop passes float64 arrays of shape (N,): skip the conversion then
         e = error if type(error) is np.ndarray and error.dtype == np.float64 else np.asarray(
             error, dtype=np.float64)
@@ -123,10 +130,8 @@ class PIDSat:
         else:
             self._scalar_out = self._scalar_params
         # new arrays rather than in-place updates: cheaper at small N, equal results
-        u = self.kp * e
+        u = self._kp * e
         if self._integrating:
-            if dt != self._ki_dt_for:  # ki*dt once per time step size, not per call
-                self._ki_dt, self._ki_dt_for = self.ki * dt, dt
             increment = e * self._ki_dt
             if self.antiwindup:
                 # no update where the previous output was saturated: adding exactly 0 there
@@ -137,9 +142,9 @@ class PIDSat:
         elif u.ndim == 0 or u.shape[0] != self._n:
             u = u + self._integral  # shape (N,) like the state
         if self._derivative:
-            u = u + self.kd * ((e - self._prev_error) / dt)
+            u = u + self._kd * ((e - self._prev_error) / self._dt)
         self._prev_error[...] = e
-        out = np.maximum(np.minimum(u, self.saturation), self._neg_saturation)
+        out = np.maximum(np.minimum(u, self._saturation), self._neg_saturation)
         if self._integrating and self.antiwindup:
             # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
             self._unsat = out == u

@@ -14,7 +14,9 @@ from robotarena.control._arrays import (
     FloatOrArray,
     check_dt,
     common_size,
+    const,
     is_scalar_params,
+    operand,
     param,
 )
 
@@ -59,7 +61,9 @@ class VirtualRobot:
         self._scalar = is_scalar_params(dist, self.v_max, self.accel, self.decel)
         n = common_size({"distance": dist, "v_max": self.v_max, "accel": self.accel,
                          "decel": self.decel})
-        self._two_decel = 2.0 * self.decel
+        # hot-loop operands (0-d arrays for scalar parameters: same results, cheaper)
+        self._two_decel = operand(2.0 * self.decel)
+        self._v_max = operand(self.v_max)
         self.distance: FloatArray = np.broadcast_to(np.asarray(dist, dtype=np.float64), (n,)).copy()
         self._p: FloatArray = np.zeros(n)
         self._v: FloatArray = np.zeros(n)
@@ -68,8 +72,9 @@ class VirtualRobot:
         # phase inputs of the last step (old speed, capped speed, braking speed, new speed):
         # the phase is derived from them only when read
         self._pending: tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None = None
-        self._accel_dt: FloatOrArray = 0.0
-        self._accel_dt_for = math.nan  # the dt that _accel_dt was computed for
+        self._accel_dt: FloatArray = const(0.0)
+        self._dt: FloatArray = const(math.nan)
+        self._dt_for = math.nan  # the dt that _accel_dt and _dt hold
 
     @property
     def p(self) -> FloatOrArray:
@@ -113,17 +118,18 @@ class VirtualRobot:
         """Advance the profile by ``dt`` (s)."""
         if not 0.0 < dt < math.inf:
             check_dt(dt)
-        if dt != self._accel_dt_for:  # accel*dt once per time step size, not per call
-            self._accel_dt, self._accel_dt_for = self.accel * dt, dt
+        if dt != self._dt_for:  # accel*dt once per time step size, not per call
+            self._accel_dt, self._dt, self._dt_for = operand(self.accel * dt), const(dt), dt
+        dt_op = self._dt
         p, v, distance = self._p, self._v, self.distance
         remaining = distance - p
-        v_capped = np.minimum(v + self._accel_dt, self.v_max)
+        v_capped = np.minimum(v + self._accel_dt, self._v_max)
         v_brake = np.sqrt(self._two_decel * remaining)
         v_new = np.minimum(v_capped, v_brake)
         # the arriving step covers just the remaining distance (0 once at the target);
         # new arrays rather than in-place updates: cheaper at small N, equal results
-        self._p = np.minimum(p + v_new * dt, distance)
-        self._v = np.minimum(v_new, remaining / dt)
+        self._p = np.minimum(p + v_new * dt_op, distance)
+        self._v = np.minimum(v_new, remaining / dt_op)
         self._pending = (v, v_capped, v_brake, v_new)
 
 
