@@ -6,10 +6,12 @@ from typing import overload
 
 import numpy as np
 
-from robotarena.control._arrays import FloatArray
+from robotarena.control._arrays import FloatArray, const
 
 TWO_PI = 2.0 * np.pi
 INV_TWO_PI = 1.0 / TWO_PI
+# the same numbers as read-only 0-d arrays: cheaper ufunc operands than Python floats
+_TWO_PI, _INV_TWO_PI, _PI, _NEG_PI = const(TWO_PI), const(INV_TWO_PI), const(np.pi), const(-np.pi)
 
 
 @overload
@@ -31,9 +33,9 @@ def normalize_angle(a: float | FloatArray) -> float | FloatArray:
     """
     arr = np.asarray(a, dtype=np.float64)
     # fast path: one floor; exact (r == a) for in-range angles whenever r lands in range
-    r = arr - TWO_PI * np.floor((arr + np.pi) * INV_TWO_PI)
-    ok = (r >= -np.pi) & (r < np.pi)
-    if not ok.all():  # rounding at the edges, huge angles, NaN
+    r = arr - _TWO_PI * np.floor((arr + _PI) * _INV_TWO_PI)
+    ok = (r >= _NEG_PI) & (r < _PI)
+    if np.count_nonzero(ok) != ok.size:  # rounding at the edges, huge angles, NaN
         r = np.where(ok, r, _wrap_exact(arr))
     if r.ndim == 0 and not isinstance(a, np.ndarray):
         return float(r)

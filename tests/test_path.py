@@ -182,3 +182,18 @@ def test_misuse_raises() -> None:
         path.start(np.zeros((3, 2)))
     with pytest.raises(ValueError, match=r"paths\[0\]"):
         path.set_paths([[(1.0, float("nan"))]])
+
+
+def test_any_flags_follow_the_per_step_arrays() -> None:
+    path = Path2D(1.0, 2.0, 2.0, 0.05, stall_timeout=0.01)
+    path.set_paths([[(0.0, 0.0), (1.0, 0.0)], [(3.0, 3.0)]])
+    path.start(np.zeros((2, 2)))
+    seen = []
+    for _ in range(20):
+        path.evaluate(1e-3, (np.zeros(2), np.zeros(2), np.zeros(2)))
+        assert path.any_reached == bool(path.reached.any())
+        assert path.any_stalled == bool(path.newly_stalled.any())
+        seen.append((path.any_reached, path.any_stalled))
+    assert seen[0] == (True, False)  # robot 0 starts on its first waypoint
+    assert (False, True) in seen  # both stall: neither moves
+    assert path.status.tolist() == [Path2D.STALLED, Path2D.STALLED]
