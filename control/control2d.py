@@ -194,7 +194,9 @@ class StraightLine2DMotion:
 
     def evaluate_arrays(self, dt: float) -> tuple[FloatArray, FloatArray]:
         """Like ``evaluate`` but always returns arrays of shape (N,) (m)."""
-        vr = self.virtual_robot
+        vr = self._vr
+        if vr is None:
+            raise RuntimeError("call start_motion(start, end) before evaluate()")
         vr.evaluate(dt)
         remaining_fraction = (vr.distance - vr._p) * self._inv
         return (self._xe - remaining_fraction * self._dx,
