@@ -165,10 +165,12 @@ class StraightLine2DMotion:
             self._scalar = self._scalar_params and s.ndim == 1 and e.ndim == 1
             self._xs = np.zeros(n)
             self._ys = np.zeros(n)
-            self._xe = np.zeros(n)
-            self._ye = np.zeros(n)
-            self._dx = np.zeros(n)
-            self._dy = np.zeros(n)
+            # end points and segment vectors as rows of (2, N) arrays: the hot loop
+            # updates x and y in one call each
+            self._end = np.zeros((2, n))
+            self._delta = np.zeros((2, n))
+            self._xe, self._ye = self._end
+            self._dx, self._dy = self._delta
             self._inv = np.zeros(n)
             self.heading = np.zeros(n)
             self.distance = np.zeros(n)
@@ -199,8 +201,8 @@ class StraightLine2DMotion:
             raise RuntimeError("call start_motion(start, end) before evaluate()")
         vr.evaluate(dt)
         remaining_fraction = (vr.distance - vr._p) * self._inv
-        return (self._xe - remaining_fraction * self._dx,
-                self._ye - remaining_fraction * self._dy)
+        target = self._end - remaining_fraction * self._delta
+        return target[0], target[1]
 
     def evaluate(self, dt: float) -> tuple[FloatOrArray, FloatOrArray]:
         """Advance by ``dt`` (s); the target point ``(xt, yt)`` (m)."""
