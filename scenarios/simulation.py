@@ -146,13 +146,13 @@ class Simulation:
             self.newly_completed = path.newly_completed
             self.newly_stalled = path.newly_stalled
             # completion needs a reached waypoint; status changes only with these flags
-            reached = bool(self.reached.any())
-            stalled = bool(self.newly_stalled.any())
+            reached = path.any_reached
+            stalled = path.any_stalled
             if reached or stalled:
                 self._path_events = True
                 if reached and self.newly_completed.any():
                     self.metrics.completion_time[self.newly_completed] = self.t
-                self._all_done = not bool((self.fleet.status == Path2D.ACTIVE).any())
+                self._all_done = not bool(np.count_nonzero(path.active))
         else:
             self.reached = self.newly_completed = self.newly_stalled = self._no_flags
         world.step(self.dt, self.force, self.torque)
