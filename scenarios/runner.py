@@ -27,6 +27,7 @@ import numpy as np
 
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.progress import draw_progress
 from robotarena.scenarios.simulation import MODELS, Simulation
 from robotarena.world import partner_name
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
@@ -135,13 +136,9 @@ class Progress:
             return
         self.last = now
         wall = max(now - self.start, 1e-9)
-        frac = min(1.0, t / self.duration) if self.duration > 0 else 1.0
-        bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r[{bar:<30}] t = {t:8.3f} / {self.duration:.3f} s  "
-                         f"real-time x{t / wall:7.2f}  done {done}/{n}")
-        if force:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        frac = t / self.duration if self.duration > 0 else 1.0
+        draw_progress(frac, f"t = {t:8.3f} / {self.duration:.3f} s  "
+                      f"real-time x{t / wall:7.2f}  done {done}/{n}", end=force)
 
 
 def _record(rec: TrajectoryRecorder, sim: Simulation) -> None:

@@ -21,6 +21,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.progress import draw_progress
 from robotarena.scenarios.sweep_worker import RunOutcome, RunTask, execute_run, ignore_sigint
 
 OnOutcome = Callable[[RunOutcome], None]
@@ -66,12 +67,8 @@ class SweepProgress:
         if not self.enabled:
             return
         frac = self.done / self.total if self.total else 1.0
-        bar = "#" * int(30 * frac)
-        sys.stderr.write(f"\r[{bar:<30}] {self.done}/{self.total} runs  "
-                         f"failed/diverged {self.failed}  ETA {self.eta()} ")
-        if end:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        draw_progress(frac, f"{self.done}/{self.total} runs  failed/diverged {self.failed}  "
+                      f"ETA {self.eta()} ", end=end)
 
 
 def _failed(task: RunTask, exc: BaseException, where: str) -> RunOutcome:
