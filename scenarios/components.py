@@ -22,6 +22,8 @@ from pydantic import (
     model_validator,
 )
 
+from robotarena.world.render_style import RenderStyle
+
 COLOR_PATTERN = r"^#[0-9a-fA-F]{6}$"
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
 
@@ -45,6 +47,9 @@ PHYSICAL_FIELDS = (
     "max_force",
     "max_torque",
 )
+
+_STYLE = RenderStyle()
+"""The renderer's defaults, the one source of the ``render`` section's defaults."""
 
 
 class StrictModel(BaseModel):
@@ -375,17 +380,18 @@ class RenderConfig(StrictModel):
     """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none),
     ``flash`` (s a contact flash stays visible), colours of border, obstacles, text and
     flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius), and
-    whether planned ``paths`` and moving ``targets`` are drawn."""
+    whether planned ``paths`` and moving ``targets`` are drawn. Defaults are the renderer's
+    own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
-    fps: Positive = 30.0
-    size: tuple[PositiveInt, PositiveInt] = (800, 800)
-    background: Color = "#ffffff"
-    trail: NonNegative = 2.0
-    flash: NonNegative = 0.3
-    border_color: Color = "#222222"
-    obstacle_color: Color = "#9e9e9e"
-    text_color: Color = "#111111"
-    flash_color: Color = "#ff3b1f"
+    fps: Positive = _STYLE.fps
+    size: tuple[PositiveInt, PositiveInt] = _STYLE.size
+    background: Color = _STYLE.background
+    trail: NonNegative = _STYLE.trail
+    flash: NonNegative = _STYLE.flash
+    border_color: Color = _STYLE.border_color
+    obstacle_color: Color = _STYLE.obstacle_color
+    text_color: Color = _STYLE.text_color
+    flash_color: Color = _STYLE.flash_color
     labels: Literal["auto", "all", "none"] = "auto"
-    paths: bool = True
-    targets: bool = True
+    paths: bool = _STYLE.paths
+    targets: bool = _STYLE.targets
