@@ -240,12 +240,6 @@ class EngineCylinders:
             out[:n, 2] += ext[:, 1]
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
 
-    def set_grip(self, grip: ArrayLike) -> None:
-        """Change the lateral Coulomb coefficient mu of every robot (N,)."""
-        mu = np.broadcast_to(np.asarray(grip, dtype=np.float64), (self.n,))
-        for joint, m, g in zip(self.joints, self.mass, mu, strict=True):
-            joint.max_force = float(g * m * GRAVITY)
-
 
 class EngineCart:
     """One engine cylinder alone in an empty space, with the Cart2D interface.
@@ -316,9 +310,4 @@ class EngineCart:
         return (self.v, self.w)
 
 
-def clamp_limits(value: FloatArray, limit: FloatArray) -> FloatArray:
-    """Clamp ``value`` to ``[-limit, limit]`` element-wise (limits may be inf)."""
-    return np.minimum(np.maximum(value, -limit), limit)
-
-
-__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE", "clamp_limits"]
+__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE"]
