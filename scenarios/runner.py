@@ -210,20 +210,24 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
     except ValueError as exc:
         raise UserError(str(exc)) from None
     tmp = prepare_out_dir(out, force)
-    (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
+    try:
+        (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
+        traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
+        events = EventRecorder(tmp / "events.csv")
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
     record_every = max(1, round(1.0 / (scenario.record.rate * sim.dt)))
     total_steps = round(scenario.duration / sim.dt)
-    traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
-    events = EventRecorder(tmp / "events.csv")
     flag = StopFlag()
     bar = Progress(scenario.duration, progress)
     stopped, message = "", ""
     wall0 = time.perf_counter()
-    statuses = np.zeros(sim.n, dtype=np.int8)
-    diverged_robot = -1
+    recorded_step = -1
     try:
         with stop_on_signals(flag):
             _record(traj, sim)
+            recorded_step = 0
             while sim.steps < total_steps:
                 change = sim.step()
                 if change.begin_a.size or change.end_a.size or sim.path_events:
@@ -231,23 +235,22 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
                 problem = sim.divergence()
                 if problem is not None:
                     stopped, message = "diverged", problem
-                    diverged_robot = sim.names.index(problem.split("'")[1])
-                    events.add(sim.t, "diverged", sim.names[diverged_robot], "", 0.0)
-                    _record(traj, sim)
+                    events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
                     break
                 if sim.steps % record_every == 0:
                     _record(traj, sim)
+                    recorded_step = sim.steps
                 if on_step is not None:
                     on_step(sim)
                 if flag:
                     stopped, message = "interrupted", f"stopped by {flag.reason}"
                     break
                 if sim.all_done:
-                    if sim.steps % record_every:
-                        _record(traj, sim)
                     break
                 if bar.enabled:
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
+            if recorded_step != sim.steps:
+                _record(traj, sim)  # the final state, whatever ended the run
     except KeyboardInterrupt:
         stopped, message = "interrupted", "stopped by SIGINT"
     except Exception as exc:  # keep what was recorded and say what happened
@@ -258,11 +261,16 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
         events.close()
     bar.update(sim.t, int((statuses != Path2D.ACTIVE).sum()), sim.n, force=True)
     robot_status = [STATUS_NAMES[int(s)] for s in statuses]
-    if diverged_robot >= 0:
-        robot_status[diverged_robot] = "diverged"
+    if stopped == "diverged":
+        robot_status[sim.diverged_index] = "diverged"
     status = run_status(robot_status, stopped)
     wall = time.perf_counter() - wall0
     summary = _summary(sim, status, wall, robot_status, message)
-    (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-    finish_out_dir(tmp, out)
+    try:
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                          encoding="utf-8")
+        finish_out_dir(tmp, out)
+    except OSError as exc:
+        raise UserError(f"run {status}, but finishing {out} failed ({exc.strerror or exc}); "
+                        f"the data recorded so far is in {tmp}") from None
     return RunResult(out, status, summary, message)

@@ -95,6 +95,7 @@ class Simulation:
         self.fleet = Fleet(self.robots)
         self.size = self.world.size
         self.steps = 0
+        self.diverged_index = -1
         self.t = 0.0
         self.force = np.zeros(self.n)
         self.torque = np.zeros(self.n)
@@ -192,7 +193,10 @@ class Simulation:
         return change
 
     def divergence(self) -> str | None:
-        """A message naming the first diverged robot, or None while the state is sound."""
+        """A message naming the first diverged robot, or None while the state is sound.
+
+        When it returns a message, :attr:`diverged_index` is that robot's index.
+        """
         world = self.world
         x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
         low, high_x, high_y = self._inside
@@ -209,6 +213,7 @@ class Simulation:
         if not bad.any():
             return None
         index = int(np.flatnonzero(bad)[0])
+        self.diverged_index = index
         name = self.names[index]
         if not np.isfinite(total[index]):
             what = "non-finite state"

@@ -249,3 +249,25 @@ def test_sigterm_keeps_the_data_and_marks_the_run_interrupted(
     table = pq.read_table(out / "trajectory.parquet")
     assert table.num_rows > 0
     assert not partial.exists()
+
+
+def test_timed_out_run_records_its_final_state(tmp_path: Path) -> None:
+    scenario = load_scenario("crossing", ["duration=1", "record.rate=30"])
+    result = run_scenario(scenario, tmp_path / "run")
+    assert result.status == "timed_out"
+    t = _columns(result.run_dir)["t"]
+    assert t[-1] == pytest.approx(result.summary["run"]["sim_time"])
+
+
+def test_write_failure_leaves_nothing_behind(tmp_path: Path,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    import robotarena.scenarios.runner as runner
+    from robotarena.scenarios.errors import UserError
+
+    def broken(*_args: object, **_kwargs: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(runner, "TrajectoryRecorder", broken)
+    with pytest.raises(UserError, match="No space left"):
+        run_scenario(load_scenario("seed_trajectory"), tmp_path / "run")
+    assert list(tmp_path.iterdir()) == []
