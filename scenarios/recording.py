@@ -31,6 +31,7 @@ import yaml
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.recording_contacts import contact_point
+from robotarena.scenarios.yamlio import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
 from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle, parse_color
@@ -121,7 +122,7 @@ class RunRecording:
         path = self.run_dir / name
         text = _read_text(path)
         try:
-            data = json.loads(text) if name.endswith(".json") else yaml.safe_load(text)
+            data = json.loads(text) if name.endswith(".json") else parse_yaml(text)
         except (ValueError, yaml.YAMLError) as exc:
             raise UserError(f"cannot parse {path}: {exc}") from None
         if not isinstance(data, dict):

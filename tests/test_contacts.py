@@ -7,7 +7,14 @@ import pytest
 
 from robotarena.robots import RobotSpec
 from robotarena.world import WALL, Arena
-from robotarena.world.contacts import ContactTracker, PairTable, group_pairs, pair_key
+from robotarena.world.contacts import (
+    KEY_OFFSET,
+    KEY_STRIDE,
+    ContactTracker,
+    PairTable,
+    group_pairs,
+    pair_key,
+)
 
 N_ROBOTS = 12
 WALL_ID = 7_000_000
@@ -31,7 +38,7 @@ def _reference(pairs: list[tuple[int, int]]) -> set[int]:
     keys = set()
     for p, q in pairs:
         a, b = max(code[p], code[q]), min(code[p], code[q])
-        keys.add(a * 1_000_003 + (b + 1_000))
+        keys.add(a * KEY_STRIDE + (b + KEY_OFFSET))
     return keys
 
 
@@ -43,7 +50,7 @@ def _raw(pairs: list[tuple[int, int]]) -> tuple[bytes, bytes, np.ndarray]:
 
 
 def _decode(keys: set[int]) -> list[tuple[int, int]]:
-    return sorted((k // 1_000_003, k % 1_000_003 - 1_000) for k in keys)
+    return sorted((k // KEY_STRIDE, k % KEY_STRIDE - KEY_OFFSET) for k in keys)
 
 
 def test_tracker_matches_a_brute_force_diff_under_random_edits() -> None:
@@ -136,3 +143,11 @@ def test_contact_changes_of_two_robots_meeting_and_parting() -> None:
     assert (ba, bb, ea, eb) == ([1], [0], [], [])
     assert (ba2, bb2, ea2, eb2) == ([], [], [1], [0])
     assert 0 < k_begin < k_end
+
+
+def test_pair_keys_stay_unique_with_thousands_of_obstacles_and_robots() -> None:
+    a = np.repeat(np.arange(3000, dtype=np.int64), 3)
+    b = np.tile(np.array([-5001, -1, 2999], dtype=np.int64), 3000)
+    keys = pair_key(a, b)
+    assert np.unique(keys).size == keys.size
+    assert np.all(np.diff(keys) > 0)  # sorted by robot, then partner

@@ -9,7 +9,7 @@ those against the previous set of pairs. When the lists do not line up (many edi
 rehash) it maps and sorts every arbiter instead. Both ways give the same answer.
 
 A pair is ``(a, b)``: ``a`` the robot index, ``b`` a robot index or a negative partner code
-(walls -1, obstacle i ``-2 - i``); its key ``a * 1_000_003 + (b + 1_000)`` sorts and
+(walls -1, obstacle i ``-2 - i``); its key ``a * KEY_STRIDE + (b + KEY_OFFSET)`` sorts and
 identifies it. Several arbiters with one key (a robot touching two wall segments) are one
 pair whose impulse is their summed impulse.
 """
@@ -33,9 +33,14 @@ RESYNC_WINDOW = 6
 """How far (in arbiters) a mismatch is searched for the point where the lists agree again."""
 
 
+KEY_STRIDE = 1 << 32
+KEY_OFFSET = 1 << 31
+"""Pair keys hold partner codes in [-2**31, 2**31): any number of robots and obstacles."""
+
+
 def pair_key(a: IntArray, b: IntArray) -> IntArray:
     """The sortable integer of contact pairs (robot index ``a``, partner code ``b``)."""
-    return a * 1_000_003 + (b + 1_000)
+    return a * KEY_STRIDE + (b + KEY_OFFSET)
 
 
 @dataclass(frozen=True)
@@ -127,7 +132,7 @@ class ContactTracker:
             code_b = self._code_list[min(bisect_left(self._id_list, id_b),
                                          len(self._id_list) - 1)]
             a, b = max(code_a, code_b), min(code_a, code_b)
-            out.append((a, b, a * 1_000_003 + (b + 1_000)))
+            out.append((a, b, a * KEY_STRIDE + (b + KEY_OFFSET)))
         return out
 
     def table_for(self, raw: bytes) -> PairTable:
@@ -211,8 +216,8 @@ class ContactTracker:
 
 def _decode(keys: list[int]) -> tuple[IntArray, IntArray]:
     """``(a, b)`` of pair keys (inverse of :func:`pair_key`)."""
-    pairs = [divmod(k, 1_000_003) for k in keys]
-    return _ints([a for a, _ in pairs]), _ints([rest - 1_000 for _, rest in pairs])
+    pairs = [divmod(k, KEY_STRIDE) for k in keys]
+    return _ints([a for a, _ in pairs]), _ints([rest - KEY_OFFSET for _, rest in pairs])
 
 
 def _line_up(new: IdArray, old: IdArray
