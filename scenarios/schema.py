@@ -16,7 +16,7 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 import yaml
-from pydantic import Field, Strict, model_validator
+from pydantic import Field, PrivateAttr, Strict, model_validator
 
 from robotarena.scenarios.checks import CrossCheckError, Problem, check_robots, check_timing
 from robotarena.scenarios.components import (
@@ -121,6 +121,7 @@ class Scenario(StrictModel):
     robots: Annotated[list[RobotOrGroup], Field(min_length=1)]
     record: RecordConfig = Field(default_factory=RecordConfig)
     render: RenderConfig = Field(default_factory=RenderConfig)
+    _placed_cache: list[Placed] | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _cross_check(self) -> Scenario:
@@ -135,7 +136,11 @@ class Scenario(StrictModel):
         return self
 
     def _placed(self) -> list[Placed]:
-        return resolve_entries(self.defaults, self.robots, self.arena.size, self.seed)
+        # The model is frozen, so its expansion never changes: resolve it once.
+        if self._placed_cache is None:
+            self._placed_cache = resolve_entries(self.defaults, self.robots, self.arena.size,
+                                                 self.seed)
+        return self._placed_cache
 
     @property
     def control_every(self) -> int:
