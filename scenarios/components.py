@@ -8,6 +8,8 @@ world frame: x right, y up, origin at the arena's lower-left corner, theta CCW f
 
 from __future__ import annotations
 
+from dataclasses import fields
+from types import SimpleNamespace
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -48,8 +50,9 @@ PHYSICAL_FIELDS = (
     "max_torque",
 )
 
-_STYLE = RenderStyle()
-"""The renderer's defaults, the one source of the ``render`` section's defaults."""
+_STYLE: Any = SimpleNamespace(**{f.name: f.default for f in fields(RenderStyle)})
+"""The renderer's defaults, the one source of the ``render`` section's defaults (read from
+the dataclass fields, so importing the schema does not import pygame)."""
 
 
 class StrictModel(BaseModel):

@@ -30,6 +30,7 @@ forbidden) is the place that rejects them.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
@@ -53,7 +54,8 @@ def parse_color(value: object, field: str = "color") -> RGB:
     >>> parse_color("white")
     (255, 255, 255)
     """
-    import pygame  # deferred: importing pygame prints nothing but costs ~50 ms
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+    import pygame  # deferred: importing pygame costs ~50 ms
 
     if not isinstance(value, str):
         raise TypeError(f"{field}: expected a colour string such as '#1f77b4', got {value!r}")
