@@ -64,21 +64,31 @@ class RobotSpec:
         """Moment of inertia about the vertical axis, kg m^2 (``M r^2 / 2``)."""
         return 0.5 * self.mass * self.radius * self.radius
 
-    def check_stable(self, dt: float) -> None:
-        """Raise ValueError when the explicit friction update is unstable at step ``dt`` (s).
+    def stability_problems(self, dt: float) -> list[str]:
+        """Why the explicit friction update is unstable at step ``dt`` (s); empty if it is not.
 
         The slides' update ``v(k+1) = v(k) (1 - b dt / M) + ...`` needs ``b dt / M < 1``
         and ``beta dt / Iz < 1``.
         """
+        problems = []
         lin = self.linear_friction * dt / self.mass
         ang = self.angular_friction * dt / self.moment
         if lin >= 1.0:
-            raise ValueError(
-                f"robot {self.name!r}: b*dt/M = {lin:.4g} >= 1 makes the friction update "
-                f"unstable; use dt < {self.mass / self.linear_friction:.4g} s"
-            )
+            problems.append(
+                f"robot {self.name!r}: b*dt/M = {self.linear_friction:g}*{dt:g}/{self.mass:g} = "
+                f"{lin:.4g} >= 1 makes the friction update unstable; allowed: b*dt/M < 1 "
+                f"(dt < {self.mass / self.linear_friction:.4g} s or a smaller linear_friction)")
         if ang >= 1.0:
-            raise ValueError(
-                f"robot {self.name!r}: beta*dt/Iz = {ang:.4g} >= 1 makes the friction update "
-                f"unstable; use dt < {self.moment / self.angular_friction:.4g} s"
-            )
+            problems.append(
+                f"robot {self.name!r}: beta*dt/Iz = {self.angular_friction:g}*{dt:g}/"
+                f"{self.moment:.4g} = {ang:.4g} >= 1 makes the friction update unstable "
+                f"(Iz = M r^2/2); allowed: beta*dt/Iz < 1 (dt < "
+                f"{self.moment / self.angular_friction:.4g} s, a smaller angular_friction or a "
+                "larger mass or radius)")
+        return problems
+
+    def check_stable(self, dt: float) -> None:
+        """Raise ValueError naming the ratio when the friction update is unstable at ``dt``."""
+        problems = self.stability_problems(dt)
+        if problems:
+            raise ValueError("; ".join(problems))

@@ -132,28 +132,7 @@ def _check_stability(placed: list[Placed], dt: float) -> list[Problem]:
         if p.source in checked:  # a group's members share their parameters
             continue
         checked.add(p.source)
-        r = p.robot
-        lin = r.linear_friction * dt / r.mass
-        ang = r.angular_friction * dt / r.moment
-        if lin >= 1.0:
-            problems.append(
-                Problem(
-                    p.source,
-                    f"robot {r.name!r}: b*dt/M = {r.linear_friction:g}*{dt:g}/{r.mass:g} = "
-                    f"{lin:.4g} >= 1 makes the friction update unstable; allowed: b*dt/M < 1 "
-                    f"(dt < {r.mass / r.linear_friction:.4g} s or a smaller linear_friction)",
-                )
-            )
-        if ang >= 1.0:
-            problems.append(
-                Problem(
-                    p.source,
-                    f"robot {r.name!r}: beta*dt/Iz = {r.angular_friction:g}*{dt:g}/{r.moment:.4g} "
-                    f"= {ang:.4g} >= 1 makes the friction update unstable (Iz = M r^2/2); "
-                    f"allowed: beta*dt/Iz < 1 (dt < {r.moment / r.angular_friction:.4g} s, "
-                    "a smaller angular_friction or a larger mass or radius)",
-                )
-            )
+        problems += [Problem(p.source, text) for text in p.robot.spec().stability_problems(dt)]
     return problems
 
 
