@@ -21,13 +21,11 @@ from robotarena.scenarios.components import (
     RandomGoals,
     Region,
 )
+from robotarena.world.render_style import DEFAULT_PALETTE
 
-PALETTE: tuple[str, ...] = (
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
-    "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173", "#3182bd",
-    "#e6550d", "#31a354", "#756bb1", "#636363",
-)  # fmt: skip
-"""Colours given in order to robots that set none (robot i gets PALETTE[i % len])."""
+PALETTE = DEFAULT_PALETTE
+"""Colours given in order to robots that set none (robot i gets PALETTE[i % len]); the
+renderer's own default palette, so a run and its frames agree."""
 
 RANDOM_GOAL_ATTEMPTS = 200
 """Candidate draws per robot when looking for a random goal clear of the others."""

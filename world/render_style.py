@@ -35,10 +35,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
-# Matplotlib's tab10, the colours robots get when the scenario gives none.
+# Matplotlib's tab10 then ten darker tones: the colours robots get when the scenario gives
+# none (robot i gets DEFAULT_PALETTE[i % len]); the scenario resolver uses the same list.
 DEFAULT_PALETTE: tuple[str, ...] = (
-    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173", "#3182bd",
+    "#e6550d", "#31a354", "#756bb1", "#636363",
 )  # fmt: skip
 
 LABEL_MODES = ("auto", "all", "none")
