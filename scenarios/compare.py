@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control import normalize_angle
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
@@ -191,15 +192,10 @@ def continuous_poses(specs: list[RobotSpec], starts: FloatArray, dt: float,
     return Poses(state.x, state.y, state.theta)
 
 
-def wrap_angle(a: FloatArray) -> FloatArray:
-    """Angles wrapped to [-pi, pi), rad."""
-    return (a + np.pi) % (2 * np.pi) - np.pi
-
-
 def errors(a: Poses, b: Poses) -> tuple[FloatArray, FloatArray]:
     """Position error (m) and absolute heading error (rad) after each step, (K, N)."""
     pos = np.hypot(a.x[1:] - b.x[1:], a.y[1:] - b.y[1:])
-    head = np.abs(wrap_angle(a.theta[1:] - b.theta[1:]))
+    head = np.abs(normalize_angle(a.theta[1:] - b.theta[1:]))
     return pos, head
 
 
