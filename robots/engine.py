@@ -18,7 +18,12 @@ circle shape, plus a shapeless kinematic *rail* body joined to it by a
 
 So a robot that touches nothing follows Cart2D to rounding, and a robot
 pushed sideways holds until the push exceeds ``grip M g`` and then slides.
-All state moves through ``pymunk.batch`` in one read and one write per step.
+
+The rails live in a space of their own (:attr:`EngineCylinders.rail_space`) that is
+never stepped: a joint may join bodies of two spaces, the rails need no integration
+(their heading is set before every step), and so the robot space's batch read and
+force write cover the N robots only, while one batch write sets the N rail headings.
+State moves through ``pymunk.batch`` in one read and two writes per step.
 Units SI, world frame (x right, y up), theta counter-clockwise from +x.
 """
 
@@ -37,9 +42,10 @@ FloatArray = NDArray[np.float64]
 
 _READ = (batch.BodyFields.ANGLE | batch.BodyFields.POSITION | batch.BodyFields.VELOCITY
          | batch.BodyFields.ANGULAR_VELOCITY)
-_WRITE = batch.BodyFields.ANGLE | batch.BodyFields.FORCE | batch.BodyFields.TORQUE
+_WRITE = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
+_RAIL_WRITE = batch.BodyFields.ANGLE
 _READ_STRIDE = 6   # angle, x, y, vx, vy, w
-_WRITE_STRIDE = 4  # angle, fx, fy, torque
+_WRITE_STRIDE = 3  # fx, fy, torque
 _GROOVE_HALF_LENGTH = 1.0e4  # m; the rail only fixes a direction, its extent must not clamp
 
 ROBOT_COLLISION_TYPE = 1
@@ -49,10 +55,10 @@ ROBOT_COLLISION_TYPE = 1
 class EngineCylinders:
     """N robots as pymunk cylinders in an existing space.
 
-    The bodies must be the first dynamic/kinematic bodies added to ``space``
-    (robots first in the given order, then their rails); static bodies may be
-    added before or after. Construct this before adding any other non-static
-    body.
+    The robot bodies must be the first dynamic/kinematic bodies added to ``space``,
+    in the given order; static bodies may be added before or after. Construct this
+    before adding any other non-static body. The grip joints are added to ``space``;
+    their rails to :attr:`rail_space`.
 
     Args:
         space: the pymunk space (gravity must be zero: the plane is horizontal).
@@ -83,6 +89,7 @@ class EngineCylinders:
         self.shapes: list[pymunk.Circle] = []
         self.rails: list[pymunk.Body] = []
         self.joints: list[pymunk.GrooveJoint] = []
+        self.rail_space = pymunk.Space()
         for spec, (x, y, th) in zip(self.specs, pose, strict=True):
             body = pymunk.Body(spec.mass, spec.moment)
             body.position = (float(x), float(y))
@@ -102,12 +109,16 @@ class EngineCylinders:
             joint.max_bias = 0.0
             joint.max_force = spec.grip * spec.mass * GRAVITY
             joint.collide_bodies = False
-            space.add(rail, joint)
+            self.rail_space.add(rail)
+            space.add(joint)
             self.rails.append(rail)
             self.joints.append(joint)
         self._buf = batch.Buffer()
         self._write_buf = batch.Buffer()
         self._write = np.zeros(0)
+        self._rail_buf = batch.Buffer()
+        self._rail_angle = pose[:, 2].copy()  # rail headings; the buffer below views it
+        self._rail_buf.set_float_buf(self._rail_angle)
         self._rows = 0
         self.body_ids = np.array([b.id for b in self.bodies], dtype=np.uint64)
         # hot-path scratch (apply() writes into these instead of allocating temporaries)
@@ -119,14 +130,19 @@ class EngineCylinders:
         self.refresh()
 
     def _check_layout(self) -> None:
-        """Map batch rows to bodies: robots must occupy rows 0..N-1, rails N..2N-1."""
+        """Map batch rows to bodies: robots must occupy rows 0..N-1 of the space, rails
+        every row of the rail space."""
         buf = batch.Buffer()
         batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, buf)
-        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
-        expected = [b.id for b in self.bodies] + [r.id for r in self.rails]
-        if list(ids[: 2 * self.n]) != expected:
-            raise RuntimeError("EngineCylinders: robots and rails must be the first "
-                               "non-static bodies added to the space")
+        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp).copy()
+        expected = [b.id for b in self.bodies]
+        buf.clear()
+        batch.get_space_bodies(self.rail_space, batch.BodyFields.BODY_ID, buf)
+        rail_ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
+        if list(ids[: self.n]) != expected or list(rail_ids) != [r.id for r in self.rails]:
+            raise RuntimeError("EngineCylinders: the robots must be the first non-static "
+                               "bodies added to the space, the rails the only ones of "
+                               "the rail space")
 
     def _sync_rows(self) -> None:
         """(Re)build the write buffer when the space's body count changed."""
@@ -134,8 +150,8 @@ class EngineCylinders:
         rows = raw.size // _READ_STRIDE
         self._check_layout()
         table = raw.reshape(rows, _READ_STRIDE)
+        del table
         self._write = np.zeros((rows, _WRITE_STRIDE))
-        self._write[:, 0] = table[:, 0]
         self._rows = rows
         self._write_buf.set_float_buf(self._write)
         self._trig_ahead = False
@@ -157,7 +173,7 @@ class EngineCylinders:
         state[:6] = raw[: n * _READ_STRIDE].reshape(n, _READ_STRIDE).T
         self.theta, self.x, self.y, self.vx, self.vy, self.w = state[:6]
         scratch = self._scratch
-        if self._trig_ahead and (self.theta == self._write[n:2 * n, 0]).all():
+        if self._trig_ahead and (self.theta == self._rail_angle).all():
             # the engine reached the predicted headings (always so unless a contact's
             # position correction turned a robot): reuse apply()'s cos and sin
             state[6:8] = scratch[1:3]
@@ -215,7 +231,7 @@ class EngineCylinders:
         out = self._write
         c1, s1, v1, w1, tmp = self._scratch[1:]
         # heading after the engine's position update; written straight into the rail rows
-        th1 = np.add(self.theta, np.multiply(self.w, dt, out=tmp), out=out[n:2 * n, 0])
+        th1 = np.add(self.theta, np.multiply(self.w, dt, out=tmp), out=self._rail_angle)
         np.cos(th1, out=c1)
         np.sin(th1, out=s1)
         self._trig_ahead = True
@@ -226,19 +242,19 @@ class EngineCylinders:
         w1 += np.divide(np.multiply(t, dt, out=tmp), self.moment, out=tmp)
         # longitudinal force that makes the speed along th1 equal v1
         f_long = np.multiply(self.vx, c1, out=tmp)
-        f_long += np.multiply(self.vy, s1, out=out[:n, 1])
+        f_long += np.multiply(self.vy, s1, out=out[:n, 0])
         np.subtract(v1, f_long, out=f_long)
         f_long *= self._mass_dt
-        out[:n, 0] = self.theta
-        np.multiply(f_long, c1, out=out[:n, 1])
-        np.multiply(f_long, s1, out=out[:n, 2])
+        np.multiply(f_long, c1, out=out[:n, 0])
+        np.multiply(f_long, s1, out=out[:n, 1])
         np.subtract(w1, self.w, out=w1)
-        np.multiply(self._moment_dt, w1, out=out[:n, 3])
+        np.multiply(self._moment_dt, w1, out=out[:n, 2])
         if external_force is not None:
             ext = np.asarray(external_force, dtype=np.float64).reshape(n, 2)
-            out[:n, 1] += ext[:, 0]
-            out[:n, 2] += ext[:, 1]
+            out[:n, 0] += ext[:, 0]
+            out[:n, 1] += ext[:, 1]
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
+        batch.set_space_bodies(self.rail_space, _RAIL_WRITE, self._rail_buf)
 
 
 class EngineCart:

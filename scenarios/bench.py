@@ -165,7 +165,7 @@ def engine_only_arena(sim: Simulation) -> Arena:
                   iterations=world.space.iterations,
                   collision_slop=world.space.collision_slop)
     cyl = arena.robots
-    arena.space.remove(*cyl.joints, *cyl.rails)
+    arena.space.remove(*cyl.joints)
     copy_state(sim, arena)
     return arena
 
