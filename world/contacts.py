@@ -17,7 +17,6 @@ pair whose impulse is their summed impulse.
 from __future__ import annotations
 
 from bisect import bisect_left
-from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,7 +105,10 @@ class ContactTracker:
         self._raw = b""
         self._ids: IdArray = np.zeros((0, 2), dtype=np.uint64)
         self._abk = np.zeros((0, 3), dtype=np.int64)  # per arbiter: a, b, key
-        self._count: dict[int, int] = {}  # key -> arbiters with that key (> 0)
+        # arbiters per tracked key (> 0): a dict (edits) or sorted arrays (remaps), one kept
+        self._count: dict[int, int] | None = {}
+        self._keys: IntArray | None = None
+        self._counts: IntArray | None = None
 
     @property
     def table(self) -> PairTable:
@@ -160,16 +162,31 @@ class ContactTracker:
     def _remap(self, ids: IdArray, impulses: FloatArray) -> ContactEvents:
         table = self.map_ids(ids)
         a, b, keys, impulse = group_pairs(table, impulses)
-        counts = Counter(table.key.tolist())
-        old = self._count
-        began = np.flatnonzero([k not in old for k in keys.tolist()])
-        ended = sorted(k for k in old if k not in counts)
+        counted, counts = np.unique(table.key, return_counts=True)
+        old = self._sorted_keys()
+        began = np.flatnonzero(~_member(keys, old))
+        ended = old[~_member(old, keys)]
         self._abk = np.column_stack([table.a, table.b, table.key])
-        self._count = dict(counts)
-        if began.size == 0 and not ended:
+        self._keys, self._counts, self._count = counted, counts, None
+        if began.size == 0 and ended.size == 0:
             return NO_EVENTS
-        end_a, end_b = _decode(ended)
-        return ContactEvents(a[began], b[began], impulse[began], end_a, end_b)
+        return ContactEvents(a[began], b[began], impulse[began],
+                             ended // KEY_STRIDE, ended % KEY_STRIDE - KEY_OFFSET)
+
+    def _sorted_keys(self) -> IntArray:
+        """The keys of the tracked pairs, sorted (from the counts when an edit changed them)."""
+        if self._keys is None:
+            self._keys = np.array(sorted(self._count_dict()), dtype=np.int64)
+            self._counts = None
+        return self._keys
+
+    def _count_dict(self) -> dict[int, int]:
+        """Arbiters per tracked key, as a dict for edits (built from the arrays after a remap)."""
+        if self._count is None:
+            counts = self._counts if self._counts is not None else np.zeros(0, np.int64)
+            keys = self._keys if self._keys is not None else np.zeros(0, np.int64)
+            self._count = dict(zip(keys.tolist(), counts.tolist(), strict=True))
+        return self._count
 
     def _edit(self, ids: IdArray, impulses: FloatArray, runs: list[tuple[int, int, int]],
               added: list[int], removed: list[int]) -> ContactEvents:
@@ -177,7 +194,8 @@ class ContactTracker:
         abk = np.empty((ids.shape[0], 3), dtype=np.int64)
         for i, j, length in runs:  # arbiters that lined up keep their pair
             abk[i:i + length] = old[j:j + length]
-        count = self._count
+        count = self._count_dict()
+        self._keys = self._counts = None  # the sorted arrays go stale; rebuilt when needed
         touched: dict[int, int] = {}  # key -> count before this update
         for k in old[removed, 2].tolist() if removed else ():
             touched.setdefault(k, count[k])
@@ -212,6 +230,14 @@ class ContactTracker:
         begin_a, begin_b = _decode(began)
         end_a, end_b = _decode(ended)
         return ContactEvents(begin_a, begin_b, begin_impulse, end_a, end_b)
+
+
+def _member(values: IntArray, sorted_set: IntArray) -> NDArray[np.bool_]:
+    """Which of ``values`` are in the sorted array ``sorted_set``."""
+    if sorted_set.size == 0:
+        return np.zeros(values.shape, dtype=bool)
+    pos = np.searchsorted(sorted_set, values).clip(max=sorted_set.size - 1)
+    return sorted_set[pos] == values
 
 
 def _decode(keys: list[int]) -> tuple[IntArray, IntArray]:
