@@ -20,10 +20,10 @@ N_ROBOTS = 12
 WALL_ID = 7_000_000
 
 
-def _tracker() -> ContactTracker:
+def _tracker(n: int = N_ROBOTS) -> ContactTracker:
     """Robots with body ids 1000 + 64 i (codes i) and one wall body (code -1)."""
-    ids = np.array([1000 + 64 * i for i in range(N_ROBOTS)] + [WALL_ID], dtype=np.uint64)
-    codes = np.array(list(range(N_ROBOTS)) + [WALL], dtype=np.int64)
+    ids = np.array([1000 + 64 * i for i in range(n)] + [WALL_ID], dtype=np.uint64)
+    codes = np.array(list(range(n)) + [WALL], dtype=np.int64)
     order = np.argsort(ids)
     return ContactTracker(ids[order], codes[order])
 
@@ -32,9 +32,9 @@ def _rid(i: int) -> int:
     return 1000 + 64 * i
 
 
-def _reference(pairs: list[tuple[int, int]]) -> set[int]:
+def _reference(pairs: list[tuple[int, int]], n: int = N_ROBOTS) -> set[int]:
     """Key set of (id, id) arbiters, computed the slow, obvious way."""
-    code = {_rid(i): i for i in range(N_ROBOTS)} | {WALL_ID: WALL}
+    code = {_rid(i): i for i in range(n)} | {WALL_ID: WALL}
     keys = set()
     for p, q in pairs:
         a, b = max(code[p], code[q]), min(code[p], code[q])
@@ -87,6 +87,33 @@ def test_tracker_matches_a_brute_force_diff_under_random_edits() -> None:
             rows = table.key == pair_key(a, b)
             assert j == pytest.approx(float(np.hypot(*impulses[rows].sum(axis=0))))
         assert sorted(set(table.key.tolist())) == sorted(keys)
+        old_keys = keys
+
+
+def test_tracker_matches_a_brute_force_diff_with_thousands_of_arbiters() -> None:
+    # ~2000 arbiters and up to 80 edits an update: both sides of the line-up's limit
+    # (2000 // EDITS_PER_MISMATCH mismatches), so the edit path and the remap both run
+    n = 120
+    rng = np.random.default_rng(11)
+    pool = [(_rid(i), _rid(j)) for i in range(n) for j in range(i)]
+    pool += [(_rid(i), WALL_ID) for i in range(n)]
+    current = [pool[int(k)] for k in rng.choice(len(pool), 2000, replace=False)]
+    tracker = _tracker(n)
+    old_keys: set[int] = set()
+    for update in range(60):
+        if update:
+            for _ in range(int(rng.integers(0, 41))):
+                current.pop(int(rng.integers(len(current))))
+            for _ in range(int(rng.integers(0, 41))):
+                current.insert(int(rng.integers(len(current) + 1)),
+                               pool[int(rng.integers(len(pool)))])
+        events = tracker.update(*_raw(current)[:2])
+        keys = _reference(current, n)
+        got_begin = list(zip(events.begin_a.tolist(), events.begin_b.tolist(), strict=True))
+        got_end = list(zip(events.end_a.tolist(), events.end_b.tolist(), strict=True))
+        assert got_begin == _decode(keys - old_keys), update
+        assert got_end == _decode(old_keys - keys), update
+        assert sorted(set(tracker.table.key.tolist())) == sorted(keys)
         old_keys = keys
 
 

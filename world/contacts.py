@@ -27,7 +27,10 @@ IntArray = NDArray[np.int64]
 IdArray = NDArray[np.uint64]
 
 MAX_EDITS = 24
-"""Mismatches followed before giving up the line-up and mapping every arbiter."""
+"""Mismatches followed before giving up the line-up and mapping every arbiter (at least;
+with C arbiters up to C // EDITS_PER_MISMATCH: following a mismatch costs a few us of
+Python, a full remap about 0.3 us per arbiter)."""
+EDITS_PER_MISMATCH = 40
 RESYNC_WINDOW = 6
 """How far (in arbiters) a mismatch is searched for the point where the lists agree again."""
 
@@ -78,6 +81,12 @@ def group_pairs(table: PairTable, impulses: FloatArray
                 ) -> tuple[IntArray, IntArray, IntArray, FloatArray]:
     """Unique pairs sorted by key: ``(a, b, key, impulse)``, impulse = |sum of the impulse
     vectors (C, 2) of the pair's arbiters|."""
+    return _group_counted(table, impulses)[:4]
+
+
+def _group_counted(table: PairTable, impulses: FloatArray
+                   ) -> tuple[IntArray, IntArray, IntArray, FloatArray, IntArray]:
+    """:func:`group_pairs` and the number of arbiters of each pair."""
     order = np.argsort(table.key, kind="stable")
     key = table.key[order]
     imp = impulses[order]
@@ -86,7 +95,10 @@ def group_pairs(table: PairTable, impulses: FloatArray
         starts = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
         key, a, b = key[starts], a[starts], b[starts]
         imp = np.add.reduceat(imp, starts, axis=0)
-    return a, b, key, np.hypot(imp[:, 0], imp[:, 1])
+        counts = np.diff(starts, append=order.size)
+    else:
+        counts = np.ones(key.size, dtype=np.int64)
+    return a, b, key, np.hypot(imp[:, 0], imp[:, 1]), counts
 
 
 class ContactTracker:
@@ -161,13 +173,12 @@ class ContactTracker:
 
     def _remap(self, ids: IdArray, impulses: FloatArray) -> ContactEvents:
         table = self.map_ids(ids)
-        a, b, keys, impulse = group_pairs(table, impulses)
-        counted, counts = np.unique(table.key, return_counts=True)
+        a, b, keys, impulse, counts = _group_counted(table, impulses)
         old = self._sorted_keys()
         began = np.flatnonzero(~_member(keys, old))
         ended = old[~_member(old, keys)]
         self._abk = np.column_stack([table.a, table.b, table.key])
-        self._keys, self._counts, self._count = counted, counts, None
+        self._keys, self._counts, self._count = keys, counts, None
         if began.size == 0 and ended.size == 0:
             return NO_EVENTS
         return ContactEvents(a[began], b[began], impulse[began],
@@ -252,16 +263,17 @@ def _line_up(new: IdArray, old: IdArray
 
     Returns ``(runs, added, removed)``: runs ``(i, j, length)`` with
     ``new[i:i+length] == old[j:j+length]``, the rows of ``new`` and of ``old`` left over;
-    None when more than MAX_EDITS mismatches (or a mismatch that does not resolve within
-    RESYNC_WINDOW) make a full remap the better way.
+    None when more than ``max(MAX_EDITS, C // EDITS_PER_MISMATCH)`` mismatches (or a
+    mismatch that does not resolve within RESYNC_WINDOW) make a full remap the better way.
     """
     n_new, n_old = new.shape[0], old.shape[0]
+    max_edits = max(MAX_EDITS, n_new // EDITS_PER_MISMATCH)
     flat_new, flat_old = new.reshape(-1), old.reshape(-1)
     runs: list[tuple[int, int, int]] = []
     added: list[int] = []
     removed: list[int] = []
     i = j = 0
-    for _ in range(MAX_EDITS + 1):
+    for _ in range(max_edits + 1):
         length = min(n_new - i, n_old - j)
         if length:
             differ = flat_new[2 * i:2 * (i + length)] != flat_old[2 * j:2 * (j + length)]
@@ -273,7 +285,7 @@ def _line_up(new: IdArray, old: IdArray
         if i >= n_new or j >= n_old:
             added.extend(range(i, n_new))
             removed.extend(range(j, n_old))
-            if len(added) + len(removed) > 4 * MAX_EDITS:
+            if len(added) + len(removed) > 4 * max_edits:
                 return None
             return runs, added, removed
         skip = _resync(flat_new, flat_old, i, j)
