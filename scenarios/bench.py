@@ -72,10 +72,16 @@ class BenchRow:
     seed_style: float
     render_fps: float | None
     contacts_per_robot: float
+    stages_us: dict[str, float] | None = None
+    """Mean us per arena step of each stage (:mod:`robotarena.scenarios.bench_stages`), or
+    None when not measured."""
 
     def as_json(self) -> dict[str, Any]:
-        """The row as plain data (the JSON list entry)."""
-        return asdict(self)
+        """The row as plain data (the JSON list entry; ``stages_us`` only when measured)."""
+        row = asdict(self)
+        if self.stages_us is None:
+            del row["stages_us"]
+        return row
 
 
 def bench_scenario(n: int, seed: int = 0) -> Scenario:
@@ -189,8 +195,9 @@ def _median(values: Sequence[float]) -> float:
 
 
 def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
-              log: Callable[[str], None] | None = None) -> BenchRow:
-    """Measure one robot count (see the module docstring)."""
+              log: Callable[[str], None] | None = None, stages: bool = False) -> BenchRow:
+    """Measure one robot count (see the module docstring); with ``stages``, also where an
+    arena step's time goes (as many staged steps as one arena measurement ran)."""
     say = log or (lambda _text: None)
     gc.collect()  # garbage of earlier robot counts must not be collected inside a measurement
     scenario = bench_scenario(n)
@@ -207,6 +214,12 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
         engine_rates.append(engine_rate(sim, bare, max(steps, ENGINE_CHUNK)))
     say(f"N={n}: arena {_median(arena_rates):,.0f}, engine_only {_median(engine_rates):,.0f} "
         f"robot-steps/s ({_median(contacts):.2f} contacts per robot)")
+    stages_us = None
+    if stages:
+        from robotarena.scenarios.bench_stages import stage_times
+
+        gc.collect()
+        stages_us = stage_times(sim, steps)
     seeds = [seed_robot(robot, sim.dt) for robot in sim.robots]
 
     def seed_step() -> None:
@@ -224,11 +237,12 @@ def bench_one(n: int, seconds: float, repeats: int, render: bool = True,
                               for _ in range(repeats)])
         say(f"N={n}: render {render_fps:.1f} frames/s")
     return BenchRow(n, _median(arena_rates), _median(engine_rates), _median(seed_rates),
-                    render_fps, _median(contacts))
+                    render_fps, _median(contacts), stages_us)
 
 
 def run_bench(robots: Sequence[int], seconds: float, repeats: int, render: bool = True,
-              log: Callable[[str], None] | None = None) -> list[BenchRow]:
+              log: Callable[[str], None] | None = None, stages: bool = False
+              ) -> list[BenchRow]:
     """:func:`bench_one` for every robot count; rows in the order given.
 
     The largest counts are measured first: the engine allocates every body, shape and
@@ -243,7 +257,7 @@ def run_bench(robots: Sequence[int], seconds: float, repeats: int, render: bool 
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats!r}")
     counts = [int(n) for n in robots]
-    measured = {n: bench_one(n, seconds, repeats, render, log)
+    measured = {n: bench_one(n, seconds, repeats, render, log, stages)
                 for n in sorted(set(counts), reverse=True)}
     return [measured[n] for n in counts]
 

@@ -43,9 +43,12 @@ def register(app: typer.Typer) -> None:
             "--json", help="Also write the rows as JSON to this file.")] = None,
         render: Annotated[bool, typer.Option(
             help="Measure the renderer (N <= 1000).")] = True,
+        stages: Annotated[bool, typer.Option(
+            help="Also show where an arena step's time goes, stage by stage.")] = False,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s) and render (frames/s)."""
         from robotarena.scenarios.bench import format_table, run_bench
+        from robotarena.scenarios.bench_stages import format_stages
 
         counts = parse_robots(robots)
         if not seconds > 0:
@@ -55,8 +58,10 @@ def register(app: typer.Typer) -> None:
         if json_out is not None and json_out.parent != Path() and not json_out.parent.is_dir():
             raise UserError(f"--json {json_out}: directory {json_out.parent} does not exist")
         rows = run_bench(counts, seconds, repeats, render,
-                         log=lambda text: typer.echo(text, err=True))
+                         log=lambda text: typer.echo(text, err=True), stages=stages)
         typer.echo(format_table(rows, seconds, repeats))
+        if stages:
+            typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
         if json_out is not None:
             try:
                 json_out.write_text(json.dumps([r.as_json() for r in rows], indent=2) + "\n",

@@ -137,6 +137,12 @@ class Simulation:
 
     def step(self) -> ContactChange:
         """Advance one physics step; return the contacts that began or ended."""
+        self.control_phase()
+        self.world.step(self.dt, self.force, self.torque)
+        return self.finish_step()
+
+    def control_phase(self) -> None:
+        """Step 1: on a control tick, new force and torque and the path flags."""
         world = self.world
         self._path_events = False
         if self.steps % self.control_every == 0:
@@ -156,13 +162,20 @@ class Simulation:
                 self._all_done = not bool(np.count_nonzero(path.active))
         else:
             self.reached = self.newly_completed = self.newly_stalled = self._no_flags
-        world.step(self.dt, self.force, self.torque)
+
+    def finish_step(self) -> ContactChange:
+        """Step 3, after the world stepped: the clock, metrics and contact changes."""
+        self.advance_clock()
+        self.update_metrics()
+        return self.contact_phase()
+
+    def advance_clock(self) -> None:
+        """Count the world step just taken (``steps``, ``t`` in s)."""
         self.steps += 1
         self.t = self.steps * self.dt
-        self._update_metrics()
-        return self._contact_change()
 
-    def _update_metrics(self) -> None:
+    def update_metrics(self) -> None:
+        """Accumulate path length, tracking error and peak speed from the new state."""
         world, m = self.world, self.metrics
         x, y = world.x, world.y
         px, py = self._prev_xy
@@ -180,7 +193,8 @@ class Simulation:
         m.tracking_steps += 1
         np.maximum(m.max_speed, np.abs(world.v, out=dx), out=m.max_speed)
 
-    def _contact_change(self) -> ContactChange:
+    def contact_phase(self) -> ContactChange:
+        """The contacts that began or ended in the last world step; counts collisions."""
         events = self.world.contact_changes()
         if events.empty:
             return self._no_change

@@ -19,6 +19,7 @@ from robotarena.scenarios.bench import (
     run_bench,
     seed_robot,
 )
+from robotarena.scenarios.bench_stages import STAGES, stage_times, staged_step
 from robotarena.scenarios.simulation import Simulation
 
 KEYS = {"n", "arena", "engine_only", "seed_style", "render_fps", "contacts_per_robot"}
@@ -95,7 +96,7 @@ def test_engine_only_has_the_bodies_but_no_grip_joints() -> None:
     assert len(sim.world.space.constraints) == 9
     kinds = [b.body_type for b in bare.space.bodies]
     assert kinds.count(pymunk.Body.DYNAMIC) == 9
-    assert pymunk.Body.KINEMATIC not in kinds  # the rails are gone
+    assert pymunk.Body.KINEMATIC not in kinds  # no rails (they live in a rail space)
     assert np.array_equal(bare.x, sim.world.x) and np.array_equal(bare.theta, sim.world.theta)
     assert bare.robots.bodies[3].velocity.x == sim.world.robots.vx[3]
 
@@ -113,3 +114,39 @@ def test_seed_style_robots_do_the_fleets_math() -> None:
     y = np.array([robot.y for robot in seeds])
     assert np.max(np.hypot(x - sim.world.x, y - sim.world.y)) <= 1e-9
     assert np.max(np.hypot(x - sim.starts[:, 0], y - sim.starts[:, 1])) > 0.2  # they moved
+
+
+def test_staged_steps_leave_the_simulation_exactly_as_step_does() -> None:
+    """The stage breakdown times the real step: same phases, same order, same state."""
+    plain, staged = Simulation(bench_scenario(9)), Simulation(bench_scenario(9))
+    for _ in range(1200):
+        plain.step()
+        seconds = staged_step(staged)
+        assert len(seconds) == len(STAGES) and min(seconds) >= 0.0
+    for name in ("x", "y", "theta", "v", "w"):
+        assert np.array_equal(getattr(plain.world, name), getattr(staged.world, name)), name
+    assert plain.steps == staged.steps and plain.t == staged.t
+    assert np.array_equal(plain.metrics.path_length, staged.metrics.path_length)
+    assert np.array_equal(plain.metrics.collisions, staged.metrics.collisions)
+    assert plain.metrics.collisions.sum() > 0  # contacts happened on the way
+    assert np.array_equal(plain.world.contacts.key, staged.world.contacts.key)
+    means = stage_times(staged, 20)
+    assert list(means) == list(STAGES) and means["engine"] > 0.0
+
+
+def test_bench_stages_option_prints_and_writes_the_breakdown(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    out_file = tmp_path / "bench.json"
+    code, out, err = run_cli(["bench", "--robots", "3", "--seconds", "0.02", "--repeats", "1",
+                              "--no-render", "--stages", "--json", str(out_file)],
+                             monkeypatch, capsys)
+    assert code == 0, err
+    row = json.loads(out_file.read_text(encoding="utf-8"))[0]
+    assert set(row) == KEYS | {"stages_us"} and list(row["stages_us"]) == list(STAGES)
+    lines = out.splitlines()
+    head = lines.index(next(line for line in lines if line.startswith("where")))
+    assert lines[head + 1].split() == ["N", *STAGES, "total"]
+    cells = lines[head + 2].split()
+    assert cells[0] == "3"
+    assert float(cells[-1]) == pytest.approx(sum(row["stages_us"].values()), abs=0.1)

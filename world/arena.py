@@ -208,10 +208,11 @@ class Arena:
         self.robots.apply(dt, force, torque, external_force)
         self.space.step(dt)
         self.robots.refresh()
-        self._read_arbiters()
+        self.read_arbiters()
 
-    def _read_arbiters(self) -> None:
-        """Keep the step's raw arbiter data; :attr:`contacts` is mapped from it when read."""
+    def read_arbiters(self) -> None:
+        """Keep the step's raw arbiter data (part 4 of :meth:`step`); :attr:`contacts` is
+        mapped from it when read."""
         buf = self._arb_buf
         buf.clear()
         batch.get_space_arbiters(self.space, _ARBITER_FIELDS, buf)
