@@ -19,7 +19,7 @@ circle shape, plus a shapeless kinematic *rail* body joined to it by a
 So a robot that touches nothing follows Cart2D to rounding, and a robot
 pushed sideways holds until the push exceeds ``grip M g`` and then slides.
 
-The rails live in a space of their own (:attr:`EngineCylinders.rail_space`) that is
+The rails live in a space of their own (``EngineCylinders._rail_space``) that is
 never stepped: a joint may join bodies of two spaces, the rails need no integration
 (their heading is set before every step), and so the robot space's batch read and
 force write cover the N robots only, while one batch write sets the N rail headings.
@@ -58,7 +58,8 @@ class EngineCylinders:
     The robot bodies must be the first dynamic/kinematic bodies added to ``space``,
     in the given order; static bodies may be added before or after. Construct this
     before adding any other non-static body. The grip joints are added to ``space``;
-    their rails to :attr:`rail_space`.
+    their rails to a private space of their own, which nothing else may touch: its batch
+    write assumes exactly the N rails (even reading its ``static_body`` would add a row).
 
     Args:
         space: the pymunk space (gravity must be zero: the plane is horizontal).
@@ -89,7 +90,7 @@ class EngineCylinders:
         self.shapes: list[pymunk.Circle] = []
         self.rails: list[pymunk.Body] = []
         self.joints: list[pymunk.GrooveJoint] = []
-        self.rail_space = pymunk.Space()
+        self._rail_space = pymunk.Space()
         for spec, (x, y, th) in zip(self.specs, pose, strict=True):
             body = pymunk.Body(spec.mass, spec.moment)
             body.position = (float(x), float(y))
@@ -109,7 +110,7 @@ class EngineCylinders:
             joint.max_bias = 0.0
             joint.max_force = spec.grip * spec.mass * GRAVITY
             joint.collide_bodies = False
-            self.rail_space.add(rail)
+            self._rail_space.add(rail)
             space.add(joint)
             self.rails.append(rail)
             self.joints.append(joint)
@@ -137,7 +138,7 @@ class EngineCylinders:
         ids = np.frombuffer(buf.int_buf(), dtype=np.uintp).copy()
         expected = [b.id for b in self.bodies]
         buf.clear()
-        batch.get_space_bodies(self.rail_space, batch.BodyFields.BODY_ID, buf)
+        batch.get_space_bodies(self._rail_space, batch.BodyFields.BODY_ID, buf)
         rail_ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
         if list(ids[: self.n]) != expected or list(rail_ids) != [r.id for r in self.rails]:
             raise RuntimeError("EngineCylinders: the robots must be the first non-static "
@@ -149,8 +150,6 @@ class EngineCylinders:
         raw = np.frombuffer(self._buf.float_buf(), dtype=np.float64)
         rows = raw.size // _READ_STRIDE
         self._check_layout()
-        table = raw.reshape(rows, _READ_STRIDE)
-        del table
         self._write = np.zeros((rows, _WRITE_STRIDE))
         self._rows = rows
         self._write_buf.set_float_buf(self._write)
@@ -254,7 +253,7 @@ class EngineCylinders:
             out[:n, 0] += ext[:, 0]
             out[:n, 1] += ext[:, 1]
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
-        batch.set_space_bodies(self.rail_space, _RAIL_WRITE, self._rail_buf)
+        batch.set_space_bodies(self._rail_space, _RAIL_WRITE, self._rail_buf)
 
 
 class EngineCart:
