@@ -60,7 +60,14 @@ class Contacts:
     negative partner code (see :data:`WALL`); ``impulse`` is the magnitude of the
     step's total contact impulse, N s. Pairs are sorted by ``key`` and unique (a robot
     touching two shapes of one partner, such as two wall segments in a corner, is one
-    pair with the summed impulse)."""
+    pair with the summed impulse).
+
+    A pair counts as touching while the engine keeps its arbiter: from the step the
+    shapes first overlap until 2 steps after they part (pymunk's collision persistence
+    of 3 steps), so an end event comes 2 steps after the geometric separation. That
+    debounces resting contacts that flicker for a step: measured on the 200-robot bench
+    crowd over 4 s, counting only arbiters with contact points reported 2.2 times as
+    many begin events (1457 against 655) for the same final contacts."""
 
     a: IntArray
     b: IntArray
