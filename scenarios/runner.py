@@ -195,6 +195,16 @@ def run_status(robot_status: list[str], stopped: str) -> str:
     return "stalled"
 
 
+def record_tick(step: int, ticks_per_step: float) -> int:
+    """Index of the last record tick (every ``1 / rate`` s) at or before physics step ``step``.
+
+    Ticks are scheduled by time, so the mean record rate is exact even when ``1 / rate`` is
+    not a whole number of steps (30 Hz at dt = 1 ms: rows 33 or 34 steps apart, 30 a
+    second); the tolerance keeps ``k / rate`` that falls on a step from rounding down.
+    """
+    return math.floor(step * ticks_per_step + 1e-9)
+
+
 def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool = False,
                  progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None) -> RunResult:
@@ -217,13 +227,14 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
     except OSError as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
-    record_every = max(1, round(1.0 / (scenario.record.rate * sim.dt)))
+    ticks_per_step = float(scenario.record.rate) * sim.dt
     total_steps = round(scenario.duration / sim.dt)
     flag = StopFlag()
     bar = Progress(scenario.duration, progress)
     stopped, message = "", ""
     wall0 = time.perf_counter()
     recorded_step = -1
+    recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
     try:
         with stop_on_signals(flag):
             _record(traj, sim)
@@ -237,9 +248,10 @@ def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool
                     stopped, message = "diverged", problem
                     events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
                     break
-                if sim.steps % record_every == 0:
+                tick = record_tick(sim.steps, ticks_per_step)
+                if tick > recorded_tick:
                     _record(traj, sim)
-                    recorded_step = sim.steps
+                    recorded_step, recorded_tick = sim.steps, tick
                 if on_step is not None:
                     on_step(sim)
                 if flag:

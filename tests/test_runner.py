@@ -259,6 +259,18 @@ def test_timed_out_run_records_its_final_state(tmp_path: Path) -> None:
     assert t[-1] == pytest.approx(result.summary["run"]["sim_time"])
 
 
+def test_a_record_rate_that_does_not_divide_the_step_rate_is_kept(tmp_path: Path) -> None:
+    # 30 Hz at dt = 1 ms: ticks by time, 33 or 34 steps apart, exactly 30 a second
+    scenario = load_scenario("crossing", ["duration=2", "record.rate=30"])
+    result = run_scenario(scenario, tmp_path / "run")
+    ticks = np.unique(_columns(result.run_dir)["t"])
+    due = np.arange(61) / 30.0
+    assert ticks.size == due.size
+    late = ticks - due
+    assert late.min() >= -1e-12 and late.max() < scenario.dt  # first step at or after k/30
+    assert set(np.round(np.diff(ticks) / scenario.dt).astype(int).tolist()) == {33, 34}
+
+
 def test_write_failure_leaves_nothing_behind(tmp_path: Path,
                                              monkeypatch: pytest.MonkeyPatch) -> None:
     import robotarena.scenarios.runner as runner
