@@ -188,15 +188,14 @@ class ContactTracker:
         """The keys of the tracked pairs, sorted (from the counts when an edit changed them)."""
         if self._keys is None:
             self._keys = np.array(sorted(self._count_dict()), dtype=np.int64)
-            self._counts = None
         return self._keys
 
     def _count_dict(self) -> dict[int, int]:
-        """Arbiters per tracked key, as a dict for edits (built from the arrays after a remap)."""
+        """Arbiters per tracked key, as a dict for edits (built from the arrays after a remap:
+        only a remap drops the dict, and it sets both arrays)."""
         if self._count is None:
-            counts = self._counts if self._counts is not None else np.zeros(0, np.int64)
-            keys = self._keys if self._keys is not None else np.zeros(0, np.int64)
-            self._count = dict(zip(keys.tolist(), counts.tolist(), strict=True))
+            assert self._keys is not None and self._counts is not None
+            self._count = dict(zip(self._keys.tolist(), self._counts.tolist(), strict=True))
         return self._count
 
     def _edit(self, ids: IdArray, impulses: FloatArray, runs: list[tuple[int, int, int]],
