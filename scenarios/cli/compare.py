@@ -1,0 +1,80 @@
+"""``robotarena compare``: analytic vs engine vs continuous time, with a dt convergence study."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from robotarena.scenarios.errors import UserError
+
+
+def default_compare_dir(name: str) -> Path:
+    """``runs/compare-<name>-<YYYYmmdd-HHMMSS>`` under the current directory."""
+    return Path("runs") / f"compare-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
+
+
+def _refuse_non_empty(out: Path, force: bool) -> None:
+    if out.exists() and (not out.is_dir() or any(out.iterdir())) and not force:
+        raise UserError(f"output directory {out} exists and is not empty; "
+                        "use --force to replace it or --out to choose another")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``compare`` command to ``app``."""
+
+    @app.command("compare")
+    def compare(
+        scenario: Annotated[str, typer.Argument(help="Built-in name or YAML path.")],
+        dt: Annotated[str, typer.Option(
+            "--dt", help="Comma-separated physics steps, s.")] = "2e-3,1e-3,5e-4,2.5e-4",
+        out: Annotated[Path | None, typer.Option(
+            "--out", help="Directory to write (default runs/compare-<scenario>-<time>).")] = None,
+        duration: Annotated[float | None, typer.Option(
+            help="Override the scenario's duration, s.")] = None,
+        force: Annotated[bool, typer.Option("--force", help="Replace a non-empty --out.")] = False,
+    ) -> None:
+        """Cross-check SCENARIO: analytic and engine closed loops, the engine replaying the
+        analytic inputs open loop, and the continuous-time model, at every --dt.
+
+        Writes compare.json, paths.png, error_vs_time.png and convergence.png.
+        """
+        from robotarena.scenarios.compare.crosscheck import (
+            DtRun,
+            compare_scenario,
+            format_table,
+            parse_dts,
+        )
+        from robotarena.scenarios.loader import load_scenario
+        from robotarena.scenarios.run.runner import finish_out_dir, prepare_out_dir
+
+        dts = parse_dts(dt)
+        if duration is not None and not duration > 0:
+            raise UserError(f"--duration must be > 0 s, got {duration!r}")
+        overrides = [] if duration is None else [f"duration={duration!r}"]
+        loaded = load_scenario(scenario, overrides)
+        target = out if out is not None else default_compare_dir(loaded.name)
+        _refuse_non_empty(target, force)
+
+        def progress(run: DtRun) -> None:
+            typer.echo(f"dt = {run.dt:g} s: {run.steps} steps done", err=True)
+
+        start = time.perf_counter()
+        result = compare_scenario(loaded, dts, on_dt=progress)
+        from robotarena.scenarios.compare.plots import write_plots
+
+        tmp = prepare_out_dir(target, force)
+        try:
+            (tmp / "compare.json").write_text(json.dumps(result.report, indent=2) + "\n",
+                                              encoding="utf-8")
+            write_plots(result, tmp)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        finish_out_dir(tmp, target)
+        typer.echo(format_table(result.report))
+        typer.echo(f"wrote {target} in {time.perf_counter() - start:.1f} s")

@@ -1,0 +1,48 @@
+"""The ``robotarena`` command line (typer).
+
+Each command lives in the module that owns its work and registers itself
+through a ``register(app)`` function; this module only assembles them and
+turns :class:`~robotarena.scenarios.errors.UserError` into exit status 2.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import typer
+
+from robotarena.scenarios.errors import UserError
+
+app = typer.Typer(
+    name="robotarena",
+    help="Physics-engine-backed multi-robot 2D simulator (pymunk + the slides' controllers).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+
+@app.callback()
+def _root() -> None:
+    """Physics-engine-backed multi-robot 2D simulator (pymunk + the slides' controllers)."""
+
+
+# Modules that define commands, in the order they appear in --help.
+COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "scenarios", "render", "sweep", "bench")
+
+for _name in COMMAND_MODULES:
+    importlib.import_module(f"robotarena.scenarios.cli.{_name}").register(app)
+
+
+def main() -> None:
+    """Console entry point; a :class:`UserError` becomes a message and exit status 2.
+
+    Usage errors (unknown option, bad value type) exit 2 through typer itself.
+    """
+    try:
+        app()
+    except UserError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        sys.exit(2)

@@ -1,0 +1,70 @@
+"""``robotarena render`` and ``robotarena report``: pictures of a recorded run, no re-simulation."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from robotarena.scenarios.report.frames import FORMATS, check_format, check_fps, parse_size
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``render`` and ``report`` commands to ``app``."""
+
+    @app.command("render")
+    def render(
+        run_dir: Annotated[Path, typer.Argument(help="Run directory written by `robotarena run`.")],
+        fps: Annotated[float | None, typer.Option(
+            "--fps", help="Frames per second of simulated time [default: the scenario's]."
+        )] = None,
+        size: Annotated[str | None, typer.Option(
+            "--size", help="Image size WxH in pixels, e.g. 800x600 [default: the scenario's]."
+        )] = None,
+        fmt: Annotated[str, typer.Option(
+            "--format", help=f"Output: {' | '.join(FORMATS)} (png writes frames/*.png)."
+        )] = "mp4",
+        frames: Annotated[bool, typer.Option(
+            "--frames", help="Also write frames/*.png with mp4 or gif."
+        )] = False,
+        t_from: Annotated[float | None, typer.Option(
+            "--from", help="Start at this simulated time, s."
+        )] = None,
+        t_to: Annotated[float | None, typer.Option(
+            "--to", help="End at this simulated time, s."
+        )] = None,
+        out: Annotated[Path | None, typer.Option(
+            "--out", help="Directory for the output [default: RUN_DIR]."
+        )] = None,
+        progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+    ) -> None:
+        """Re-render RUN_DIR from its trajectory, events and scenario into video or frames."""
+        from robotarena.scenarios.report.frames import render_run
+
+        check_format(fmt)
+        if fps is not None:
+            check_fps(fps)
+        parsed = parse_size(size) if size is not None else None
+        written = render_run(run_dir, fps=fps, size=parsed, fmt=fmt, frames=frames,
+                             t_from=t_from, t_to=t_to, out_dir=out, progress=progress)  # fmt: skip
+        pngs = [p for p in written if p.suffix == ".png"]
+        for path in written:
+            if path.suffix != ".png":
+                typer.echo(f"video: {path}")
+        if pngs:
+            typer.echo(f"frames: {len(pngs)} PNG files in {pngs[0].parent}")
+
+    @app.command("report")
+    def report(
+        run_dir: Annotated[Path, typer.Argument(
+            help="Run directory (or a `robotarena compare` output directory)."
+        )],
+        out: Annotated[Path | None, typer.Option(
+            "--out", help="HTML file to write [default: RUN_DIR/report.html]."
+        )] = None,
+    ) -> None:
+        """Write a self-contained report.html (plots and frames embedded) for RUN_DIR."""
+        from robotarena.scenarios.report.page import write_report
+
+        typer.echo(f"report: {write_report(run_dir, out)}")

@@ -1,0 +1,72 @@
+"""``robotarena run``: run a scenario into a run directory."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from robotarena.scenarios.errors import UserError
+
+
+def default_run_dir(name: str) -> Path:
+    """``runs/<name>-<YYYYmmdd-HHMMSS>`` under the current directory."""
+    return Path("runs") / f"{name}-{time.strftime('%Y%m%d-%H%M%S')}"
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``run`` command to ``app``."""
+
+    @app.command("run")
+    def run(
+        scenario: Annotated[str, typer.Argument(help="Built-in name or YAML path.")],
+        out: Annotated[Path | None, typer.Option("--out", help="Run directory to write.")] = None,
+        model: Annotated[str, typer.Option(help="engine (pymunk) or analytic (Cart2D).")] = (
+            "engine"),
+        duration: Annotated[float | None, typer.Option(help="Override the duration, s.")] = None,
+        set_: Annotated[list[str] | None, typer.Option(
+            "--set", help="Override a field: key=value, e.g. defaults.mass=2.")] = None,
+        force: Annotated[bool, typer.Option("--force", help="Replace a non-empty --out.")] = False,
+        video: Annotated[bool, typer.Option("--video", help="Write animation.mp4/gif.")] = False,
+        frames: Annotated[bool, typer.Option("--frames", help="Write frames/*.png.")] = False,
+        fps: Annotated[float | None, typer.Option(help="Frames per second of simulated time.")]
+        = None,
+        video_format: Annotated[str, typer.Option("--video-format", help="mp4 or gif.")] = "mp4",
+        report: Annotated[bool, typer.Option("--report", help="Write report.html.")] = False,
+        progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+    ) -> None:
+        """Run SCENARIO and write trajectory, events, summary and the resolved scenario."""
+        from robotarena.scenarios.loader import load_scenario
+        from robotarena.scenarios.run.runner import run_scenario
+
+        overrides = list(set_ or [])
+        if duration is not None:
+            overrides.append(f"duration={duration!r}")
+        if video and video_format not in ("mp4", "gif"):
+            raise UserError(f"--video-format {video_format!r} is not one of mp4, gif")
+        if fps is not None and not fps > 0:
+            raise UserError(f"--fps must be > 0, got {fps!r}")
+        loaded = load_scenario(scenario, overrides)
+        target = out if out is not None else default_run_dir(loaded.name)
+        result = run_scenario(loaded, target, model=model, force=force, progress=progress)
+        run_info = result.summary["run"]
+        typer.echo(f"{result.status}: {loaded.name} on {model}, {run_info['sim_time']:.3f} s "
+                   f"simulated in {run_info['wall_time']:.2f} s "
+                   f"(x{run_info['real_time_factor'] or 0:.2f} real time) -> {result.run_dir}")
+        if result.message:
+            typer.echo(result.message, err=True)
+        if video or frames:
+            from robotarena.scenarios.report.frames import render_run
+
+            render_run(result.run_dir, fps=fps, size=None, fmt=video_format if video else "png",
+                       frames=frames, t_from=None, t_to=None, progress=progress)
+        if report:
+            from robotarena.scenarios.report.page import write_report
+
+            typer.echo(f"report: {write_report(result.run_dir)}")
+        if result.status in ("failed",):
+            raise typer.Exit(1)
+        if result.status == "interrupted":
+            raise typer.Exit(130)

@@ -1,0 +1,96 @@
+"""``robotarena validate | schema | list``: check scenarios, export the format, list built-ins."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.loader import builtin_names, builtin_path, load_scenario, read_raw
+from robotarena.scenarios.schema import Scenario
+
+JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """JSON Schema (draft 2020-12) of the scenario YAML format, for editors."""
+    schema = Scenario.model_json_schema()
+    return {
+        "$schema": JSON_SCHEMA_DIALECT,
+        "title": "robotarena scenario",
+        "description": "A robotarena scenario file (YAML). Units SI; world origin at the "
+        "arena's lower-left corner, x right, y up, theta counter-clockwise from +x.",
+        **{k: v for k, v in schema.items() if k not in ("title", "description")},
+    }
+
+
+def summary_line(scenario: Scenario) -> str:
+    """``name: N robots, duration D s, dt T s, arena W x H m, K obstacles``."""
+    w, h = scenario.arena.size
+    robots = len(scenario.robots_resolved())
+    obstacles = len(scenario.arena.obstacles)
+    return (
+        f"{scenario.name}: {_plural(robots, 'robot')}, duration {scenario.duration:g} s, "
+        f"dt {scenario.dt:g} s, arena {w:g} x {h:g} m, {_plural(obstacles, 'obstacle')}"
+    )
+
+
+def _plural(count: int, noun: str) -> str:
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
+def _robot_count(raw: dict[str, Any]) -> int:
+    entries = raw.get("robots") or []
+    return sum(int(e.get("count", 1)) if isinstance(e, dict) else 1 for e in entries)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``validate``, ``schema`` and ``list`` to ``app``."""
+
+    @app.command("validate")
+    def validate(
+        scenario: Annotated[str, typer.Argument(help="Built-in name or YAML path.")],
+        set_: Annotated[
+            list[str] | None,
+            typer.Option("--set", help="Override a field: key=value, e.g. defaults.mass=2."),
+        ] = None,
+    ) -> None:
+        """Check SCENARIO (schema and physical checks); print a one-line summary."""
+        loaded = load_scenario(scenario, list(set_ or []))
+        typer.echo(f"ok: {summary_line(loaded)}")
+
+    @app.command("schema")
+    def schema(
+        out: Annotated[
+            Path | None, typer.Option("--out", help="Write the JSON Schema to this file.")
+        ] = None,
+    ) -> None:
+        """Print (or write with --out) the JSON Schema of the scenario YAML format."""
+        text = json.dumps(scenario_json_schema(), indent=2) + "\n"
+        if out is None:
+            typer.echo(text, nl=False)
+            return
+        try:
+            out.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"--out {out}: cannot write: {exc.strerror}") from None
+        typer.echo(f"wrote {out}")
+
+    @app.command("list")
+    def list_builtins() -> None:
+        """List the built-in scenarios with their robot counts and descriptions."""
+        names = builtin_names()
+        width = max(len(n) for n in names)
+        for name in names:
+            raw, _ = read_raw(builtin_path(name))
+            count = _robot_count(raw)
+            description = " ".join(str(raw.get("description", "")).split())
+            head = f"{name:<{width}}  {count:>5} robot{'s' if count != 1 else ' '}  "
+            lines = textwrap.wrap(description, width=100 - len(head)) or [""]
+            typer.echo(head + lines[0])
+            for line in lines[1:]:
+                typer.echo(" " * len(head) + line)

@@ -1,0 +1,92 @@
+"""``robotarena sweep``: run a scenario over a grid of parameters, locally or on Dask."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+MAX_LISTED = 10
+"""Failed or diverged runs named on stderr after a sweep (the table has them all)."""
+
+GRID_HELP = (
+    "A swept field: key=v1,v2,... with key a --set path (defaults.mass, "
+    "robots[0].control.polar.kp_linear) and each value YAML, read like a --set value. "
+    "Commas inside [...], {...} or quotes do not split, so lists need no escaping: "
+    "arena.size=[2,2],[3,3]. Repeat --grid for more fields; the runs are the cartesian "
+    "product."
+)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``sweep`` command to ``app``."""
+
+    @app.command("sweep")
+    def sweep(
+        scenario: Annotated[str, typer.Argument(help="Built-in name or YAML path.")],
+        grid: Annotated[list[str] | None, typer.Option("--grid", help=GRID_HELP)] = None,
+        repeat: Annotated[int, typer.Option(
+            help="Runs per grid point; repeat r uses seed = scenario seed + r.")] = 1,
+        workers: Annotated[int | None, typer.Option(
+            help="Local worker processes (default: one per available core).")] = None,
+        scheduler: Annotated[str | None, typer.Option(
+            help="Run on the Dask cluster at this scheduler address, tcp://HOST:PORT "
+                 "(needs robotarena\\[cluster]; the --out directory must be shared).")] = None,
+        scheduler_timeout: Annotated[float, typer.Option(
+            help="Seconds to wait for the scheduler before giving up.")] = 10.0,
+        out: Annotated[Path | None, typer.Option(
+            "--out", help="Sweep directory (default: sweeps/<scenario name>); re-running "
+                          "into the same directory resumes.")] = None,
+        duration: Annotated[float | None, typer.Option(
+            help="Override every run's duration, s.")] = None,
+        set_: Annotated[list[str] | None, typer.Option(
+            "--set", help="Override a field in every run: key=value.")] = None,
+        model: Annotated[str, typer.Option(help="engine (pymunk) or analytic (Cart2D).")] = (
+            "engine"),
+        video: Annotated[bool, typer.Option(
+            "--video", help="Write animation.mp4 in each run directory.")] = False,
+        force: Annotated[bool, typer.Option(
+            "--force", help="Rerun runs that are already finished in --out.")] = False,
+        progress: Annotated[bool, typer.Option(help="Show a progress bar (on a terminal).")]
+        = True,
+    ) -> None:
+        """Run SCENARIO for every combination of the --grid values (x --repeat).
+
+        Each run gets DIR/runs/<run_id>/; DIR/results.parquet, results.csv
+        and sweep.html hold one row per run. Failed or diverged runs are
+        recorded and the others go on; running the same sweep again reuses
+        finished runs; Ctrl-C keeps what finished. Exit status: 0; 1 if a run
+        failed or is unfinished; 130 if interrupted; 2 for bad input (then
+        nothing is written).
+        """
+        from robotarena.scenarios.sweep.driver import SweepConfig, run_sweep
+
+        overrides = list(set_ or [])
+        if duration is not None:
+            overrides.append(f"duration={duration!r}")
+        config = SweepConfig(
+            scenario=scenario, grid=list(grid or []), out=out, repeat=repeat, workers=workers,
+            scheduler=scheduler, scheduler_timeout=scheduler_timeout, overrides=overrides,
+            model=model, video=video, force=force, progress=progress)
+        result = run_sweep(config)
+        counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"
+        reused = f"; {result.skipped} already finished, reused" if result.skipped else ""
+        typer.echo(f"sweep: {len(result.rows)}/{result.total} runs recorded ({counts}){reused}"
+                   f" -> {result.out}")
+        for path in result.files:
+            typer.echo(f"  {path}")
+        bad = [row for row in result.rows if row["status"] in ("failed", "diverged")]
+        for row in bad[:MAX_LISTED]:
+            typer.echo(f"{row['status']}: {row['run_id']}: {row['message']}", err=True)
+        if len(bad) > MAX_LISTED:
+            typer.echo(f"... and {len(bad) - MAX_LISTED} more failed or diverged runs "
+                       "(see results.csv)", err=True)
+        unfinished = result.total - len(result.rows) + result.counts.get("interrupted", 0)
+        if unfinished:
+            typer.echo(f"{'interrupted: ' if result.interrupted else ''}{unfinished} run(s) "
+                       "not finished; run the same command again to finish the sweep", err=True)
+        if result.interrupted:
+            raise typer.Exit(130)
+        if unfinished or result.counts.get("failed"):
+            raise typer.Exit(1)

@@ -1,0 +1,318 @@
+"""Analytic vs engine vs continuous time: the cross-check behind ``robotarena compare``.
+
+For each step ``dt`` of a list, and every robot of a scenario:
+
+1. the closed loop on the analytic model (Cart2D) runs until every robot is done
+   or the duration is over; its step count K fixes the horizon for the rest;
+2. the closed loop on the engine runs the same K steps;
+3. the analytic run's force/torque sequence is replayed open loop on a fresh
+   engine world;
+4. the continuous-time model is integrated under the same zero-order-hold
+   inputs (:mod:`robotarena.scenarios.compare.continuous`).
+
+Errors are sampled after every step (k = 1..K; the common start is left out):
+position error is the distance between the two models' positions (m), heading
+error the wrapped difference of headings (rad). Comparisons:
+``closed_loop`` (engine vs analytic, both closed loop), ``open_loop`` (engine
+replay vs analytic), ``analytic_vs_continuous``, ``engine_vs_continuous``
+(engine replay vs continuous). As with any ``dt`` override of
+:class:`~robotarena.scenarios.run.simulation.Simulation`, the controllers run at
+every physics step (the scenario's ``control_dt`` is not used).
+
+The convergence order of each model against the continuous one is the
+least-squares slope of log(max position error) against log(dt), with the worst
+robot's error at each dt.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.control import normalize_angle
+from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.compare.continuous import integrate_zoh
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.runner import versions as run_versions
+from robotarena.scenarios.run.simulation import Simulation, build_world
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_DTS = (2e-3, 1e-3, 5e-4, 2.5e-4)
+COMPARISONS = ("closed_loop", "open_loop", "analytic_vs_continuous", "engine_vs_continuous")
+MAX_SAMPLES = 2_000_000
+"""Largest steps x robots per dt: compare keeps every step of four runs in memory."""
+
+
+@dataclass
+class Poses:
+    """Poses at every step: arrays of shape (K+1, N), row 0 the start (m, m, rad)."""
+
+    x: FloatArray
+    y: FloatArray
+    theta: FloatArray
+
+
+@dataclass
+class DtRun:
+    """Everything computed at one dt (arrays over steps 0..K and robots)."""
+
+    dt: float
+    steps: int
+    analytic: Poses
+    engine: Poses
+    replay: Poses
+    continuous: Poses
+    force: FloatArray
+    torque: FloatArray
+    position_error: dict[str, FloatArray]  # comparison -> (K, N), after each step
+    heading_error: dict[str, FloatArray]
+
+    @property
+    def t(self) -> FloatArray:
+        """Times of rows 1..K, s."""
+        return np.arange(1, self.steps + 1, dtype=np.float64) * self.dt
+
+
+@dataclass
+class CompareResult:
+    """The JSON-ready report and the runs behind it (for tables and plots)."""
+
+    report: dict[str, Any]
+    runs: list[DtRun]
+    names: list[str]
+    paths: list[list[tuple[float, float]]]
+
+
+def parse_dts(text: str) -> list[float]:
+    """``"2e-3,1e-3"`` -> ``[0.002, 0.001]``; UserError for anything but positive numbers."""
+    items = [item.strip() for item in text.split(",")]
+    if not items or any(item == "" for item in items):
+        raise UserError(f"--dt {text!r}: give a comma-separated list of steps in s, "
+                        "e.g. 2e-3,1e-3")
+    dts = []
+    for item in items:
+        try:
+            value = float(item)
+        except ValueError:
+            raise UserError(f"--dt value {item!r} is not a number; give steps in s, "
+                            "e.g. 2e-3,1e-3") from None
+        if not (math.isfinite(value) and value > 0):
+            raise UserError(f"--dt value {item!r} must be a finite number > 0 s")
+        dts.append(value)
+    if len(set(dts)) != len(dts):
+        raise UserError(f"--dt {text!r} lists a step twice")
+    return dts
+
+
+def check_dts(dts: Sequence[float], specs: Sequence[RobotSpec], duration: float) -> None:
+    """UserError when a dt makes a robot's friction update unstable or the run too big."""
+    for dt in dts:
+        for spec in specs:
+            try:
+                spec.check_stable(dt)
+            except ValueError as exc:
+                raise UserError(f"--dt {dt!r}: {exc}") from None
+        samples = max(1, round(duration / dt)) * len(specs)
+        if samples > MAX_SAMPLES:
+            raise UserError(
+                f"--dt {dt!r}: {samples} steps x robots exceeds {MAX_SAMPLES} (compare keeps "
+                "every step in memory); use a shorter --duration, a coarser --dt or fewer robots")
+
+
+def _poses(rows: FloatArray) -> Poses:
+    return Poses(rows[:, :, 0].copy(), rows[:, :, 1].copy(), rows[:, :, 2].copy())
+
+
+def _snapshot(rows: FloatArray, k: int, world: Any) -> None:
+    rows[k, :, 0] = world.x
+    rows[k, :, 1] = world.y
+    rows[k, :, 2] = world.theta
+
+
+def run_analytic(scenario: Any, dt: float, total: int
+                 ) -> tuple[Poses, FloatArray, FloatArray]:
+    """Closed loop on Cart2D for at most ``total`` steps, stopping when all robots are done.
+
+    Returns the poses (K+1, N) and the applied force (N) and torque (N m), (K, N).
+    """
+    sim = Simulation(scenario, "analytic", dt)
+    rows = np.empty((total + 1, sim.n, 3))
+    force = np.empty((total, sim.n))
+    torque = np.empty((total, sim.n))
+    _snapshot(rows, 0, sim.world)
+    while sim.steps < total:
+        sim.step()
+        force[sim.steps - 1] = sim.force
+        torque[sim.steps - 1] = sim.torque
+        _snapshot(rows, sim.steps, sim.world)
+        if sim.all_done:
+            break
+    k = sim.steps
+    return _poses(rows[:k + 1]), force[:k].copy(), torque[:k].copy()
+
+
+def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
+    """Closed loop on the engine for exactly ``steps`` steps."""
+    sim = Simulation(scenario, "engine", dt)
+    rows = np.empty((steps + 1, sim.n, 3))
+    _snapshot(rows, 0, sim.world)
+    while sim.steps < steps:
+        sim.step()
+        _snapshot(rows, sim.steps, sim.world)
+    return _poses(rows)
+
+
+def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt: float,
+                  force: FloatArray, torque: FloatArray) -> Poses:
+    """The force/torque sequence (K, N) replayed open loop on a fresh engine world."""
+    world = build_world(scenario, specs, starts, "engine")
+    rows = np.empty((force.shape[0] + 1, len(specs), 3))
+    _snapshot(rows, 0, world)
+    for k in range(force.shape[0]):
+        world.step(dt, force[k], torque[k])
+        _snapshot(rows, k + 1, world)
+    return _poses(rows)
+
+
+def continuous_poses(specs: list[RobotSpec], starts: FloatArray, dt: float,
+                     force: FloatArray, torque: FloatArray) -> Poses:
+    """The continuous-time model under the zero-order-hold inputs (K, N)."""
+    state = integrate_zoh(starts, force, torque, dt,
+                          np.array([s.mass for s in specs]),
+                          np.array([s.linear_friction for s in specs]),
+                          np.array([s.angular_friction for s in specs]),
+                          np.array([s.moment for s in specs]))
+    return Poses(state.x, state.y, state.theta)
+
+
+def errors(a: Poses, b: Poses) -> tuple[FloatArray, FloatArray]:
+    """Position error (m) and absolute heading error (rad) after each step, (K, N)."""
+    pos = np.hypot(a.x[1:] - b.x[1:], a.y[1:] - b.y[1:])
+    head = np.abs(normalize_angle(a.theta[1:] - b.theta[1:]))
+    return pos, head
+
+
+def metrics(pos: FloatArray, head: FloatArray) -> dict[str, float | None]:
+    """``max_position_error`` and ``rms_position_error`` (m), ``max_heading_error`` (rad).
+
+    Over the samples given (one per step); None where a model diverged (non-finite).
+    """
+    if pos.size == 0:
+        return {"max_position_error": 0.0, "rms_position_error": 0.0, "max_heading_error": 0.0}
+    values = {"max_position_error": float(pos.max()),
+              "rms_position_error": float(np.sqrt(np.mean(pos * pos))),
+              "max_heading_error": float(head.max())}
+    # a diverged run gives nan/inf, which JSON cannot hold: report it as null
+    return {key: (v if math.isfinite(v) else None) for key, v in values.items()}
+
+
+def convergence_order(dts: Sequence[float], errs: Sequence[float]) -> float | None:
+    """Least-squares slope of log(err) against log(dt); None with < 2 dts or an error <= 0."""
+    if len(dts) < 2:
+        return None
+    e = np.asarray(errs, dtype=np.float64)
+    if not (np.isfinite(e).all() and (e > 0).all()):
+        return None
+    slope = np.polyfit(np.log(np.asarray(dts, dtype=np.float64)), np.log(e), 1)[0]
+    return float(slope)
+
+
+def run_dt(scenario: Any, dt: float) -> DtRun:
+    """The four runs and their errors at one ``dt`` (s)."""
+    total = max(1, round(scenario.duration / dt))
+    robots = scenario.robots_resolved()
+    specs = [r.spec() for r in robots]
+    starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
+    analytic, force, torque = run_analytic(scenario, dt, total)
+    steps = force.shape[0]
+    engine = run_engine_closed(scenario, dt, steps)
+    replay = replay_engine(scenario, specs, starts, dt, force, torque)
+    cont = continuous_poses(specs, starts, dt, force, torque)
+    pairs = {"closed_loop": (engine, analytic), "open_loop": (replay, analytic),
+             "analytic_vs_continuous": (analytic, cont),
+             "engine_vs_continuous": (replay, cont)}
+    pos_err: dict[str, FloatArray] = {}
+    head_err: dict[str, FloatArray] = {}
+    for key, (a, b) in pairs.items():
+        pos_err[key], head_err[key] = errors(a, b)
+    return DtRun(dt, steps, analytic, engine, replay, cont, force, torque, pos_err, head_err)
+
+
+def versions() -> dict[str, str]:
+    """Versions of the pieces that decide the numbers (the run's, plus scipy)."""
+    out = run_versions()
+    try:
+        out["scipy"] = version("scipy")
+    except PackageNotFoundError:
+        out["scipy"] = "unknown"
+    return out
+
+
+def compare_scenario(scenario: Any, dts: Sequence[float],
+                     on_dt: Callable[[DtRun], None] | None = None) -> CompareResult:
+    """Run the cross-check of a validated scenario at every ``dt`` (s).
+
+    Raises UserError for an unstable or too large ``dt`` before running anything.
+    """
+    robots = scenario.robots_resolved()
+    names = [r.name for r in robots]
+    check_dts(dts, [r.spec() for r in robots], float(scenario.duration))
+    runs: list[DtRun] = []
+    results: list[dict[str, Any]] = []
+    for dt in dts:
+        run = run_dt(scenario, float(dt))
+        runs.append(run)
+        if on_dt is not None:
+            on_dt(run)
+        for i, name in enumerate(names):
+            entry: dict[str, Any] = {"dt": float(dt), "robot": name, "steps": run.steps,
+                                     "t_end": run.steps * float(dt)}
+            for key in COMPARISONS:
+                entry[key] = metrics(run.position_error[key][:, i],
+                                     run.heading_error[key][:, i])
+            results.append(entry)
+    order = {}
+    for model, key in (("analytic", "analytic_vs_continuous"),
+                       ("engine", "engine_vs_continuous")):
+        worst = [float(r.position_error[key].max()) if r.steps else 0.0 for r in runs]
+        order[model] = convergence_order([r.dt for r in runs], worst)
+    report = {"scenario": scenario.name, "dts": [float(d) for d in dts],
+              "duration": float(scenario.duration), "results": results,
+              "convergence_order": order, "versions": versions()}
+    paths = [[(float(p[0]), float(p[1])) for p in r.path] for r in robots]
+    return CompareResult(report, runs, names, paths)
+
+
+def _sci(value: float | None) -> str:
+    return "diverged" if value is None else f"{value:.3e}"
+
+
+def format_table(report: dict[str, Any]) -> str:
+    """The printed table: max position error (m) per comparison, per dt and robot."""
+    head = (f"{'dt (s)':>9}  {'robot':<12} {'steps':>6}  {'closed_loop':>11}  "
+            f"{'open_loop':>11}  {'analytic-ct':>11}  {'engine-ct':>11}  {'head a-ct':>10}")
+    lines = ["max position error (m) per comparison; ct = continuous time; "
+             "head = max heading error (rad)", head, "-" * len(head)]
+    for r in report["results"]:
+        lines.append(
+            f"{r['dt']:9.3g}  {r['robot']:<12.12} {r['steps']:6d}  "
+            f"{_sci(r['closed_loop']['max_position_error']):>11}  "
+            f"{_sci(r['open_loop']['max_position_error']):>11}  "
+            f"{_sci(r['analytic_vs_continuous']['max_position_error']):>11}  "
+            f"{_sci(r['engine_vs_continuous']['max_position_error']):>11}  "
+            f"{_sci(r['analytic_vs_continuous']['max_heading_error']):>10}")
+    order = report["convergence_order"]
+
+    def fmt(v: float | None) -> str:
+        return "n/a (needs >= 2 dts and nonzero errors)" if v is None else f"{v:.3f}"
+
+    lines.append(f"convergence order vs continuous: analytic {fmt(order['analytic'])}, "
+                 f"engine {fmt(order['engine'])}")
+    return "\n".join(lines)

@@ -1,0 +1,138 @@
+"""PNG plots of a ``compare`` result (matplotlib, Agg backend).
+
+- ``paths.png``: x-y paths (m, world frame) at the finest dt of the analytic and
+  engine closed loops, the engine open-loop replay and the continuous model,
+  with the scenario's waypoints;
+- ``error_vs_time.png``: position error (m) against time (s) for each comparison,
+  one line per dt (the worst robot at each instant);
+- ``convergence.png``: log-log max position error against dt for the analytic
+  model and the engine against the continuous model, with the fitted orders.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+from robotarena.scenarios.compare.crosscheck import COMPARISONS, CompareResult, DtRun  # noqa: E402
+
+ERROR_FLOOR = 1e-18
+"""In error_vs_time.png, errors below this (m), exact zeros included, are drawn at it."""
+
+MAX_ROBOTS_DRAWN = 20
+
+_TITLES = {"closed_loop": "engine vs analytic, closed loop",
+           "open_loop": "engine replay vs analytic, open loop",
+           "analytic_vs_continuous": "analytic vs continuous",
+           "engine_vs_continuous": "engine replay vs continuous"}
+
+
+def _finest(result: CompareResult) -> DtRun:
+    return min(result.runs, key=lambda r: r.dt)
+
+
+def plot_paths(result: CompareResult, path: Path) -> None:
+    """``paths.png``: the four models' x-y paths at the finest dt."""
+    run = _finest(result)
+    fig, ax = plt.subplots(figsize=(7, 6), dpi=100)
+    n = min(len(result.names), MAX_ROBOTS_DRAWN)
+    styles: list[tuple[str, Any, dict[str, Any]]] = [
+        ("analytic, closed loop", run.analytic, {"lw": 2.5, "alpha": 0.5}),
+        ("engine, closed loop", run.engine, {"lw": 1.5, "ls": "--"}),
+        ("engine, open-loop replay", run.replay, {"lw": 1.2, "ls": ":"}),
+        ("continuous time", run.continuous, {"lw": 1.0, "ls": "-."}),
+    ]
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i in range(n):
+        for j, (label, poses, kw) in enumerate(styles):
+            ax.plot(poses.x[:, i], poses.y[:, i], color=colors[j % len(colors)],
+                    label=label if i == 0 else None, **kw)
+        ax.plot(run.analytic.x[0, i], run.analytic.y[0, i], "ko", ms=4,
+                label="start" if i == 0 else None)
+        waypoints = np.array(result.paths[i]).reshape(-1, 2)
+        if waypoints.size:
+            ax.plot(waypoints[:, 0], waypoints[:, 1], "kx", ms=7,
+                    label="waypoints" if i == 0 else None)
+    shown = "" if n == len(result.names) else f" (first {n} of {len(result.names)} robots)"
+    ax.set_title(f"{result.report['scenario']}: paths at dt = {run.dt:g} s{shown}")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_error_vs_time(result: CompareResult, path: Path) -> None:
+    """``error_vs_time.png``: position error against time, one panel per comparison."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), dpi=100, sharex=True)
+    for ax, key in zip(axes.ravel(), COMPARISONS, strict=True):
+        for run in sorted(result.runs, key=lambda r: -r.dt):
+            err = run.position_error[key]
+            worst = err.max(axis=1) if err.size else np.zeros(0)
+            ax.semilogy(run.t, np.maximum(worst, ERROR_FLOOR), lw=1, label=f"dt = {run.dt:g} s")
+        ax.set_title(_TITLES[key], fontsize=10)
+        ax.set_ylabel("position error (m)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle(f"{result.report['scenario']}: position error vs time "
+                 f"(worst robot; zeros drawn at {ERROR_FLOOR:g} m)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_convergence(result: CompareResult, path: Path) -> None:
+    """``convergence.png``: log-log max position error against dt with the fitted orders."""
+    runs = sorted(result.runs, key=lambda r: r.dt)
+    dts = np.array([r.dt for r in runs])
+    order = result.report["convergence_order"]
+    fig, ax = plt.subplots(figsize=(7, 5), dpi=100)
+    series = [("analytic", "analytic_vs_continuous", "o-"),
+              ("engine", "engine_vs_continuous", "s--")]
+    for model, key, style in series:
+        worst = np.array([r.position_error[key].max() if r.steps else 0.0 for r in runs])
+        slope = order[model]
+        label = f"{model} vs continuous" + ("" if slope is None else f" (order {slope:.3f})")
+        ax.loglog(dts, np.maximum(worst, ERROR_FLOOR), style, label=label)
+        if slope is not None:
+            intercept = np.mean(np.log(worst) - slope * np.log(dts))
+            fine = np.geomspace(dts.min(), dts.max(), 20)
+            ax.loglog(fine, np.exp(intercept) * fine**slope, ":", color="grey", lw=1)
+    for key, marker in (("closed_loop", "^"), ("open_loop", "v")):
+        worst = np.array([r.position_error[key].max() if r.steps else 0.0 for r in runs])
+        label = f"engine vs analytic, {key.replace('_', ' ')}"
+        nonzero = worst > 0
+        if not nonzero.any():
+            label += ": exactly 0 at every dt"
+        ax.loglog(dts[nonzero], worst[nonzero], marker, color="grey", alpha=0.7, label=label)
+    ax.set_xlabel("dt (s)")
+    ax.set_ylabel("max position error (m)")
+    ax.set_title(f"{result.report['scenario']}: convergence against continuous time "
+                 "(exact zeros not drawn)", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def write_plots(result: CompareResult, out_dir: Path) -> list[Path]:
+    """Write the three PNGs into ``out_dir``; returns their paths."""
+    targets = [(plot_paths, out_dir / "paths.png"),
+               (plot_error_vs_time, out_dir / "error_vs_time.png"),
+               (plot_convergence, out_dir / "convergence.png")]
+    for plot, target in targets:
+        plot(result, target)
+    return [target for _, target in targets]

@@ -1,0 +1,251 @@
+"""Frames, video and re-rendering of a recorded run; the renderer benchmark.
+
+:func:`render_run` draws a run directory's recording (no re-simulation) into
+``frames/frame_000000.png``..., ``animation.mp4`` or ``animation.gif``.
+``robotarena run --video/--frames`` and ``robotarena render`` both call it, so
+their frames are identical by construction. Frame times follow
+:mod:`robotarena.scenarios.run.recording` (``ceil(duration * fps)`` frames).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import re
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.report.writers import (
+    FrameWriter,
+    GifWriter,
+    Mp4Writer,
+    PngFrameWriter,
+    RGBFrame,
+)
+from robotarena.scenarios.run.recording import RunRecording
+from robotarena.world.render import Renderer
+from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
+from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
+
+FORMATS = ("mp4", "gif", "png")
+_SIZE_RE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"800x600"`` -> ``(800, 600)``; anything else is a UserError saying what is allowed.
+
+    >>> parse_size("640x480")
+    (640, 480)
+    """
+    match = _SIZE_RE.match(text)
+    if not match or int(match.group(1)) <= 0 or int(match.group(2)) <= 0:
+        raise UserError(f"--size {text!r} is not allowed; use WxH with positive integers, "
+                        "e.g. 800x600")  # fmt: skip
+    return (int(match.group(1)), int(match.group(2)))
+
+
+def check_fps(fps: float) -> float:
+    """``fps`` if it is a finite number > 0, else a UserError."""
+    if not (isinstance(fps, int | float) and math.isfinite(fps) and fps > 0):
+        raise UserError(f"--fps {fps!r} is not allowed; use a number of frames per second > 0")
+    return float(fps)
+
+
+def check_format(fmt: str) -> str:
+    """``fmt`` if it is one of mp4, gif, png, else a UserError."""
+    if fmt not in FORMATS:
+        raise UserError(f"--format {fmt!r} is not allowed; use one of {', '.join(FORMATS)}")
+    return fmt
+
+
+def writable_dir(path: Path) -> Path:
+    """Create ``path`` if needed and check that files can be written there (UserError if not)."""
+    if path.exists() and not path.is_dir():
+        raise UserError(f"cannot write output to {path}: it exists and is not a directory")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        raise UserError(f"cannot write output to {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def _make_writers(out: Path, fmt: str, frames: bool, fps: float) -> list[FrameWriter]:
+    writers: list[FrameWriter] = []
+    try:
+        if fmt == "png" or frames:
+            writers.append(PngFrameWriter(out / "frames"))
+        if fmt == "mp4":
+            writers.append(Mp4Writer(out / "animation.mp4", fps))
+        elif fmt == "gif":
+            writers.append(GifWriter(out / "animation.gif", fps))
+    except OSError as exc:
+        raise UserError(f"cannot write output to {out}: {exc}") from None
+    return writers
+
+
+def write_frames(
+    draw: Callable[[int], RGBFrame],
+    count: int,
+    writers: Sequence[FrameWriter],
+    *,
+    progress: bool = True,
+    label: str = "rendering",
+) -> float:
+    """Draw frames ``0..count-1`` with ``draw(k)`` into every writer; returns frames per second.
+
+    A writer that fails raises a UserError that says how many frames were written and where.
+    """
+    start = time.perf_counter()
+    done = 0
+
+    def rate() -> str:
+        elapsed = time.perf_counter() - start
+        return f"{done / elapsed:.0f} frames/s" if elapsed > 0 and done else ""
+
+    bar: Any = click.progressbar(length=count, label=label, file=sys.stderr,
+                            item_show_func=lambda _: rate())  # fmt: skip
+    with bar if progress else _NoBar() as shown:
+        for k in range(count):
+            frame = draw(k)
+            for writer in writers:
+                try:
+                    writer.write(frame)
+                except Exception as exc:
+                    _fail(writer, writers, k, count, exc)
+            done = k + 1
+            if progress:
+                shown.update(1, current_item=k)
+    for writer in writers:
+        try:
+            writer.close()
+        except Exception as exc:
+            _fail(writer, writers, count, count, exc)
+    elapsed = time.perf_counter() - start
+    return count / elapsed if elapsed > 0 else math.inf
+
+
+class _NoBar:
+    def __enter__(self) -> _NoBar:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        return None
+
+    def update(self, n: int, current_item: object = None) -> None:
+        return None
+
+
+def _fail(failed: FrameWriter, writers: Sequence[FrameWriter], k: int, count: int,
+          exc: Exception) -> None:  # fmt: skip
+    for writer in writers:
+        if writer is not failed:
+            with contextlib.suppress(Exception):  # already failing: report the first error
+                writer.close()
+    kept = [f"{w.count} {w.label} frames in {w.target}" for w in writers if w.paths and w.count]
+    left = "; kept what was written: " + ", ".join(kept) if kept else "; nothing was written"
+    raise UserError(f"{failed.label} encoder failed at frame {k} of {count}: {exc}{left}") from exc
+
+
+def render_run(
+    run_dir: Path,
+    *,
+    fps: float | None,
+    size: tuple[int, int] | None,
+    fmt: str,
+    frames: bool,
+    t_from: float | None,
+    t_to: float | None,
+    out_dir: Path | None = None,
+    progress: bool = True,
+) -> list[Path]:
+    """Render the recording in ``run_dir``; returns the files written.
+
+    ``fmt`` mp4 -> ``animation.mp4``, gif -> ``animation.gif``, png -> ``frames/``;
+    ``frames`` also writes the PNG frames with mp4/gif. ``fps`` and ``size`` (px)
+    default to the scenario's ``render`` section; ``t_from``/``t_to`` (s) narrow
+    the span. Output goes to ``out_dir`` (default ``run_dir``).
+    """
+    check_format(fmt)
+    if fps is not None:
+        check_fps(fps)
+    if size is not None and (len(size) != 2 or min(size) <= 0):
+        raise UserError(f"--size {size!r} is not allowed; use WxH with positive integers")
+    recording = RunRecording(run_dir)
+    style = recording.style(fps, size)
+    times = recording.frame_times(style.fps, t_from, t_to)
+    try:
+        renderer = Renderer(recording.scene(), style)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    out = writable_dir(Path(out_dir) if out_dir is not None else Path(run_dir))
+    writers = _make_writers(out, fmt, frames, style.fps)
+
+    def draw(k: int) -> RGBFrame:
+        state = recording.frame_state(float(times[k]), style.trail, style.flash)
+        renderer.draw(state)
+        return renderer.rgb()
+
+    rate = write_frames(draw, times.size, writers, progress=progress,
+                        label=f"rendering {times.size} frames")  # fmt: skip
+    written = [p for w in writers for p in w.paths]
+    if progress:
+        targets = ", ".join(str(w.target) for w in writers)
+        click.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
+                   err=True)  # fmt: skip
+    return written
+
+
+def synthetic_scene(n_robots: int, arena: float = 10.0) -> RenderScene:
+    """A square arena ``arena`` m wide with ``n_robots`` robots (radius 0.15 m), for benchmarks."""
+    looks = tuple(RobotLook(f"r{i}", DEFAULT_PALETTE[i % len(DEFAULT_PALETTE)], 0.15)
+                  for i in range(n_robots))  # fmt: skip
+    return RenderScene((arena, arena), (), looks)
+
+
+def render_benchmark(
+    n_robots: int, frames: int, size: tuple[int, int] = (800, 800), fmt: str = "mp4"
+) -> float:
+    """Frames per second of drawing plus encoding ``frames`` frames of ``n_robots`` robots.
+
+    Robots circle at random centres (seeded generator) with 1 s trails and targets;
+    ``fmt`` mp4 encodes to a temporary MP4, png writes temporary PNG frames.
+    """
+    if n_robots < 1 or frames < 1:
+        raise ValueError(
+            f"render_benchmark: n_robots={n_robots}, frames={frames}; both must be >= 1"
+        )
+    check_format(fmt)
+    fps, trail_ticks = 30.0, 30
+    rng = np.random.default_rng(0)
+    scene = synthetic_scene(n_robots)
+    style = RenderStyle(fps=fps, size=size, trail=1.0)
+    renderer = Renderer(scene, style)
+    cx, cy = rng.uniform(1.5, 8.5, n_robots), rng.uniform(1.5, 8.5, n_robots)
+    radius, omega = rng.uniform(0.3, 1.2, n_robots), rng.uniform(0.3, 1.0, n_robots)
+    phase = rng.uniform(0, 2 * np.pi, n_robots)
+    ages = np.arange(trail_ticks, -1, -1) / fps
+
+    def draw(k: int) -> RGBFrame:
+        t = k / fps
+        angle = phase + omega * (t - ages)[:, None]
+        x, y = cx + radius * np.cos(angle), cy + radius * np.sin(angle)
+        lead = phase + omega * (t + 0.3)
+        state = FrameState(t, x[-1], y[-1], angle[-1] + np.pi / 2,
+                           cx + radius * np.cos(lead), cy + radius * np.sin(lead), x, y, ages)
+        renderer.draw(state)
+        return renderer.rgb()
+
+    with tempfile.TemporaryDirectory() as tmp:
+        writers = _make_writers(Path(tmp), fmt, False, fps)
+        return write_frames(draw, frames, writers, progress=False)
+

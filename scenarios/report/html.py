@@ -1,0 +1,74 @@
+"""Small HTML builders for self-contained reports: escaped text, tables, embedded PNG images.
+
+Everything is inline (CSS in a ``<style>`` element, images as
+``data:image/png;base64`` URIs), so a report opens offline and can be mailed as one file.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+from collections.abc import Sequence
+from html import escape
+
+CSS = """
+body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
+       max-width: 1100px; padding: 0 1em; color: #1b1b1b; }
+h1 { margin-bottom: 0.2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ddd; }
+table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; display: block;
+        overflow-x: auto; max-width: 100%; }
+th, td { border: 1px solid #d0d0d0; padding: 0.25em 0.6em; text-align: left; }
+th { background: #f3f3f3; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+figure { display: inline-block; margin: 0.5em 1em 0.5em 0; vertical-align: top; }
+figure img { max-width: 100%; border: 1px solid #eee; }
+figcaption { font-size: 0.85em; color: #555; }
+.swatch { display: inline-block; width: 0.9em; height: 0.9em; margin-right: 0.4em;
+          border-radius: 50%; vertical-align: middle; }
+.note { color: #555; font-size: 0.9em; }
+"""
+
+
+def cell(value: object, digits: int = 4) -> str:
+    """A table cell: numbers right-aligned with ``digits`` significant digits, None as a dash."""
+    if value is None:
+        return "<td>&ndash;</td>"
+    if isinstance(value, bool):
+        return f"<td>{escape(str(value).lower())}</td>"
+    if isinstance(value, int):
+        return f'<td class="num">{value}</td>'
+    if isinstance(value, float):
+        text = "&ndash;" if math.isnan(value) else escape(f"{value:.{digits}g}")
+        return f'<td class="num">{text}</td>'
+    return f"<td>{escape(str(value))}</td>"
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[object]], *,
+          raw_first: bool = False) -> str:  # fmt: skip
+    """An HTML table; with ``raw_first`` the first column is trusted HTML (already escaped)."""
+    head = "".join(f"<th>{escape(h)}</th>" for h in headers)
+    body = []
+    for row in rows:
+        cells = [f"<td>{row[0]}</td>" if raw_first else cell(row[0])]
+        cells += [cell(v) for v in row[1:]]
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+
+
+def image(png: bytes, caption: str, width: int | None = None) -> str:
+    """A figure with the PNG embedded as a base64 data URI."""
+    data = base64.b64encode(png).decode("ascii")
+    size = f' width="{width}"' if width else ""
+    return (f'<figure><img alt="{escape(caption)}"{size} src="data:image/png;base64,{data}">'
+            f"<figcaption>{escape(caption)}</figcaption></figure>")
+
+
+def swatch(color: str, name: str) -> str:
+    """A coloured dot followed by ``name`` (escaped)."""
+    return f'<span class="swatch" style="background:{escape(color)}"></span>{escape(name)}'
+
+
+def page(title: str, body: str) -> str:
+    """A complete HTML5 document."""
+    return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            f"<title>{escape(title)}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}\n"
+            "</body>\n</html>\n")

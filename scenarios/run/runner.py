@@ -1,0 +1,288 @@
+"""Run a scenario into a run directory: trajectory, events, summary, resolved scenario.
+
+The directory is written under a temporary name beside the target and renamed
+when complete. An interruption (Ctrl-C, SIGTERM), a diverging simulation or a
+crash still closes the recorders, writes ``summary.json`` with what happened,
+and renames the directory, so nothing recorded is lost.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import shutil
+import signal
+import sys
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from types import FrameType
+from typing import Any
+
+import numpy as np
+
+from robotarena.control import Path2D
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.progress import draw_progress
+from robotarena.scenarios.run.simulation import MODELS, Simulation
+from robotarena.world import partner_name
+from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
+
+STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
+                Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
+
+
+@dataclass
+class RunResult:
+    """What a finished run reports."""
+
+    run_dir: Path
+    status: str
+    summary: dict[str, Any]
+    message: str = ""
+
+
+def versions() -> dict[str, str]:
+    """Versions of the pieces that decide a run's numbers."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"python": platform.python_version()}
+    for dist in ("robotarena", "pymunk", "numpy", "pyarrow"):
+        try:
+            out[dist] = version(dist)
+        except PackageNotFoundError:
+            out[dist] = "unknown"
+    return out
+
+
+def prepare_out_dir(out: Path, force: bool) -> Path:
+    """Check the target and return a fresh temporary directory beside it."""
+    if out.exists() and (not out.is_dir() or any(out.iterdir())) and not force:
+        raise UserError(f"output directory {out} exists and is not empty; "
+                        "use --force to replace it or --out to choose another")
+    parent = out.parent if str(out.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create {parent}: {exc.strerror}") from None
+    if not os.access(parent, os.W_OK):
+        raise UserError(f"output directory {parent} is not writable")
+    tmp = parent / f".{out.name}.partial-{os.getpid()}"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir()
+    return tmp
+
+
+def finish_out_dir(tmp: Path, out: Path) -> None:
+    """Move the completed temporary directory to its final name."""
+    if out.exists():
+        if out.is_dir():
+            shutil.rmtree(out)
+        else:
+            out.unlink()
+    tmp.rename(out)
+
+
+class StopFlag:
+    """Set by SIGINT/SIGTERM; the run loop checks it each step."""
+
+    def __init__(self) -> None:
+        self.reason = ""
+
+    def __bool__(self) -> bool:
+        return bool(self.reason)
+
+
+@contextmanager
+def stop_on_signals(flag: StopFlag) -> Iterator[None]:
+    """Turn SIGINT and SIGTERM into ``flag`` while the block runs (main thread only)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, _frame: FrameType | None) -> None:
+        flag.reason = signal.Signals(signum).name
+
+    old = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, previous in old.items():
+            signal.signal(sig, previous)
+
+
+class Progress:
+    """A one-line progress report on stderr: simulated time and real-time factor."""
+
+    def __init__(self, duration: float, enabled: bool) -> None:
+        self.duration = duration
+        self.enabled = enabled and sys.stderr.isatty()
+        self.start = time.perf_counter()
+        self.last = self.start
+
+    def update(self, t: float, done: int, n: int, force: bool = False) -> None:
+        """Redraw at most a few times a second (or when ``force``)."""
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if not force and now - self.last < 0.25:
+            return
+        self.last = now
+        wall = max(now - self.start, 1e-9)
+        frac = t / self.duration if self.duration > 0 else 1.0
+        draw_progress(frac, f"t = {t:8.3f} / {self.duration:.3f} s  "
+                      f"real-time x{t / wall:7.2f}  done {done}/{n}", end=force)
+
+
+def _record(rec: TrajectoryRecorder, sim: Simulation) -> None:
+    w = sim.world
+    rec.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
+                       sim.fleet.target_x, sim.fleet.target_y))
+
+
+def _events(ev: EventRecorder, sim: Simulation, change: Any) -> None:
+    names = sim.names
+    t = sim.t
+    for a, b, imp in zip(change.begin_a, change.begin_b, change.begin_impulse, strict=True):
+        ev.add(t, "contact_begin", names[a], partner_name(int(b), names), float(imp))
+    for a, b in zip(change.end_a, change.end_b, strict=True):
+        ev.add(t, "contact_end", names[a], partner_name(int(b), names))
+    if sim.reached.any():
+        for i in np.flatnonzero(sim.reached):
+            ev.add(t, "waypoint_reached", names[i])
+        for i in np.flatnonzero(sim.newly_completed):
+            ev.add(t, "completed", names[i])
+    for i in np.flatnonzero(sim.newly_stalled):
+        ev.add(t, "stalled", names[i])
+
+
+def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
+             message: str) -> dict[str, Any]:
+    m = sim.metrics
+    rms = sim.tracking_error_rms()
+
+    def num(value: float) -> float | None:
+        return None if not math.isfinite(value) else float(value)
+
+    robots = {
+        name: {"status": robot_status[i], "completion_time": num(m.completion_time[i]),
+               "path_length": float(m.path_length[i]), "collisions": int(m.collisions[i]),
+               "tracking_error_rms": num(rms[i]), "max_speed": num(m.max_speed[i])}
+        for i, name in enumerate(sim.names)
+    }
+    run = {"status": status, "message": message, "sim_time": sim.t, "wall_time": wall,
+           "steps": sim.steps, "real_time_factor": sim.t / wall if wall > 0 else None,
+           "seed": sim.scenario.seed, "model": sim.model, "dt": sim.dt,
+           "control_dt": sim.control_dt, "robots": sim.n, "versions": versions()}
+    return {"scenario": sim.scenario.name, "run": run, "robots": robots}
+
+
+def run_status(robot_status: list[str], stopped: str) -> str:
+    """The run's status from its robots' statuses and why the loop stopped."""
+    if stopped:
+        return stopped
+    if all(s == "completed" for s in robot_status):
+        return "completed"
+    if "timed_out" in robot_status:
+        return "timed_out"
+    return "stalled"
+
+
+def record_tick(step: int, ticks_per_step: float) -> int:
+    """Index of the last record tick (every ``1 / rate`` s) at or before physics step ``step``.
+
+    Ticks are scheduled by time, so the mean record rate is exact even when ``1 / rate`` is
+    not a whole number of steps (30 Hz at dt = 1 ms: rows 33 or 34 steps apart, 30 a
+    second); the tolerance keeps ``k / rate`` that falls on a step from rounding down.
+    """
+    return math.floor(step * ticks_per_step + 1e-9)
+
+
+def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool = False,
+                 progress: bool = False,
+                 on_step: Callable[[Simulation], None] | None = None) -> RunResult:
+    """Run a validated scenario and write its run directory at ``out``.
+
+    Returns the run's status; ``interrupted``, ``diverged`` and ``failed`` runs
+    still produce a complete directory with the data recorded so far.
+    """
+    if model not in MODELS:
+        raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
+    try:
+        sim = Simulation(scenario, model)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    tmp = prepare_out_dir(out, force)
+    try:
+        (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
+        traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
+        events = EventRecorder(tmp / "events.csv")
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
+    ticks_per_step = float(scenario.record.rate) * sim.dt
+    total_steps = round(scenario.duration / sim.dt)
+    flag = StopFlag()
+    bar = Progress(scenario.duration, progress)
+    stopped, message = "", ""
+    wall0 = time.perf_counter()
+    recorded_step = -1
+    recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
+    try:
+        with stop_on_signals(flag):
+            _record(traj, sim)
+            recorded_step = 0
+            while sim.steps < total_steps:
+                change = sim.step()
+                if change.begin_a.size or change.end_a.size or sim.path_events:
+                    _events(events, sim, change)
+                problem = sim.divergence()
+                if problem is not None:
+                    stopped, message = "diverged", problem
+                    events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
+                    break
+                tick = record_tick(sim.steps, ticks_per_step)
+                if tick > recorded_tick:
+                    _record(traj, sim)
+                    recorded_step, recorded_tick = sim.steps, tick
+                if on_step is not None:
+                    on_step(sim)
+                if flag:
+                    stopped, message = "interrupted", f"stopped by {flag.reason}"
+                    break
+                if sim.all_done:
+                    break
+                if bar.enabled:
+                    bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
+            if recorded_step != sim.steps:
+                _record(traj, sim)  # the final state, whatever ended the run
+    except KeyboardInterrupt:
+        stopped, message = "interrupted", "stopped by SIGINT"
+    except Exception as exc:  # keep what was recorded and say what happened
+        stopped, message = "failed", f"{type(exc).__name__}: {exc}"
+    finally:
+        statuses = sim.status.copy()
+        traj.close()
+        events.close()
+    bar.update(sim.t, int((statuses != Path2D.ACTIVE).sum()), sim.n, force=True)
+    robot_status = [STATUS_NAMES[int(s)] for s in statuses]
+    if stopped == "diverged":
+        robot_status[sim.diverged_index] = "diverged"
+    status = run_status(robot_status, stopped)
+    wall = time.perf_counter() - wall0
+    summary = _summary(sim, status, wall, robot_status, message)
+    try:
+        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                          encoding="utf-8")
+        finish_out_dir(tmp, out)
+    except OSError as exc:
+        raise UserError(f"run {status}, but finishing {out} failed ({exc.strerror or exc}); "
+                        f"the data recorded so far is in {tmp}") from None
+    return RunResult(out, status, summary, message)

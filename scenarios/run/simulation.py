@@ -1,0 +1,241 @@
+"""One scenario stepping on one model: world + fleet + statuses + metrics.
+
+:class:`Simulation` owns the fixed order of one step (the arena's step is the
+middle of it):
+
+1. every ``control_every``-th step, the fleet maps the state to force and
+   torque (held constant in between: the control rate may be below the
+   physics rate);
+2. the world (engine :class:`~robotarena.world.Arena` or analytic
+   :class:`~robotarena.world.AnalyticWorld`) steps by ``dt``;
+3. metrics and contact begin/end pairs are updated from the new state;
+4. the state is checked for divergence (non-finite, or outside the arena).
+
+Recording and output files are the runner's business (scenarios.runner).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.control import Path2D
+from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.run.fleet import Fleet
+from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
+
+FloatArray = NDArray[np.float64]
+
+MODELS = ("engine", "analytic")
+
+
+@dataclass
+class ContactChange:
+    """Pairs that started or stopped touching in the last step (robot index, partner code)."""
+
+    begin_a: NDArray[np.int64]
+    begin_b: NDArray[np.int64]
+    begin_impulse: FloatArray
+    end_a: NDArray[np.int64]
+    end_b: NDArray[np.int64]
+
+
+@dataclass
+class Metrics:
+    """Per-robot accumulators (arrays of shape (N,))."""
+
+    path_length: FloatArray
+    tracking_sq: FloatArray
+    tracking_steps: int
+    max_speed: FloatArray
+    collisions: NDArray[np.int64]
+    completion_time: FloatArray = field(default_factory=lambda: np.zeros(0))
+
+
+def build_world(scenario: Any, specs: list[RobotSpec], starts: FloatArray, model: str) -> World:
+    """The engine arena or the analytic world for a validated scenario."""
+    size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
+    if model == "engine":
+        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+        return Arena(size, obstacles, specs, starts)
+    if model == "analytic":
+        return AnalyticWorld(size, specs, starts)
+    raise ValueError(f"model {model!r} is not one of {', '.join(MODELS)}")
+
+
+class Simulation:
+    """A validated scenario on one model, advanced one physics step at a time.
+
+    Args:
+        scenario: a validated :class:`robotarena.scenarios.schema.Scenario`.
+        model: ``engine`` (pymunk, collisions) or ``analytic`` (Cart2D).
+        dt: physics step override, s (default: the scenario's).
+    """
+
+    def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None) -> None:
+        self.scenario = scenario
+        self.model = model
+        self.dt = float(dt if dt is not None else scenario.dt)
+        control_dt = scenario.control_dt if dt is None else None
+        self.control_every = 1 if control_dt is None else max(1, round(control_dt / self.dt))
+        self.control_dt = self.dt * self.control_every
+        self.robots = scenario.robots_resolved()
+        self.names = [r.name for r in self.robots]
+        self.specs = [r.spec() for r in self.robots]
+        for spec in self.specs:
+            spec.check_stable(self.dt)
+        self.n = len(self.robots)
+        self.starts = np.array([r.start for r in self.robots], dtype=np.float64).reshape(-1, 3)
+        self.radius = np.array([s.radius for s in self.specs])
+        self.world = build_world(scenario, self.specs, self.starts, model)
+        self.fleet = Fleet(self.robots)
+        self.size = self.world.size
+        self.steps = 0
+        self.diverged_index = -1
+        self.t = 0.0
+        self.force = np.zeros(self.n)
+        self.torque = np.zeros(self.n)
+        self.metrics = Metrics(np.zeros(self.n), np.zeros(self.n), 0, np.zeros(self.n),
+                               np.zeros(self.n, dtype=np.int64), np.full(self.n, np.nan))
+        self._prev_xy = (self.world.x.copy(), self.world.y.copy())
+        self._no_flags = np.zeros(self.n, dtype=bool)
+        self._no_flags.flags.writeable = False
+        none = np.zeros(0, dtype=np.int64)
+        self._no_change = ContactChange(none, none, np.zeros(0), none, none)
+        self._scratch = np.zeros((2, self.n))
+        self.reached = self._no_flags
+        self.newly_completed = self._no_flags
+        self.newly_stalled = self._no_flags
+        self._all_done = not bool((self.fleet.status == Path2D.ACTIVE).any())
+        self._path_events = False
+        # robot i is inside while -r_i <= x_i <= width + r_i (same for y); with the
+        # smallest radius these bounds are sufficient for every robot at once
+        r_min = float(self.radius.min()) if self.n else 0.0
+        self._inside = (-r_min, self.size[0] + r_min, self.size[1] + r_min)
+        empty = self.fleet.status == Path2D.EMPTY
+        self.metrics.completion_time[empty] = 0.0
+
+    @property
+    def status(self) -> NDArray[np.int8]:
+        """Path status per robot (Path2D.ACTIVE / COMPLETED / STALLED / EMPTY)."""
+        return self.fleet.status
+
+    @property
+    def all_done(self) -> bool:
+        """True when no robot is still following its path."""
+        return self._all_done
+
+    @property
+    def path_events(self) -> bool:
+        """True when the last step reached a waypoint or stalled a robot (see ``reached``,
+        ``newly_completed``, ``newly_stalled``)."""
+        return self._path_events
+
+    def step(self) -> ContactChange:
+        """Advance one physics step; return the contacts that began or ended."""
+        self.control_phase()
+        self.world.step(self.dt, self.force, self.torque)
+        return self.finish_step()
+
+    def control_phase(self) -> None:
+        """Step 1: on a control tick, new force and torque and the path flags."""
+        world = self.world
+        self._path_events = False
+        if self.steps % self.control_every == 0:
+            self.force, self.torque = self.fleet.control(
+                self.control_dt, world.x, world.y, world.theta, world.v, world.w)
+            path = self.fleet.path
+            self.reached = path.reached
+            self.newly_completed = path.newly_completed
+            self.newly_stalled = path.newly_stalled
+            # completion needs a reached waypoint; status changes only with these flags
+            reached = path.any_reached
+            stalled = path.any_stalled
+            if reached or stalled:
+                self._path_events = True
+                if reached and self.newly_completed.any():
+                    self.metrics.completion_time[self.newly_completed] = self.t
+                self._all_done = not bool(np.count_nonzero(path.active))
+        else:
+            self.reached = self.newly_completed = self.newly_stalled = self._no_flags
+
+    def finish_step(self) -> ContactChange:
+        """Step 3, after the world stepped: the clock, metrics and contact changes."""
+        self.advance_clock()
+        self.update_metrics()
+        return self.contact_phase()
+
+    def advance_clock(self) -> None:
+        """Count the world step just taken (``steps``, ``t`` in s)."""
+        self.steps += 1
+        self.t = self.steps * self.dt
+
+    def update_metrics(self) -> None:
+        """Accumulate path length, tracking error and peak speed from the new state."""
+        world, m = self.world, self.metrics
+        x, y = world.x, world.y
+        px, py = self._prev_xy
+        dx, dy = self._scratch
+        np.subtract(x, px, out=dx)
+        np.subtract(y, py, out=dy)
+        m.path_length += np.hypot(dx, dy, out=dx)
+        self._prev_xy = (x, y)  # the worlds make fresh state arrays every step
+        ex = np.subtract(x, self.fleet.target_x, out=dx)
+        ey = np.subtract(y, self.fleet.target_y, out=dy)
+        ex *= ex
+        ey *= ey
+        ex += ey
+        m.tracking_sq += ex
+        m.tracking_steps += 1
+        np.maximum(m.max_speed, np.abs(world.v, out=dx), out=m.max_speed)
+
+    def contact_phase(self) -> ContactChange:
+        """The contacts that began or ended in the last world step; counts collisions."""
+        events = self.world.contact_changes()
+        if events.empty:
+            return self._no_change
+        change = ContactChange(events.begin_a, events.begin_b, events.begin_impulse,
+                               events.end_a, events.end_b)
+        if change.begin_a.size:
+            np.add.at(self.metrics.collisions, change.begin_a, 1)
+            robot_b = change.begin_b[change.begin_b >= 0]
+            np.add.at(self.metrics.collisions, robot_b, 1)
+        return change
+
+    def divergence(self) -> str | None:
+        """A message naming the first diverged robot, or None while the state is sound.
+
+        When it returns a message, :attr:`diverged_index` is that robot's index.
+        """
+        world = self.world
+        x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
+        low, high_x, high_y = self._inside
+        # fast path: everyone inside and finite (NaN fails every comparison)
+        if (self.n == 0 or (x.min() >= low and x.max() <= high_x and y.min() >= low
+                            and y.max() <= high_y
+                            and math.isfinite(th.sum() + v.sum() + w.sum()))):
+            return None
+        total = x + y + th + v + w
+        width, height = self.size
+        r = self.radius
+        outside = (x < -r) | (x > width + r) | (y < -r) | (y > height + r)
+        bad = ~np.isfinite(total) | outside
+        if not bad.any():
+            return None
+        index = int(np.flatnonzero(bad)[0])
+        self.diverged_index = index
+        name = self.names[index]
+        if not np.isfinite(total[index]):
+            what = "non-finite state"
+        else:
+            what = f"left the arena at ({x[index]:.4g}, {y[index]:.4g}) m"
+        return f"robot {name!r}: {what} at step {self.steps} (t = {self.t:.6g} s)"
+
+    def tracking_error_rms(self) -> FloatArray:
+        """Root-mean-square distance robot to controller target so far, m."""
+        steps = max(1, self.metrics.tracking_steps)
+        return np.sqrt(self.metrics.tracking_sq / steps)

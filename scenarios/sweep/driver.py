@@ -1,0 +1,237 @@
+"""Parameter sweeps: many runs of one scenario over a grid of overrides.
+
+:func:`run_sweep` validates every run first (nothing is written if any is invalid or the
+Dask scheduler cannot be reached), then executes the runs that are not already finished
+in ``DIR/runs/<run_id>/``, on local processes or a Dask cluster, and writes
+``DIR/results.parquet``, ``DIR/results.csv``, ``DIR/sweep.html`` and ``DIR/sweep.json``
+(what was swept). Re-running the same sweep into the same directory resumes it; Ctrl-C
+stops it with the table of what finished written.
+
+Layout of the sweep directory::
+
+    DIR/sweep.json         scenario, grid, repeat and fixed overrides of the last sweep
+    DIR/results.parquet    one row per run (columns: see sweep_results)
+    DIR/results.csv        the same table as CSV
+    DIR/sweep.html         table and plots of each metric against each swept parameter
+    DIR/runs/<run_id>/     a full run directory per run (scenario.yaml, summary.json, ...)
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from robotarena.scenarios.errors import ScenarioError, UserError
+from robotarena.scenarios.loader import read_raw
+from robotarena.scenarios.sweep.executors import (
+    SweepProgress,
+    connect_scheduler,
+    run_dask,
+    run_local,
+    worker_count,
+)
+from robotarena.scenarios.sweep.grid import GridAxis, RunSpec, parse_grids, plan_runs
+from robotarena.scenarios.sweep.page import write_sweep_html
+from robotarena.scenarios.sweep.results import build_rows, to_table, write_tables
+from robotarena.scenarios.sweep.worker import (
+    VIDEO_NAME,
+    RunOutcome,
+    RunTask,
+    finished_outcome,
+)
+
+MANIFEST = "sweep.json"
+
+
+@dataclass
+class SweepConfig:
+    """A sweep as the command line gives it.
+
+    ``out`` None means ``sweeps/<scenario name>``; ``overrides`` apply to every run
+    before the grid (``--set``, ``--duration``); ``workers`` None means one per
+    available core; ``force`` reruns runs that are already finished.
+    """
+
+    scenario: str
+    grid: Sequence[str]
+    out: Path | None = None
+    repeat: int = 1
+    workers: int | None = None
+    scheduler: str | None = None
+    scheduler_timeout: float = 10.0
+    overrides: Sequence[str] = ()
+    model: str = "engine"
+    video: bool = False
+    force: bool = False
+    progress: bool = True
+
+
+@dataclass
+class SweepResult:
+    """What a sweep did: the table's rows, how many runs ran or were reused, and whether
+    Ctrl-C stopped it."""
+
+    out: Path
+    rows: list[dict[str, Any]]
+    total: int
+    ran: int
+    skipped: int
+    interrupted: bool
+    files: list[Path] = field(default_factory=list)
+
+    @property
+    def counts(self) -> Counter[str]:
+        """Runs in the table per status."""
+        return Counter(row["status"] for row in self.rows)
+
+
+@dataclass
+class SweepPlan:
+    """The validated runs of a sweep and the scenario data they start from."""
+
+    raw: dict[str, Any]
+    label: str
+    name: str
+    axes: list[GridAxis]
+    specs: list[RunSpec]
+
+
+def plan_sweep(config: SweepConfig) -> SweepPlan:
+    """Parse and validate everything; UserError (exit 2) before anything is written."""
+    from robotarena.scenarios.run.runner import MODELS
+
+    if config.model not in MODELS:
+        raise UserError(f"--model {config.model!r} is not one of {', '.join(MODELS)}")
+    axes = parse_grids(config.grid)
+    raw, label = read_raw(config.scenario)
+    specs = plan_runs(raw, label, axes, config.repeat, config.overrides)
+    name = str(raw.get("name", Path(label).stem))
+    return SweepPlan(raw, label, name, axes, specs)
+
+
+def available_cores() -> int:
+    """Cores this process may use (its CPU affinity, e.g. a Slurm allocation), at least 1."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return os.cpu_count() or 1
+
+
+def check_out_dir(out: Path) -> None:
+    """The sweep directory must be new, empty or a previous sweep's, and writable."""
+    if out.exists():
+        if not out.is_dir():
+            raise UserError(f"--out {out} exists and is not a directory")
+        if any(out.iterdir()) and not (out / MANIFEST).exists():
+            raise UserError(f"--out {out} is not empty and holds no sweep ({MANIFEST}); "
+                            "choose a new or empty directory")
+        if not os.access(out, os.W_OK):
+            raise UserError(f"--out {out} is not writable")
+        return
+    parent = out.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not os.access(parent, os.W_OK):
+        raise UserError(f"cannot create --out {out}: {parent} is not writable")
+
+
+def _manifest(config: SweepConfig, plan: SweepPlan) -> dict[str, Any]:
+    return {"scenario": plan.label, "name": plan.name, "grid": list(config.grid),
+            "repeat": config.repeat, "overrides": list(config.overrides),
+            "model": config.model, "runs": len(plan.specs),
+            "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+
+
+def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
+           outcomes: dict[str, RunOutcome]) -> list[RunTask]:
+    """Tasks for the runs to do; finished runs go straight into ``outcomes``."""
+    tasks = []
+    for spec in plan.specs:
+        run_dir = runs_dir / spec.run_id
+        done = None if config.force else finished_outcome(spec.run_id, run_dir,
+                                                          spec.scenario_sha)
+        needs_video = config.video and not (run_dir / VIDEO_NAME).exists()
+        if done is not None and not needs_video:
+            outcomes[spec.run_id] = done
+            continue
+        tasks.append(RunTask(spec.run_id, str(run_dir), plan.raw, plan.label, spec.overrides,
+                             config.model, config.video, render_only=done is not None))
+    return tasks
+
+
+def write_results(out: Path, config: SweepConfig, plan: SweepPlan,
+                  outcomes: dict[str, RunOutcome]) -> tuple[list[dict[str, Any]], list[Path]]:
+    """Write the tables and sweep.html for every run with an outcome (grid order)."""
+    runs_dir = out / "runs"
+    for spec in plan.specs:  # runs finished but not reported (e.g. around a Ctrl-C)
+        if spec.run_id not in outcomes:
+            found = finished_outcome(spec.run_id, runs_dir / spec.run_id, spec.scenario_sha)
+            if found is not None:
+                outcomes[spec.run_id] = found
+    keys = [axis.key for axis in plan.axes]
+    table = to_table(build_rows(plan.specs, outcomes), keys)
+    parquet, csv_path = write_tables(table, out)
+    info = {"scenario": plan.label, "grid": "  ".join(f"--grid {g}" for g in config.grid),
+            "repeat": str(config.repeat),
+            "fixed overrides": ", ".join(config.overrides) or "none",
+            "model": config.model, "written": time.strftime("%Y-%m-%d %H:%M:%S")}
+    rows = table.to_pylist()
+    page = write_sweep_html(out, rows, table.column_names, keys, f"Sweep of {plan.name}", info)
+    return rows, [parquet, csv_path, page]
+
+
+def run_sweep(config: SweepConfig) -> SweepResult:
+    """Validate, execute (resuming) and tabulate a sweep; see the module docstring."""
+    try:
+        plan = plan_sweep(config)
+    except ScenarioError as exc:
+        raise UserError(str(exc)) from None
+    target = config.out if config.out is not None else Path("sweeps") / plan.name
+    check_out_dir(target)
+    if config.scheduler is not None and config.workers is not None:
+        raise UserError("--workers is for local runs; with --scheduler the Dask cluster's "
+                        "workers decide how many runs go at once")
+    workers = config.workers if config.workers is not None else available_cores()
+    if workers < 1:
+        raise UserError(f"--workers must be >= 1, got {workers}")
+    client = (connect_scheduler(config.scheduler, config.scheduler_timeout)
+              if config.scheduler is not None else None)
+    try:
+        if client is not None and worker_count(client) == 0:
+            print(f"note: the Dask cluster at {config.scheduler} has no workers yet; runs "
+                  "start when workers join", file=sys.stderr)
+        out = target.resolve()
+        runs_dir = out / "runs"
+        runs_dir.mkdir(parents=True, exist_ok=True)
+        manifest = json.dumps(_manifest(config, plan), indent=2) + "\n"
+        (out / MANIFEST).write_text(manifest, encoding="utf-8")
+        outcomes: dict[str, RunOutcome] = {}
+        tasks = _tasks(config, plan, runs_dir, outcomes)
+        skipped = len(outcomes)
+        bar = SweepProgress(len(plan.specs), skipped, config.progress)
+
+        def on_outcome(outcome: RunOutcome) -> None:
+            outcomes[outcome.run_id] = outcome
+            bar.add(outcome)
+
+        interrupted = False
+        try:
+            if tasks and client is not None:
+                interrupted = run_dask(client, tasks, on_outcome)
+            elif tasks:
+                interrupted = run_local(tasks, min(workers, len(tasks)), on_outcome)
+        except KeyboardInterrupt:
+            interrupted = True
+        bar.draw(end=True)
+        ran = len(outcomes) - skipped
+        rows, files = write_results(out, config, plan, outcomes)
+    finally:
+        if client is not None:
+            client.close()
+    return SweepResult(out, rows, len(plan.specs), ran, skipped, interrupted, files)

@@ -1,0 +1,196 @@
+"""Where sweep runs execute: local worker processes or a Dask distributed cluster.
+
+Both executors take the same :class:`~robotarena.scenarios.sweep.worker.RunTask` list and
+report each :class:`~robotarena.scenarios.sweep.worker.RunOutcome` through a callback
+as soon as it arrives. Both return True when Ctrl-C stopped them early; every run that
+finished before that has been reported.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import secrets
+import signal
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.progress import draw_progress
+from robotarena.scenarios.sweep.worker import RunOutcome, RunTask, execute_run, ignore_sigint
+
+OnOutcome = Callable[[RunOutcome], None]
+
+INSTALL_HINT = "pip install 'robotarena[cluster]'"
+
+
+class SweepProgress:
+    """One status line on stderr: runs done of total, failed, estimated time left.
+
+    Drawn only when ``enabled`` and stderr is a terminal. ``skipped`` runs (already
+    finished) count as done but not towards the rate used for the estimate.
+    """
+
+    def __init__(self, total: int, skipped: int, enabled: bool) -> None:
+        self.total = total
+        self.done = skipped
+        self.skipped = skipped
+        self.failed = 0
+        self.enabled = enabled and sys.stderr.isatty()
+        self.start = time.perf_counter()
+        self.draw()
+
+    def add(self, outcome: RunOutcome) -> None:
+        """Count one finished run and redraw."""
+        self.done += 1
+        if outcome.status in ("failed", "diverged"):
+            self.failed += 1
+        self.draw()
+
+    def eta(self) -> str:
+        """Estimated time left as ``h:mm:ss``, from the rate of the runs done so far."""
+        ran = self.done - self.skipped
+        if ran <= 0:
+            return "--:--"
+        left = (time.perf_counter() - self.start) / ran * (self.total - self.done)
+        minutes, seconds = divmod(int(left + 0.5), 60)
+        hours, minutes = divmod(minutes, 60)
+        return f"{hours}:{minutes:02d}:{seconds:02d}"
+
+    def draw(self, end: bool = False) -> None:
+        """Redraw the line (and end it with a newline when ``end``)."""
+        if not self.enabled:
+            return
+        frac = self.done / self.total if self.total else 1.0
+        draw_progress(frac, f"{self.done}/{self.total} runs  failed/diverged {self.failed}  "
+                      f"ETA {self.eta()} ", end=end)
+
+
+def _failed(task: RunTask, exc: BaseException, where: str) -> RunOutcome:
+    return RunOutcome(task.run_id, "failed", f"{where}: {type(exc).__name__}: {exc}")
+
+
+def _outcome(fut: Future[RunOutcome], task: RunTask) -> RunOutcome:
+    exc = fut.exception()
+    if exc is None:
+        return fut.result()
+    if isinstance(exc, BrokenProcessPool):
+        return RunOutcome(task.run_id, "failed", "worker process died while running (a crash "
+                          "or out of memory, in this run or one running beside it); a re-run "
+                          "of the sweep retries it")
+    return _failed(task, exc, "worker")
+
+
+def _signal_children(pids: Sequence[int], sig: int) -> None:
+    for pid in pids:
+        with contextlib.suppress(OSError):  # already gone
+            os.kill(pid, sig)
+
+
+def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> bool:
+    """Run ``tasks`` on ``workers`` local processes, at most ``workers`` in flight.
+
+    Keeping no queue beyond the busy workers means Ctrl-C leaves nothing half-started:
+    the running runs end as ``interrupted`` (their directories written) and the rest
+    never start. A worker that dies fails the runs in flight; a fresh pool goes on.
+    """
+    if workers < 1:
+        raise UserError(f"--workers must be >= 1, got {workers}")
+    before = {p.pid for p in multiprocessing.active_children()}
+    queue = list(reversed(tasks))
+    running: dict[Future[RunOutcome], RunTask] = {}
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=ignore_sigint)
+    hard_stop = False
+
+    def children() -> list[int]:
+        return [p.pid for p in multiprocessing.active_children()
+                if p.pid is not None and p.pid not in before]
+
+    try:
+        while queue or running:
+            while queue and len(running) < workers:
+                task = queue.pop()
+                running[pool.submit(execute_run, task)] = task
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
+            if broken:
+                done, _ = wait(running)  # every future in flight fails with the pool
+            for fut in done:
+                on_outcome(_outcome(fut, running.pop(fut)))
+            if broken:
+                pool.shutdown(wait=True, cancel_futures=True)
+                pool = ProcessPoolExecutor(max_workers=workers, initializer=ignore_sigint)
+        return False
+    except KeyboardInterrupt:
+        # A terminal's Ctrl-C reached the workers too; a signal sent to this process
+        # alone did not, so pass it on. Running runs stop and write their directories.
+        _signal_children(children(), signal.SIGINT)
+        try:
+            for fut in wait(running).done:
+                on_outcome(_outcome(fut, running.pop(fut)))
+        except KeyboardInterrupt:
+            hard_stop = True
+            _signal_children(children(), signal.SIGKILL)
+        return True
+    finally:
+        pool.shutdown(wait=not hard_stop, cancel_futures=True)
+
+
+def connect_scheduler(address: str, timeout: float) -> Any:
+    """A ``distributed.Client`` connected to ``address``; UserError if that fails in time."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UserError(f"--scheduler needs Dask's 'distributed' package, which is not "
+                        f"installed; install it with: {INSTALL_HINT}") from None
+    if not timeout > 0:
+        raise UserError(f"--scheduler-timeout must be > 0 s, got {timeout!r}")
+    try:
+        return Client(address, timeout=timeout, set_as_default=False)
+    except Exception as exc:
+        detail = " ".join(str(exc).split()) or type(exc).__name__
+        raise UserError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                        f"({detail}); check the address (tcp://HOST:PORT) and that "
+                        "`dask scheduler` is running there") from None
+
+
+def worker_count(client: Any) -> int:
+    """How many workers the cluster has right now."""
+    try:
+        return len(client.scheduler_info().get("workers", {}))
+    except Exception:
+        return 0
+
+
+def run_dask(client: Any, tasks: Sequence[RunTask], on_outcome: OnOutcome) -> bool:
+    """Submit every task to the Dask cluster of ``client`` and report them as they finish.
+
+    On Ctrl-C the runs not yet finished are cancelled; a run already executing on a
+    worker may still complete its directory, which the next (resumed) sweep picks up.
+    """
+    from distributed import as_completed
+
+    token = secrets.token_hex(4)
+    futures = {
+        client.submit(execute_run, task, key=f"robotarena-run-{task.run_id}-{token}",
+                      pure=False, retries=0): task
+        for task in tasks
+    }
+    try:
+        for fut in as_completed(list(futures), loop=client.loop):
+            task = futures[fut]
+            try:
+                outcome = fut.result()
+            except Exception as exc:
+                outcome = _failed(task, exc, "dask")
+            on_outcome(outcome)
+            fut.release()
+        return False
+    except KeyboardInterrupt:
+        client.cancel([f for f in futures if not f.done()])
+        return True
