@@ -8,7 +8,8 @@ the file, the field path, the value and what is allowed.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import copy
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -17,12 +18,17 @@ from pydantic import ValidationError
 
 from robotarena.scenarios.diagnostics import did_you_mean, error_items
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.overrides import apply_overrides, normalized_key
+from robotarena.scenarios.overrides import (
+    apply_overrides,
+    apply_values,
+    check_key,
+    normalized_key,
+)
 from robotarena.scenarios.schema import Scenario
 from robotarena.scenarios.yamlio import parse_yaml
 
-BUILTIN_DIR = Path(__file__).resolve().parent
-"""Where the built-in ``*.yaml`` scenarios ship (the package directory)."""
+BUILTIN_DIR = Path(__file__).resolve().parent / "builtin"
+"""Where the built-in ``*.yaml`` scenarios ship (``scenarios/builtin/`` in the package)."""
 
 
 def builtin_names() -> list[str]:
@@ -98,15 +104,18 @@ def read_raw(source: str | Path) -> tuple[dict[str, Any], str]:
 def scenario_from_dict(
     raw: dict[str, Any], label: str = "<scenario>", overrides: Sequence[str] = ()
 ) -> Scenario:
-    """Validate plain data into a resolved Scenario.
+    """Validate plain data into a resolved Scenario (``raw`` is kept as its ``source``).
 
     ScenarioError lines read ``<label>: <field path>: <message>``; a problem under a key
-    that one of ``overrides`` set says so.
+    that one of ``overrides`` (``key=value`` texts) set says so.
     """
     try:
-        return Scenario.model_validate(raw).resolved()
+        scenario = Scenario.model_validate(raw).resolved()
     except ValidationError as exc:
         items = error_items(exc, Scenario)
+    else:
+        scenario._source = (raw, label)
+        return scenario
     set_keys = [(normalized_key(text), text) for text in overrides]
     lines = []
     for path, message in items:
@@ -120,15 +129,54 @@ def _under(path: str, key: str) -> bool:
     return path == key or path.startswith(key + ".") or path.startswith(key + "[")
 
 
-def load_scenario(source: str | Path, overrides: Sequence[str] = ()) -> Scenario:
+Overrides = Sequence[str] | Mapping[str, Any]
+"""``key=value`` texts as on the command line, or a ``{key: value}`` mapping of plain data."""
+
+
+def _overridden(raw: dict[str, Any], label: str, overrides: Overrides) -> Scenario:
+    if isinstance(overrides, Mapping):
+        data = apply_values(raw, overrides, label=label)
+        texts = [f"{key}={value!r}" for key, value in overrides.items()]
+    else:
+        data = apply_overrides(raw, overrides, label=label) if overrides else raw
+        texts = list(overrides)
+    return scenario_from_dict(data, label, texts)
+
+
+def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides = ()) -> Scenario:
     """Load, override, validate and resolve a scenario.
 
-    ``source`` is a path or a built-in name; ``overrides`` are ``key=value`` strings
-    (``defaults.mass=2``, ``robots[0].path=[[1,1]]``) applied before validation, so their
-    errors read like errors in the file. The result has groups expanded and every default
-    filled in; ``scenario.to_yaml()`` reproduces it exactly.
+    ``source`` is a built-in name (``"crossing"``), a YAML path, or the scenario as a
+    mapping of plain data; ``overrides`` are ``key=value`` strings (``defaults.mass=2``,
+    ``robots[0].path=[[1,1]]``) or a ``{key: value}`` mapping, applied before validation,
+    so their errors read like errors in the file. The result has groups expanded and every
+    default filled in (units SI: m, kg, s, rad); ``scenario.to_yaml()`` reproduces it.
+    Raises :class:`~robotarena.scenarios.errors.ScenarioError` naming the field.
     """
-    raw, label = read_raw(source)
-    if overrides:
-        raw = apply_overrides(raw, overrides, label=label)
-    return scenario_from_dict(raw, label, overrides)
+    if isinstance(source, Mapping):
+        raw, label = copy.deepcopy(dict(source)), "<scenario>"
+    else:
+        raw, label = read_raw(source)
+    return _overridden(raw, label, overrides)
+
+
+def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
+    """A new scenario: ``scenario``'s source data with ``overrides`` set, validated again.
+
+    ``with_overrides(load_scenario("crossing"), {"defaults.mass": 2.0})`` equals
+    ``load_scenario("crossing", ["defaults.mass=2.0"])``: overrides act on the data the
+    scenario was loaded from (its defaults and groups), not on the resolved robots.
+    """
+    source = scenario.source
+    raw, label = source if source is not None else (scenario.resolved_dict(), "<scenario>")
+    return _overridden(raw, label, overrides)
+
+
+def check_override_key(scenario_source: str | Path, key: str) -> None:
+    """Raise ScenarioError unless ``key`` names a field of the scenario (no value needed).
+
+    ``scenario_source`` is a path or a built-in name. For sweeps: check ``--grid`` keys
+    before any run starts.
+    """
+    raw, label = read_raw(scenario_source)
+    check_key(raw, key, label=label)

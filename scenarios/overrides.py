@@ -11,8 +11,7 @@ from __future__ import annotations
 import copy
 import re
 import typing
-from collections.abc import Sequence
-from pathlib import Path
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import yaml
@@ -195,29 +194,46 @@ def apply_overrides(
     """
     if isinstance(overrides, str):
         raise TypeError("overrides must be a sequence of 'key=value' strings, not one string")
-    data = copy.deepcopy(raw)
+    parsed: list[tuple[str, list[PathPart], Any]] = []
     for text in overrides:
         try:
             parts, value = parse_override(text)
         except ValueError as exc:
             raise ScenarioError(f"{label}: --set: {exc}") from None
+        parsed.append((text, parts, value))
+    return _set_all(raw, parsed, label, "--set ")
+
+
+def apply_values(
+    raw: dict[str, Any], values: Mapping[str, Any], label: str = "<scenario>"
+) -> dict[str, Any]:
+    """A copy of ``raw`` with ``{key: value}`` set in order (the Python form of ``--set``).
+
+    ``key`` is a field path as for :func:`apply_overrides` (``defaults.mass``,
+    ``robots[0].path``); ``value`` is plain data (numbers, strings, lists, mappings).
+
+    >>> apply_values({"dt": 0.001}, {"duration": 5.0})
+    {'dt': 0.001, 'duration': 5.0}
+    """
+    parsed: list[tuple[str, list[PathPart], Any]] = []
+    for key, value in values.items():
+        try:
+            parts = parse_key(key)
+        except ValueError as exc:
+            raise ScenarioError(f"{label}: override: {exc}") from None
+        parsed.append((f"{key}={value!r}", parts, copy.deepcopy(value)))
+    return _set_all(raw, parsed, label, "override ")
+
+
+def _set_all(raw: dict[str, Any], parsed: Sequence[tuple[str, list[PathPart], Any]],
+             label: str, origin: str) -> dict[str, Any]:
+    data = copy.deepcopy(raw)
+    for text, parts, value in parsed:
         problem = key_problem(data, parts)
         if problem is not None:
-            raise ScenarioError(f"{label}: --set {text}: {problem}")
+            raise ScenarioError(f"{label}: {origin}{text}: {problem}")
         try:
             _assign(data, parts, value, text)
         except ValueError as exc:
-            raise ScenarioError(f"{label}: --set {text}: {exc}") from None
+            raise ScenarioError(f"{label}: {origin}{text}: {exc}") from None
     return data
-
-
-def check_override_key(scenario_source: str | Path, key: str) -> None:
-    """Raise ScenarioError unless ``key`` names a field of the scenario (no value needed).
-
-    ``scenario_source`` is a path or a built-in name. For sweeps: check ``--grid`` keys
-    before any run starts.
-    """
-    from robotarena.scenarios.loader import read_raw
-
-    raw, label = read_raw(scenario_source)
-    check_key(raw, key, label=label)

@@ -122,6 +122,7 @@ class Scenario(StrictModel):
     record: RecordConfig = Field(default_factory=RecordConfig)
     render: RenderConfig = Field(default_factory=RenderConfig)
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
+    _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _cross_check(self) -> Scenario:
@@ -153,6 +154,23 @@ class Scenario(StrictModel):
     def control_period(self) -> float:
         """The control step, s (``control_dt`` or ``dt``)."""
         return self.dt if self.control_dt is None else self.control_dt
+
+    def __eq__(self, other: object) -> bool:
+        """Equal when every field is: where a scenario was loaded from does not count."""
+        if not isinstance(other, Scenario):
+            return NotImplemented
+        return self.__dict__ == other.__dict__
+
+    __hash__ = None  # type: ignore[assignment]  # fields hold lists: not hashable
+
+    @property
+    def source(self) -> tuple[dict[str, Any], str] | None:
+        """The raw data this scenario was loaded from and its label (file path), if known.
+
+        Set by the loader; :func:`robotarena.scenarios.loader.with_overrides` starts from it,
+        so ``defaults.mass`` or a group's ``count`` can still be changed after loading.
+        """
+        return self._source
 
     def robots_resolved(self) -> list[ResolvedRobot]:
         """Every robot in scenario order: groups expanded, defaults merged, colours chosen."""

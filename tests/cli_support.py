@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from robotarena.scenarios.cli import main
+from robotarena.scenarios.cli.main import main
 
 
 def run_cli(args: list[str], monkeypatch: pytest.MonkeyPatch,

@@ -11,7 +11,8 @@ import pymunk
 import pytest
 from cli_support import run_cli
 
-from robotarena.scenarios.bench import (
+from robotarena.scenarios.bench.stages import STAGES, stage_times, staged_step
+from robotarena.scenarios.bench.suite import (
     RADIUS,
     bench_scenario,
     engine_only_arena,
@@ -19,8 +20,7 @@ from robotarena.scenarios.bench import (
     run_bench,
     seed_robot,
 )
-from robotarena.scenarios.bench_stages import STAGES, stage_times, staged_step
-from robotarena.scenarios.simulation import Simulation
+from robotarena.scenarios.run.simulation import Simulation
 
 KEYS = {"n", "arena", "engine_only", "seed_style", "render_fps", "contacts_per_robot"}
 

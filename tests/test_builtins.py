@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from robotarena.scenarios.loader import builtin_names, load_scenario
-from robotarena.scenarios.runner import run_scenario
+from robotarena.scenarios.run.runner import run_scenario
 
 SHORT = {"swarm": 0.05, "warehouse": 3.0, "seed_path": 3.0}
 

@@ -12,8 +12,8 @@ import pytest
 from PIL import Image
 
 from robotarena.robots.spec import RobotSpec
-from robotarena.scenarios.cli import main
-from robotarena.scenarios.compare import (
+from robotarena.scenarios.cli.main import main
+from robotarena.scenarios.compare.crosscheck import (
     COMPARISONS,
     Poses,
     check_dts,
@@ -25,7 +25,7 @@ from robotarena.scenarios.compare import (
 )
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.simulation import Simulation
+from robotarena.scenarios.run.simulation import Simulation
 
 PNGS = ("paths.png", "error_vs_time.png", "convergence.png")
 

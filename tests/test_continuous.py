@@ -9,14 +9,14 @@ import pytest
 
 from robotarena.robots import EngineCart
 from robotarena.robots.cart2d import CartState, cart2d_step
-from robotarena.scenarios import continuous
-from robotarena.scenarios.compare import convergence_order
-from robotarena.scenarios.continuous import (
+from robotarena.scenarios.compare import continuous
+from robotarena.scenarios.compare.continuous import (
     integrate_zoh,
     integrate_zoh_stepwise,
     phi1,
     phi2,
 )
+from robotarena.scenarios.compare.crosscheck import convergence_order
 
 M, R, B, BETA = 1.0, 0.15, 0.8, 0.8
 IZ = 0.5 * M * R * R

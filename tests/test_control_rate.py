@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from robotarena.control import Path2D
-from robotarena.scenarios.fleet import Fleet
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.runner import run_scenario
-from robotarena.scenarios.simulation import Simulation
+from robotarena.scenarios.run.fleet import Fleet
+from robotarena.scenarios.run.runner import run_scenario
+from robotarena.scenarios.run.simulation import Simulation
 
 
 def _states(sim: Simulation, steps: int) -> list[np.ndarray]:

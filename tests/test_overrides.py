@@ -10,10 +10,9 @@ from typing import Any
 import pytest
 
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.loader import load_scenario, read_raw
+from robotarena.scenarios.loader import check_override_key, load_scenario, read_raw
 from robotarena.scenarios.overrides import (
     apply_overrides,
-    check_override_key,
     parse_key,
     parse_override,
 )

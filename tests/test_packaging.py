@@ -34,7 +34,7 @@ def _modules() -> list[str]:
     for sub in SUBPACKAGES:
         package = importlib.import_module(f"robotarena.{sub}")
         names.append(package.__name__)
-        names += [m.name for m in pkgutil.iter_modules(package.__path__, package.__name__ + ".")]
+        names += [m.name for m in pkgutil.walk_packages(package.__path__, package.__name__ + ".")]
     return sorted(names)
 
 

@@ -16,10 +16,10 @@ import pytest
 from PIL import Image
 from render_support import moving_pair
 
+from robotarena.scenarios import write_report
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.recording import RunRecording
-from robotarena.scenarios.report import write_report
-from robotarena.scenarios.report_plots import contact_intervals, tracking_error
+from robotarena.scenarios.report.plots import contact_intervals, tracking_error
+from robotarena.scenarios.run.recording import RunRecording
 
 CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
                  if Path(p).exists()), None)  # fmt: skip
@@ -155,7 +155,7 @@ def test_compare_report_bad_json(tmp_path: Path) -> None:
 
 def test_report_cli(report: tuple[Path, str], tmp_path: Path) -> None:
     out = tmp_path / "elsewhere" / "r.html"
-    done = subprocess.run([sys.executable, "-c", "from robotarena.scenarios.cli import main; "
+    done = subprocess.run([sys.executable, "-c", "from robotarena.scenarios.cli.main import main; "
                            "main()", "report", str(report[0].parent), "--out", str(out)],
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stderr

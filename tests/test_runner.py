@@ -20,10 +20,10 @@ import pyarrow.parquet as pq
 import pytest
 
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.runner import run_scenario
-from robotarena.scenarios.simulation import Simulation
+from robotarena.scenarios.run.runner import run_scenario
+from robotarena.scenarios.run.simulation import Simulation
 
-ROBOTARENA = [sys.executable, "-c", "from robotarena.scenarios.cli import main; main()"]
+ROBOTARENA = [sys.executable, "-c", "from robotarena.scenarios.cli.main import main; main()"]
 
 
 def _cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
@@ -273,7 +273,7 @@ def test_a_record_rate_that_does_not_divide_the_step_rate_is_kept(tmp_path: Path
 
 def test_write_failure_leaves_nothing_behind(tmp_path: Path,
                                              monkeypatch: pytest.MonkeyPatch) -> None:
-    import robotarena.scenarios.runner as runner
+    import robotarena.scenarios.run.runner as runner
     from robotarena.scenarios.errors import UserError
 
     def broken(*_args: object, **_kwargs: object) -> None:

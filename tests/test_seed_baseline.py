@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from robotarena.scenarios.bench import seed_robot
+from robotarena.scenarios.bench.suite import seed_robot
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.simulation import Simulation
+from robotarena.scenarios.run.simulation import Simulation
 
 
 def test_plain_python_baseline_tracks_the_analytic_model() -> None:

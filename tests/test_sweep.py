@@ -16,11 +16,11 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-from robotarena.scenarios import sweep_exec
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.sweep import SweepConfig, SweepResult, run_sweep
-from robotarena.scenarios.sweep_grid import parse_grid, parse_grids, plan_runs, split_values
-from robotarena.scenarios.sweep_worker import RunTask, execute_run
+from robotarena.scenarios.sweep import executors as sweep_exec
+from robotarena.scenarios.sweep.driver import SweepConfig, SweepResult, run_sweep
+from robotarena.scenarios.sweep.grid import parse_grid, parse_grids, plan_runs, split_values
+from robotarena.scenarios.sweep.worker import RunTask, execute_run
 
 TINY = {
     "name": "tiny",
@@ -179,7 +179,7 @@ def test_a_run_that_raises_comes_back_failed(tiny: Path, tmp_path: Path,
     def broken(*_: Any, **__: Any) -> None:
         raise RuntimeError("solver exploded")
 
-    monkeypatch.setattr("robotarena.scenarios.runner.run_scenario", broken)
+    monkeypatch.setattr("robotarena.scenarios.run.runner.run_scenario", broken)
     raw = yaml.safe_load(tiny.read_text())
     outcome = execute_run(RunTask("x", str(tmp_path / "x"), raw, "tiny", ("defaults.mass=2",)))
     assert outcome.status == "failed"
@@ -222,7 +222,7 @@ def test_a_raising_run_is_recorded_failed_while_the_others_succeed(
         tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """In-process Dask workers see the monkeypatch: the mass=2 runs raise mid-way."""
     distributed = pytest.importorskip("distributed")
-    from robotarena.scenarios import runner
+    from robotarena.scenarios.run import runner
 
     real = runner.run_scenario
 
@@ -311,7 +311,7 @@ def test_dask_scheduler_and_worker_processes_give_the_local_table(
 
 def cli(args: list[str], monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
-    from robotarena.scenarios.cli import main
+    from robotarena.scenarios.cli.main import main
 
     monkeypatch.setattr(sys, "argv", ["robotarena", *args])
     with pytest.raises(SystemExit) as exc:

@@ -11,13 +11,13 @@ import pytest
 from PIL import Image
 from render_support import BLUE, RED, hex_rgb, moving_pair
 
-import robotarena.scenarios.recording as recording_module
-import robotarena.scenarios.recording_contacts as contacts_module
-import robotarena.scenarios.video as video_module
+import robotarena.scenarios.report.frames as video_module
+import robotarena.scenarios.run.contact_points as contacts_module
+import robotarena.scenarios.run.recording as recording_module
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.recording import RunRecording, frame_count
-from robotarena.scenarios.video import parse_size, render_benchmark, render_run
-from robotarena.scenarios.video_writers import Mp4Writer, encode_png
+from robotarena.scenarios.report.frames import parse_size, render_benchmark, render_run
+from robotarena.scenarios.report.writers import Mp4Writer, encode_png
+from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.world.render_scene import default_margin, fit_arena
 
 
@@ -29,7 +29,7 @@ def run(run_dir: Path, **kwargs: object) -> list[Path]:
 
 
 def cli(argv: list[str], monkeypatch: pytest.MonkeyPatch) -> int:
-    from robotarena.scenarios.cli import main
+    from robotarena.scenarios.cli.main import main
 
     monkeypatch.setattr(sys, "argv", ["robotarena", *argv])
     with pytest.raises(SystemExit) as stop:

@@ -40,7 +40,7 @@ def register(app: typer.Typer) -> None:
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     ) -> None:
         """Re-render RUN_DIR from its trajectory, events and scenario into video or frames."""
-        from robotarena.scenarios.report.frames import render_run
+        from robotarena.scenarios.api import render_run
 
         check_format(fmt)
         if fps is not None:
@@ -65,6 +65,6 @@ def register(app: typer.Typer) -> None:
         )] = None,
     ) -> None:
         """Write a self-contained report.html (plots and frames embedded) for RUN_DIR."""
-        from robotarena.scenarios.report.page import write_report
+        from robotarena.scenarios.api import write_report
 
         typer.echo(f"report: {write_report(run_dir, out)}")

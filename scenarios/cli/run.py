@@ -38,8 +38,7 @@ def register(app: typer.Typer) -> None:
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     ) -> None:
         """Run SCENARIO and write trajectory, events, summary and the resolved scenario."""
-        from robotarena.scenarios.loader import load_scenario
-        from robotarena.scenarios.run.runner import run_scenario
+        from robotarena.scenarios.api import load_scenario, run_scenario
 
         overrides = list(set_ or [])
         if duration is not None:
@@ -58,12 +57,12 @@ def register(app: typer.Typer) -> None:
         if result.message:
             typer.echo(result.message, err=True)
         if video or frames:
-            from robotarena.scenarios.report.frames import render_run
+            from robotarena.scenarios.api import render_run
 
             render_run(result.run_dir, fps=fps, size=None, fmt=video_format if video else "png",
                        frames=frames, t_from=None, t_to=None, progress=progress)
         if report:
-            from robotarena.scenarios.report.page import write_report
+            from robotarena.scenarios.api import write_report
 
             typer.echo(f"report: {write_report(result.run_dir)}")
         if result.status in ("failed",):

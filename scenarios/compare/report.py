@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.report.html import image, page, table
+from robotarena.scenarios.report.html import image, page, table, write_page
 
 PLOT_CAPTIONS = {
     "paths.png": "x-y paths of both models (and the continuous-time reference)",
@@ -98,3 +98,10 @@ def compare_report_html(directory: Path) -> str:
         for path in pngs:
             parts.append(image(path.read_bytes(), PLOT_CAPTIONS.get(path.name, path.stem)))
     return page(title, "\n".join(parts))
+
+
+def write_compare_report(directory: Path, out: Path | None = None) -> Path:
+    """Write the report of the compare output in ``directory`` (default ``report.html`` there)."""
+    directory = Path(directory)
+    html = compare_report_html(directory)
+    return write_page(Path(out) if out is not None else directory / "report.html", html)

@@ -157,23 +157,24 @@ def _fail(failed: FrameWriter, writers: Sequence[FrameWriter], k: int, count: in
 
 
 def render_run(
-    run_dir: Path,
+    run_dir: Path | str,
     *,
-    fps: float | None,
-    size: tuple[int, int] | None,
-    fmt: str,
-    frames: bool,
-    t_from: float | None,
-    t_to: float | None,
-    out_dir: Path | None = None,
-    progress: bool = True,
+    fmt: str = "mp4",
+    fps: float | None = None,
+    size: tuple[int, int] | None = None,
+    frames: bool = False,
+    t_from: float | None = None,
+    t_to: float | None = None,
+    out_dir: Path | str | None = None,
+    progress: bool = False,
 ) -> list[Path]:
-    """Render the recording in ``run_dir``; returns the files written.
+    """Render the recording in ``run_dir`` (no re-simulation); returns the files written.
 
     ``fmt`` mp4 -> ``animation.mp4``, gif -> ``animation.gif``, png -> ``frames/``;
-    ``frames`` also writes the PNG frames with mp4/gif. ``fps`` and ``size`` (px)
-    default to the scenario's ``render`` section; ``t_from``/``t_to`` (s) narrow
-    the span. Output goes to ``out_dir`` (default ``run_dir``).
+    ``frames`` also writes the PNG frames with mp4/gif. ``fps`` (frames per simulated
+    second) and ``size`` (width, height in px) default to the scenario's ``render``
+    section; ``t_from``/``t_to`` (s) narrow the span. Output goes to ``out_dir`` (default
+    ``run_dir``); ``progress`` draws a bar on stderr and prints where the files went.
     """
     check_format(fmt)
     if fps is not None:
@@ -203,6 +204,26 @@ def render_run(
         click.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
                    err=True)  # fmt: skip
     return written
+
+
+def render_frame(run: Path | str | RunRecording, t: float | None = None, *,
+                 size: tuple[int, int] | None = None) -> RGBFrame:
+    """One frame of a recorded run as an RGB array of shape (height, width, 3), uint8.
+
+    ``run`` is a run directory or a :class:`RunRecording`; ``t`` (s) picks the recorded tick
+    at or before it (default: the run's last tick); ``size`` (width, height in px) defaults
+    to the scenario's ``render.size``. The pixels equal the frame ``render_run`` writes for
+    that tick, so a notebook can ``plt.imshow`` what a video would show.
+    """
+    recording = run if isinstance(run, RunRecording) else RunRecording(run)
+    style = recording.style(None, size)
+    try:
+        renderer = Renderer(recording.scene(), style)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    when = recording.t_end if t is None else float(t)
+    renderer.draw(recording.frame_state(when, style.trail, style.flash))
+    return renderer.rgb()
 
 
 def synthetic_scene(n_robots: int, arena: float = 10.0) -> RenderScene:

@@ -10,6 +10,9 @@ import base64
 import math
 from collections.abc import Sequence
 from html import escape
+from pathlib import Path
+
+from robotarena.scenarios.errors import UserError
 
 CSS = """
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
@@ -72,3 +75,14 @@ def page(title: str, body: str) -> str:
     return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
             f"<title>{escape(title)}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}\n"
             "</body>\n</html>\n")
+
+
+def write_page(target: Path, html: str) -> Path:
+    """Write ``html`` to ``target`` (creating its folder); a UserError naming it on failure."""
+    target = Path(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(html, encoding="utf-8")
+    except OSError as exc:
+        raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
+    return target

@@ -1,11 +1,11 @@
-"""``report.html``: one self-contained page per run (or per compare output directory).
+"""``report.html``: one self-contained page per run.
 
 A run report holds the scenario's name, description and key parameters, the
 per-robot table from ``summary.json``, plots (trajectories over the arena,
 speeds, force and torque with limits, tracking error, contact timeline) and
 three frames drawn by the renderer: the first, the first contact and the last.
-A directory with ``compare.json`` gets the cross-check report instead
-(:mod:`robotarena.scenarios.compare.report`).
+A compare output directory has its own report (:mod:`robotarena.scenarios.compare.report`);
+:func:`robotarena.scenarios.api.write_report` picks the right one.
 """
 
 from __future__ import annotations
@@ -18,8 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.report.html import image, page, swatch, table
+from robotarena.scenarios.report.html import image, page, swatch, table, write_page
 from robotarena.scenarios.report.writers import encode_png
 from robotarena.scenarios.run.recording import RunRecording
 from robotarena.world.render import Renderer
@@ -37,21 +36,10 @@ ROBOT_COLUMNS = (
 
 
 def write_report(run_dir: Path, out: Path | None = None) -> Path:
-    """Write the report for ``run_dir`` to ``out`` (default ``run_dir/report.html``); its path."""
+    """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``)."""
     run_dir = Path(run_dir)
-    if (run_dir / "compare.json").is_file():
-        from robotarena.scenarios.compare.report import compare_report_html
-
-        html = compare_report_html(run_dir)
-    else:
-        html = run_report_html(RunRecording(run_dir))
-    target = Path(out) if out is not None else run_dir / "report.html"
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(html, encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
-    return target
+    html = run_report_html(RunRecording(run_dir))
+    return write_page(Path(out) if out is not None else run_dir / "report.html", html)
 
 
 def _get(mapping: Any, *keys: str) -> Any:

@@ -176,6 +176,31 @@ class RunRecording:
         self._columns[name] = dense
         return dense
 
+    def trajectory(self) -> dict[str, FloatArray]:
+        """Every numeric column as a (T, N) array, plus ``"t"``: the (T,) tick times, s.
+
+        Rows are the recorded ticks, columns the robots of :attr:`robot_names`; units as in
+        ``trajectory.parquet`` (m, rad, m/s, rad/s, N, N m; world frame).
+        """
+        arrays = {"t": self.ticks.copy()}
+        for name in self.column_names:
+            if name not in ("t", "robot"):
+                arrays[name] = self.column(name).copy()
+        return arrays
+
+    def dataframe(self) -> Any:
+        """``trajectory.parquet`` as a pandas DataFrame (one row per robot per tick).
+
+        Needs pandas, which robotarena does not install; a UserError says so when it is
+        missing.
+        """
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            raise UserError("RunRecording.dataframe() needs pandas (pip install pandas); "
+                            "trajectory() gives the same numbers as numpy arrays") from None
+        return pq.read_table(self._trajectory_path).to_pandas()
+
     # ------------------------------------------------------------------ time
     @property
     def t_start(self) -> float:

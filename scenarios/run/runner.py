@@ -205,14 +205,18 @@ def record_tick(step: int, ticks_per_step: float) -> int:
     return math.floor(step * ticks_per_step + 1e-9)
 
 
-def run_scenario(scenario: Any, out: Path, *, model: str = "engine", force: bool = False,
-                 progress: bool = False,
+def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
+                 force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None) -> RunResult:
-    """Run a validated scenario and write its run directory at ``out``.
+    """Run a loaded scenario and write its run directory at ``out``.
 
-    Returns the run's status; ``interrupted``, ``diverged`` and ``failed`` runs
-    still produce a complete directory with the data recorded so far.
+    ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
+    ``force`` replaces an existing output directory; ``progress`` draws a bar on stderr;
+    ``on_step(sim)`` is called after every physics step. Returns the run's status and
+    summary (times in s); ``interrupted``, ``diverged`` and ``failed`` runs still produce
+    a complete directory with the data recorded so far.
     """
+    out = Path(out)
     if model not in MODELS:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
     try:

@@ -125,6 +125,12 @@ class Simulation:
         return self.fleet.status
 
     @property
+    def pose(self) -> FloatArray:
+        """Every robot's pose now as an (N, 3) array: x (m), y (m), theta (rad), world frame."""
+        world = self.world
+        return np.stack([world.x, world.y, world.theta], axis=1)
+
+    @property
     def all_done(self) -> bool:
         """True when no robot is still following its path."""
         return self._all_done

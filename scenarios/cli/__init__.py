@@ -1,0 +1,1 @@
+"""The ``robotarena`` command line (typer): ``main`` assembles one module per command."""

@@ -1,0 +1,2 @@
+"""Parameter sweeps: the grid of runs, their execution on processes or Dask, the results
+tables and ``sweep.html``."""

@@ -1,0 +1,37 @@
+"""The README's Python API script runs as printed, and does what its comments say."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def python_block(heading: str) -> str:
+    """The first ```python block after the line ``heading`` in the README."""
+    text = README.read_text(encoding="utf-8")
+    start = text.index(f"\n{heading}\n")
+    match = re.search(r"```python\n(.*?)```", text[start:], re.S)
+    assert match is not None, f"no python block under {heading!r}"
+    return match.group(1)
+
+
+def test_python_api_script_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.chdir(tmp_path)
+    code = python_block("## Python API")
+    assert len(code.strip().splitlines()) <= 20
+    namespace: dict[str, object] = {}
+    exec(compile(code, "README.md", "exec"), namespace)  # noqa: S102 - our own README
+    out = capsys.readouterr().out
+    run_dir = tmp_path / "runs" / "crossing-heavy"
+    assert out.startswith("timed_out 3.0 s simulated") or out.startswith("completed")
+    assert (run_dir / "animation.gif").is_file() and (run_dir / "report.html").is_file()
+    image = namespace["image"]
+    assert isinstance(image, np.ndarray) and image.dtype == np.uint8 and image.shape[2] == 3
+    pose = namespace["sim"].pose  # type: ignore[attr-defined]
+    assert pose.shape == (4, 3) and np.isfinite(pose).all()
