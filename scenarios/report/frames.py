@@ -19,8 +19,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-import click
 import numpy as np
+import typer
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.report.writers import (
@@ -112,7 +112,7 @@ def write_frames(
         elapsed = time.perf_counter() - start
         return f"{done / elapsed:.0f} frames/s" if elapsed > 0 and done else ""
 
-    bar: Any = click.progressbar(length=count, label=label, file=sys.stderr,
+    bar: Any = typer.progressbar(length=count, label=label, file=sys.stderr,
                             item_show_func=lambda _: rate())  # fmt: skip
     with bar if progress else _NoBar() as shown:
         for k in range(count):
@@ -201,7 +201,7 @@ def render_run(
     written = [p for w in writers for p in w.paths]
     if progress:
         targets = ", ".join(str(w.target) for w in writers)
-        click.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
+        typer.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
                    err=True)  # fmt: skip
     return written
 
