@@ -60,9 +60,9 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
     run_dir = moving_pair(
         tmp_path_factory.mktemp("rep") / "run",
         obstacles=[{"type": "box", "center": [2.0, 2.0], "size": [0.4, 0.4], "angle": 0.0}],
-        events=[(0.30, "contact_begin", "red", "blue", 0.2), (0.30, "contact_begin", "blue",
-                 "red", 0.2), (0.40, "contact_end", "red", "blue", 0.0),
-                (0.80, "completed", "red", "", 0.0)],
+        events=[(0.30, "contact_begin", "blue", "red", 0.2),  # one row per pair: the later robot
+                (0.40, "contact_end", "blue", "red", 0.0), (0.50, "contact_begin", "red", "wall",
+                 0.1), (0.80, "completed", "red", "", 0.0)],
     )  # fmt: skip
     path = write_report(run_dir)
     return path, path.read_text(encoding="utf-8")
@@ -90,7 +90,7 @@ def test_report_images_are_embedded_pngs_and_nothing_external(report: tuple[Path
     assert len(images) == 3 + 5  # frames: first, first contact, last; five plots
     for data in images:
         assert data.startswith(b"\x89PNG\r\n\x1a\n")
-    assert "first contact: red - blue (t = 0.30 s)" in html
+    assert "first contact: blue - red (t = 0.30 s)" in html
     assert "last frame (t = 1.00 s)" in html
 
 
@@ -109,8 +109,8 @@ def test_contact_intervals_and_tracking_error(report: tuple[Path, str]) -> None:
     path, _ = report
     rec = RunRecording(path.parent)
     spans = contact_intervals(rec)
-    assert spans["red"] == [(0.30, 0.40, "blue")]
-    assert spans["blue"] == [(0.30, 1.0, "red")]  # never ended: lasts to the end of the run
+    assert spans["red"] == [(0.30, 0.40, "blue"), (0.50, 1.0, "wall")]  # both sides of a pair;
+    assert spans["blue"] == [(0.30, 0.40, "red")]  # the wall contact never ended: to the end
     assert np.allclose(tracking_error(rec), 0.05)  # target 5 cm ahead in the test data
 
 

@@ -1,7 +1,9 @@
 """Streaming recorders: the trajectory as Parquet row groups, events as CSV.
 
 Memory stays bounded however long the run: rows are buffered for a fixed
-number of record ticks and then written as one Parquet row group.
+number of record ticks and then written as one Parquet row group. Every column's
+unit and meaning travel in the Parquet schema (field metadata ``unit`` and
+``description``; see :mod:`robotarena.world.data_dictionary` and ``docs/DATA.md``).
 """
 
 from __future__ import annotations
@@ -16,15 +18,37 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from numpy.typing import NDArray
 
+from robotarena.world.data_dictionary import (
+    EVENT_FIELDS,
+    EVENT_KINDS,
+    TRAJECTORY_FIELDS,
+    field_metadata,
+    format_time,
+    schema_metadata,
+    time_decimals,
+)
+
 TRAJECTORY_COLUMNS = ("t", "x", "y", "theta", "v", "w", "force", "torque", "target_x",
                       "target_y")
 """Float64 columns of ``trajectory.parquet`` (besides ``robot``, a string)."""
 
-EVENT_KINDS = ("contact_begin", "contact_end", "waypoint_reached", "completed", "stalled",
-               "diverged")
+EVENT_COLUMNS = tuple(EVENT_FIELDS)
+"""Header of ``events.csv``."""
 
-SCHEMA = pa.schema([("t", pa.float64()), ("robot", pa.string())]
-                   + [(name, pa.float64()) for name in TRAJECTORY_COLUMNS[1:]])
+__all__ = ["EVENT_COLUMNS", "EVENT_KINDS", "SCHEMA", "TRAJECTORY_COLUMNS",
+           "EventRecorder", "TrajectoryRecorder"]
+
+
+def _field(name: str, kind: pa.DataType) -> pa.Field:
+    return pa.field(name, kind, metadata=field_metadata(TRAJECTORY_FIELDS[name]))
+
+
+SCHEMA = pa.schema(
+    [_field("t", pa.float64()), _field("robot", pa.string())]
+    + [_field(name, pa.float64()) for name in TRAJECTORY_COLUMNS[1:]],
+    metadata=schema_metadata("robotarena trajectory: one row per robot per record tick",
+                             TRAJECTORY_FIELDS),
+)
 
 
 class TrajectoryRecorder:
@@ -81,20 +105,27 @@ class TrajectoryRecorder:
 
 
 class EventRecorder:
-    """Appends events to ``events.csv``: t, kind, robot, other, impulse."""
+    """Appends events to ``events.csv``: t, kind, robot, other, impulse.
 
-    def __init__(self, path: Path) -> None:
+    Event times are multiples of the physics step ``dt`` (s); they are written rounded to
+    dt's decimals (``2.558``, not ``2.5580000000000003``). Without ``dt`` they are written
+    as given.
+    """
+
+    def __init__(self, path: Path, dt: float | None = None) -> None:
         self.path = path
+        self._decimals = None if dt is None else time_decimals(dt)
         self._file: IO[str] | None = path.open("w", newline="", encoding="utf-8")
         self._csv = csv.writer(self._file, lineterminator="\n")
-        self._csv.writerow(["t", "kind", "robot", "other", "impulse"])
+        self._csv.writerow(EVENT_COLUMNS)
         self.count = 0
 
     def add(self, t: float, kind: str, robot: str, other: str = "", impulse: float = 0.0) -> None:
         """Record one event at time ``t`` (s); ``impulse`` in N s."""
         if self._file is None:
             raise RuntimeError("EventRecorder is closed")
-        self._csv.writerow([repr(float(t)), kind, robot, other, repr(float(impulse))])
+        when = repr(float(t)) if self._decimals is None else format_time(t, self._decimals)
+        self._csv.writerow([when, kind, robot, other, repr(float(impulse))])
         self.count += 1
 
     def close(self) -> None:

@@ -185,10 +185,11 @@ def tracking_plot(rec: RunRecording) -> bytes:
 
 
 def contact_intervals(rec: RunRecording) -> dict[str, list[tuple[float, float, str]]]:
-    """Per robot, (begin, end, other) of each contact; an open contact lasts to the run's end."""
+    """Per robot, (begin, end, other) of each contact, from both robots' sides of a
+    robot-robot contact; an open contact lasts to the run's end."""
     open_: dict[tuple[str, str], float] = {}
     spans: dict[str, list[tuple[float, float, str]]] = {}
-    for event in rec.events:
+    for event in rec.events_both_sides():
         key = (event.robot, event.other)
         if event.kind == "contact_begin":
             open_.setdefault(key, event.t)

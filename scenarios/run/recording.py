@@ -15,11 +15,9 @@ is a whole number, and the video plays for ``D`` seconds.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +29,7 @@ import yaml
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.contact_points import contact_point
+from robotarena.scenarios.run.events import Event, contact_sides, events_dataframe, load_events
 from robotarena.scenarios.yamlio import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
 from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
@@ -41,17 +40,6 @@ POSE_COLUMNS = ("t", "robot", "x", "y", "theta")
 TIME_TOLERANCE = 1e-9  # s: a frame time this close below a tick still shows that tick
 FRAME_TOLERANCE = 1e-6  # frames: D * fps within this of a whole number counts as whole
 DEFAULT_RADIUS = 0.15  # m, when neither the robot entry nor the defaults give one
-
-
-@dataclass(frozen=True)
-class Event:
-    """One row of ``events.csv``: time (s), kind, robot, other party, impulse (N s)."""
-
-    t: float
-    kind: str
-    robot: str
-    other: str
-    impulse: float
 
 
 def frame_count(duration: float, fps: float) -> int:
@@ -68,25 +56,6 @@ def _read_text(path: Path) -> str:
         return path.read_text(encoding="utf-8")
     except OSError as exc:
         raise UserError(f"cannot read {path}: {exc.strerror or exc}") from None
-
-
-def _load_events(path: Path) -> list[Event]:
-    events: list[Event] = []
-    with path.open(newline="", encoding="utf-8") as handle:
-        reader = csv.DictReader(handle)
-        missing = {"t", "kind", "robot"} - set(reader.fieldnames or ())
-        if missing:
-            raise UserError(f"{path}: header lacks {', '.join(sorted(missing))}; "
-                            "expected t,kind,robot,other,impulse")  # fmt: skip
-        for line, row in enumerate(reader, start=2):
-            try:
-                impulse = float(row.get("impulse") or 0.0)
-                events.append(Event(float(row["t"]), row["kind"], row["robot"] or "",
-                                    row.get("other") or "", impulse))  # fmt: skip
-            except (TypeError, ValueError):
-                raise UserError(f"{path}:{line}: cannot read the event {row!r}") from None
-    events.sort(key=lambda e: e.t)
-    return events
 
 
 class RunRecording:
@@ -110,7 +79,7 @@ class RunRecording:
                 raise UserError(f"not a run directory: missing {name} in {self.run_dir}{hint}")
         self.scenario = self._load_mapping("scenario.yaml")
         self.summary = self._load_mapping("summary.json")
-        self.events = _load_events(self.run_dir / "events.csv")
+        self.events = load_events(self.run_dir / "events.csv")
         self._trajectory_path = self.run_dir / "trajectory.parquet"
         self._columns: dict[str, FloatArray] = {}
         self._load_index()
@@ -315,8 +284,19 @@ class RunRecording:
 
     # ------------------------------------------------------------------ frames
     def contacts(self) -> list[Event]:
-        """The ``contact_begin`` events, in time order."""
+        """The ``contact_begin`` events (one per touching pair), in time order."""
         return [e for e in self.events if e.kind == "contact_begin"]
+
+    def events_both_sides(self) -> list[Event]:
+        """The events with each robot-robot contact also from its other robot's side
+        (see :func:`robotarena.scenarios.run.events.contact_sides`)."""
+        return contact_sides(self.events, set(self.robot_names))
+
+    def events_dataframe(self, both_sides: bool = False) -> Any:
+        """``events.csv`` as a pandas DataFrame; ``both_sides`` adds the mirrored row of
+        each robot-robot contact (and a ``mirrored`` column), so ``robot == name`` selects
+        every contact of that robot. Needs pandas."""
+        return events_dataframe(self.events, set(self.robot_names) if both_sides else None)
 
     def _flash_points(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         if self._flashes is not None:

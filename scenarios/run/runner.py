@@ -30,6 +30,7 @@ from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.world import partner_name
+from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
@@ -167,17 +168,21 @@ def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
              message: str) -> dict[str, Any]:
     m = sim.metrics
     rms = sim.tracking_error_rms()
+    decimals = time_decimals(sim.dt)
 
     def num(value: float) -> float | None:
         return None if not math.isfinite(value) else float(value)
 
+    def step_time(value: float) -> float | None:  # a multiple of dt, without float noise
+        return None if not math.isfinite(value) else float(format_time(value, decimals))
+
     robots = {
-        name: {"status": robot_status[i], "completion_time": num(m.completion_time[i]),
+        name: {"status": robot_status[i], "completion_time": step_time(m.completion_time[i]),
                "path_length": float(m.path_length[i]), "collisions": int(m.collisions[i]),
                "tracking_error_rms": num(rms[i]), "max_speed": num(m.max_speed[i])}
         for i, name in enumerate(sim.names)
     }
-    run = {"status": status, "message": message, "sim_time": sim.t, "wall_time": wall,
+    run = {"status": status, "message": message, "sim_time": step_time(sim.t), "wall_time": wall,
            "steps": sim.steps, "real_time_factor": sim.t / wall if wall > 0 else None,
            "seed": sim.scenario.seed, "model": sim.model, "dt": sim.dt,
            "control_dt": sim.control_dt, "robots": sim.n, "versions": versions()}
@@ -227,7 +232,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     try:
         (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
         traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
-        events = EventRecorder(tmp / "events.csv")
+        events = EventRecorder(tmp / "events.csv", sim.dt)
     except OSError as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None

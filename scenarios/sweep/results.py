@@ -31,6 +31,7 @@ import pyarrow.parquet as pq
 
 from robotarena.scenarios.sweep.grid import RunSpec
 from robotarena.scenarios.sweep.worker import RunOutcome
+from robotarena.world.data_dictionary import FieldDoc, field_metadata, schema_metadata
 
 METRIC_COLUMNS: tuple[tuple[str, Any], ...] = (
     ("robots", pa.int64()),
@@ -44,6 +45,37 @@ METRIC_COLUMNS: tuple[tuple[str, Any], ...] = (
     ("wall_time", pa.float64()),
 )
 """Per-run numbers and their Arrow types."""
+
+RESULT_FIELDS: dict[str, FieldDoc] = {doc.name: doc for doc in (
+    FieldDoc("run_id", "", "the run's id: its parameters, then a hash of them; the run "
+             "directory is runs/<run_id>"),
+    FieldDoc("repeat", "", "repeat number, 0-based (--repeat)"),
+    FieldDoc("seed", "", "the run's seed: the scenario's seed + repeat"),
+    FieldDoc("status", "", "completed, timed_out, stalled, diverged, interrupted or failed"),
+    FieldDoc("robots", "", "number of robots"),
+    FieldDoc("robots_completed", "", "robots that reached their last waypoint"),
+    FieldDoc("completion_time_mean", "s", "mean completion time over the robots that "
+             "completed"),
+    FieldDoc("completion_time_max", "s", "when the last robot completed; empty unless all did"),
+    FieldDoc("collisions", "", "contacts begun, summed over robots (a robot-robot contact "
+             "counts for both robots)"),
+    FieldDoc("tracking_error_rms_mean", "m", "mean over robots of the RMS distance from the "
+             "robot to its tracked target point"),
+    FieldDoc("path_length_mean", "m", "mean distance driven per robot"),
+    FieldDoc("sim_time", "s", "simulated time of the run"),
+    FieldDoc("wall_time", "s", "wall-clock time the simulation took (for a run that failed "
+             "before simulating, the time until it failed)"),
+    FieldDoc("run_dir", "", "the run directory, relative to the sweep directory"),
+    FieldDoc("message", "", "the error or reason of a failed, diverged or interrupted run"),
+)}
+"""Meaning and unit of each fixed column of the results table (parameter columns aside)."""
+
+
+def parameter_doc(key: str) -> FieldDoc:
+    """The doc of a swept parameter's column (named by its --grid key)."""
+    return FieldDoc(key, "", f"the swept scenario field {key} (--grid); its unit is that "
+                    "field's (list and mapping values are JSON text)")
+
 
 PLOTTED_METRICS = ("completion_time_mean", "completion_time_max", "collisions",
                    "tracking_error_rms_mean", "wall_time")
@@ -125,8 +157,9 @@ def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Ta
     fields = []
 
     def add(name: str, kind: Any, values: list[Any]) -> None:
+        doc = RESULT_FIELDS.get(name) or parameter_doc(name)
         columns[name] = pa.array(values, type=kind)
-        fields.append(pa.field(name, kind))
+        fields.append(pa.field(name, kind, metadata=field_metadata(doc)))
 
     add("run_id", pa.string(), [r["run_id"] for r in rows])
     for key in param_keys:
@@ -141,7 +174,10 @@ def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Ta
         add(name, kind, [r[name] for r in rows])
     add("run_dir", pa.string(), [r["run_dir"] for r in rows])
     add("message", pa.string(), [r["message"] for r in rows])
-    return pa.Table.from_pydict(columns, schema=pa.schema(fields))
+    docs = {f.name: RESULT_FIELDS.get(f.name) or parameter_doc(f.name) for f in fields}
+    what = "robotarena sweep results: one row per run"
+    return pa.Table.from_pydict(columns, schema=pa.schema(fields,
+                                metadata=schema_metadata(what, docs)))
 
 
 def _csv_cell(value: Any) -> Any:

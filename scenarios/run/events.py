@@ -1,0 +1,98 @@
+"""``events.csv`` read back, and contact events seen from either robot's side.
+
+``events.csv`` has one row per event (columns and kinds:
+:mod:`robotarena.world.data_dictionary`, ``docs/DATA.md``). A contact between two robots is
+one physical event, so it is one row: ``robot`` is the robot later in the scenario's
+order, ``other`` the earlier one. Counting rows therefore counts contacts, while every
+robot's own view (``robot == name``, as in ``summary.json``'s per-robot ``collisions``)
+comes from :func:`contact_sides`, which adds the mirrored row of each robot-robot contact.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Collection, Iterable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from robotarena.scenarios.errors import UserError
+from robotarena.world.recorder import EVENT_COLUMNS
+
+CONTACT_KINDS = frozenset({"contact_begin", "contact_end"})
+
+
+@dataclass(frozen=True)
+class Event:
+    """One row of ``events.csv``: time (s), kind, robot, other party, impulse (N s).
+
+    ``mirrored`` is True for a row made by :func:`contact_sides` (not in the file).
+    """
+
+    t: float
+    kind: str
+    robot: str
+    other: str
+    impulse: float
+    mirrored: bool = False
+
+
+def load_events(path: Path) -> list[Event]:
+    """The rows of ``events.csv`` at ``path`` in time order (UserError naming a bad line)."""
+    events: list[Event] = []
+    try:
+        with path.open(newline="", encoding="utf-8") as handle:
+            reader = csv.DictReader(handle)
+            missing = {"t", "kind", "robot"} - set(reader.fieldnames or ())
+            if missing:
+                raise UserError(f"{path}: header lacks {', '.join(sorted(missing))}; "
+                                f"expected {','.join(EVENT_COLUMNS)}")  # fmt: skip
+            for line, row in enumerate(reader, start=2):
+                try:
+                    impulse = float(row.get("impulse") or 0.0)
+                    events.append(Event(float(row["t"]), row["kind"], row["robot"] or "",
+                                        row.get("other") or "", impulse))  # fmt: skip
+                except (TypeError, ValueError):
+                    raise UserError(f"{path}:{line}: cannot read the event {row!r}") from None
+    except OSError as exc:
+        raise UserError(f"cannot read {path}: {exc.strerror or exc}") from None
+    events.sort(key=lambda e: e.t)
+    return events
+
+
+def contact_sides(events: Iterable[Event], robots: Collection[str]) -> list[Event]:
+    """Every event, plus the mirrored row of each contact between two robots (``robots``).
+
+    Afterwards each robot's contacts are exactly the rows with ``robot`` equal to its name,
+    so ``sum(e.kind == "contact_begin" and e.robot == r)`` is ``summary.json``'s
+    ``collisions`` of robot ``r``. Time order is kept (a mirrored row follows its original).
+
+    >>> rows = [Event(0.5, "contact_begin", "b", "a", 0.2), Event(0.5, "contact_begin", "b",
+    ...         "wall", 0.1)]
+    >>> [(e.robot, e.other, e.mirrored) for e in contact_sides(rows, {"a", "b"})]
+    [('b', 'a', False), ('a', 'b', True), ('b', 'wall', False)]
+    """
+    out: list[Event] = []
+    for event in events:
+        out.append(event)
+        if event.kind in CONTACT_KINDS and event.other in robots and not event.mirrored:
+            out.append(replace(event, robot=event.other, other=event.robot, mirrored=True))
+    return out
+
+
+def events_dataframe(events: Iterable[Event], robots: Collection[str] | None = None) -> Any:
+    """The events as a pandas DataFrame (columns t, kind, robot, other, impulse).
+
+    With ``robots`` (the robot names), robot-robot contacts appear from both sides and a
+    ``mirrored`` column marks the added rows; pandas must be installed (UserError if not).
+    """
+    try:
+        import pandas as pd
+    except ImportError:
+        raise UserError("events as a DataFrame need pandas (pip install pandas); "
+                        "RunRecording.events gives the same rows as Python objects") from None
+    rows = list(events) if robots is None else contact_sides(events, robots)
+    columns = list(EVENT_COLUMNS) + ([] if robots is None else ["mirrored"])
+    data = {name: [getattr(e, name) for e in rows] for name in columns}
+    frame = pd.DataFrame(data, columns=columns)
+    return frame.astype({"t": "float64", "impulse": "float64"})
