@@ -183,15 +183,23 @@ def test_missing_scenario_file_exits_2(tmp_path: Path, monkeypatch: pytest.Monke
     assert list(tmp_path.iterdir()) == []
 
 
-def test_non_empty_out_needs_force(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                   capsys: pytest.CaptureFixture[str]) -> None:
+def test_non_empty_out_needs_force_and_a_user_directory_is_never_replaced(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "cmp"
     out.mkdir()
     (out / "keep.txt").write_text("mine")
     args = ["compare", "seed_trajectory", "--duration", "0.05", "--dt", "1e-3", "--out",
             str(out)]
+    assert _cli(monkeypatch, *args, "--force") == 2
+    assert "robotarena did not write it" in capsys.readouterr().err
+    assert [p.name for p in out.iterdir()] == ["keep.txt"]
+    (out / "keep.txt").unlink()
+    assert _cli(monkeypatch, *args) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted([".robotarena", "compare.json",
+                                                            *PNGS])
     assert _cli(monkeypatch, *args) == 2
     assert "--force" in capsys.readouterr().err
-    assert (out / "keep.txt").read_text() == "mine"
     assert _cli(monkeypatch, *args, "--force") == 0
-    assert sorted(p.name for p in out.iterdir()) == sorted(["compare.json", *PNGS])
+    assert sorted(p.name for p in out.iterdir()) == sorted([".robotarena", "compare.json",
+                                                            *PNGS])

@@ -207,16 +207,24 @@ def test_cli_run_bad_input_exits_2_and_writes_nothing(
     assert list(tmp_path.iterdir()) == []
 
 
-def test_existing_directory_is_refused_unless_forced(tmp_path: Path) -> None:
+def test_a_run_directory_is_replaced_only_with_force_and_a_user_directory_never(
+        tmp_path: Path) -> None:
     out = tmp_path / "run"
-    out.mkdir()
-    (out / "keep.txt").write_text("x")
-    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.5")
+    assert _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.2").returncode == 0
+    first = (out / "summary.json").read_text()
+    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.3")
     assert proc.returncode == 2 and "--force" in proc.stderr
-    assert (out / "keep.txt").exists()
-    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.5", "--force")
+    assert (out / "summary.json").read_text() == first
+    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.3", "--force")
     assert proc.returncode == 0, proc.stderr
-    assert not (out / "keep.txt").exists() and (out / "summary.json").exists()
+    assert json.loads((out / "summary.json").read_text())["run"]["steps"] == 300
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "keep.txt").write_text("x")
+    proc = _cli("run", "seed_trajectory", "--out", str(mine), "--duration", "0.2", "--force")
+    assert proc.returncode == 2 and f"--out {mine} is not empty" in proc.stderr
+    assert [p.name for p in mine.iterdir()] == ["keep.txt"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "run"]
 
 
 def test_sigterm_keeps_the_data_and_marks_the_run_interrupted(

@@ -161,6 +161,29 @@ def test_resume_skips_finished_runs_and_redoes_unfinished(tiny: Path, tmp_path: 
     assert (changed.skipped, changed.ran) == (0, 4)
 
 
+def test_force_reruns_every_finished_run_and_stale_partials_are_cleaned(
+        tiny: Path, tmp_path: Path) -> None:
+    from robotarena.scenarios.run.outdir import write_marker
+
+    out = tmp_path / "sweep"
+    grid = ["defaults.mass=1,2"]
+    sweep(tiny, out, grid=grid, workers=1)
+    runs = sorted((out / "runs").iterdir())
+    mtimes = [(p / "summary.json").stat().st_mtime_ns for p in runs]
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    stale = out / "runs" / f".{runs[0].name}.partial-{dead.pid}"  # a worker killed mid-run
+    stale.mkdir()
+    write_marker(stale, "run")
+    again = sweep(tiny, out, grid=grid, workers=1)
+    assert (again.skipped, again.ran) == (2, 0)
+    assert not stale.exists()
+    forced = sweep(tiny, out, grid=grid, workers=1, force=True)
+    assert (forced.skipped, forced.ran, len(forced.rows)) == (0, 2, 2)
+    assert all((p / "summary.json").stat().st_mtime_ns > m
+               for p, m in zip(runs, mtimes, strict=True))
+
+
 def test_a_diverging_variant_is_recorded_and_the_others_go_on(tiny: Path,
                                                               tmp_path: Path) -> None:
     out = tmp_path / "sweep"

@@ -18,12 +18,6 @@ def default_compare_dir(name: str) -> Path:
     return Path("runs") / f"compare-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
 
 
-def _refuse_non_empty(out: Path, force: bool) -> None:
-    if out.exists() and (not out.is_dir() or any(out.iterdir())) and not force:
-        raise UserError(f"output directory {out} exists and is not empty; "
-                        "use --force to replace it or --out to choose another")
-
-
 def register(app: typer.Typer) -> None:
     """Add the ``compare`` command to ``app``."""
 
@@ -36,7 +30,8 @@ def register(app: typer.Typer) -> None:
             "--out", help="Directory to write (default runs/compare-<scenario>-<time>).")] = None,
         duration: Annotated[float | None, typer.Option(
             help="Override the scenario's duration, s.")] = None,
-        force: Annotated[bool, typer.Option("--force", help="Replace a non-empty --out.")] = False,
+        force: Annotated[bool, typer.Option(
+            "--force", help="Replace --out if it is a robotarena output directory.")] = False,
     ) -> None:
         """Cross-check SCENARIO: analytic and engine closed loops, the engine replaying the
         analytic inputs open loop, and the continuous-time model, at every --dt.
@@ -50,7 +45,12 @@ def register(app: typer.Typer) -> None:
             parse_dts,
         )
         from robotarena.scenarios.loader import load_scenario
-        from robotarena.scenarios.run.runner import finish_out_dir, prepare_out_dir
+        from robotarena.scenarios.run.outdir import (
+            check_target,
+            finish_out_dir,
+            prepare_out_dir,
+            source_files,
+        )
 
         dts = parse_dts(dt)
         if duration is not None and not duration > 0:
@@ -58,7 +58,8 @@ def register(app: typer.Typer) -> None:
         overrides = [] if duration is None else [f"duration={duration!r}"]
         loaded = load_scenario(scenario, overrides)
         target = out if out is not None else default_compare_dir(loaded.name)
-        _refuse_non_empty(target, force)
+        protect = source_files(loaded)
+        check_target(target, force=force, protect=protect)
 
         def progress(run: DtRun) -> None:
             typer.echo(f"dt = {run.dt:g} s: {run.steps} steps done", err=True)
@@ -67,14 +68,19 @@ def register(app: typer.Typer) -> None:
         result = compare_scenario(loaded, dts, on_dt=progress)
         from robotarena.scenarios.compare.plots import write_plots
 
-        tmp = prepare_out_dir(target, force)
+        tmp = prepare_out_dir(target, force, "compare", protect)
         try:
             (tmp / "compare.json").write_text(json.dumps(result.report, indent=2) + "\n",
                                               encoding="utf-8")
             write_plots(result, tmp)
+            finish_out_dir(tmp, target, force)
+        except UserError:
+            raise  # another process took --out meanwhile: tmp is kept and named
+        except OSError as exc:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
-        finish_out_dir(tmp, target)
         typer.echo(format_table(result.report))
         typer.echo(f"wrote {target} in {time.perf_counter() - start:.1f} s")

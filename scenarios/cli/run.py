@@ -28,7 +28,8 @@ def register(app: typer.Typer) -> None:
         duration: Annotated[float | None, typer.Option(help="Override the duration, s.")] = None,
         set_: Annotated[list[str] | None, typer.Option(
             "--set", help="Override a field: key=value, e.g. defaults.mass=2.")] = None,
-        force: Annotated[bool, typer.Option("--force", help="Replace a non-empty --out.")] = False,
+        force: Annotated[bool, typer.Option(
+            "--force", help="Replace --out if it is a robotarena output directory.")] = False,
         video: Annotated[bool, typer.Option("--video", help="Write animation.mp4/gif.")] = False,
         frames: Annotated[bool, typer.Option("--frames", help="Write frames/*.png.")] = False,
         fps: Annotated[float | None, typer.Option(help="Frames per second of simulated time.")]
@@ -56,6 +57,10 @@ def register(app: typer.Typer) -> None:
                    f"(x{run_info['real_time_factor'] or 0:.2f} real time) -> {result.run_dir}")
         if result.message:
             typer.echo(result.message, err=True)
+        for stale in result.stale:
+            typer.echo(f"note: {stale} holds the data of an unfinished run whose process is "
+                       "gone (killed?); it is kept: look at it, then rename or remove it",
+                       err=True)
         if video or frames:
             from robotarena.scenarios.api import render_run
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import platform
 import shutil
 import signal
@@ -18,7 +17,7 @@ import sys
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
 from typing import Any
@@ -27,6 +26,12 @@ import numpy as np
 
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.outdir import (
+    finish_out_dir,
+    prepare_out_dir,
+    source_files,
+    stale_partials,
+)
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.world import partner_name
@@ -45,6 +50,8 @@ class RunResult:
     status: str
     summary: dict[str, Any]
     message: str = ""
+    stale: list[Path] = field(default_factory=list)
+    """``.partial`` folders beside ``run_dir`` left by runs whose process is gone."""
 
 
 def versions() -> dict[str, str]:
@@ -58,35 +65,6 @@ def versions() -> dict[str, str]:
         except PackageNotFoundError:
             out[dist] = "unknown"
     return out
-
-
-def prepare_out_dir(out: Path, force: bool) -> Path:
-    """Check the target and return a fresh temporary directory beside it."""
-    if out.exists() and (not out.is_dir() or any(out.iterdir())) and not force:
-        raise UserError(f"output directory {out} exists and is not empty; "
-                        "use --force to replace it or --out to choose another")
-    parent = out.parent if str(out.parent) else Path(".")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UserError(f"cannot create {parent}: {exc.strerror}") from None
-    if not os.access(parent, os.W_OK):
-        raise UserError(f"output directory {parent} is not writable")
-    tmp = parent / f".{out.name}.partial-{os.getpid()}"
-    if tmp.exists():
-        shutil.rmtree(tmp)
-    tmp.mkdir()
-    return tmp
-
-
-def finish_out_dir(tmp: Path, out: Path) -> None:
-    """Move the completed temporary directory to its final name."""
-    if out.exists():
-        if out.is_dir():
-            shutil.rmtree(out)
-        else:
-            out.unlink()
-    tmp.rename(out)
 
 
 class StopFlag:
@@ -216,7 +194,8 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     """Run a loaded scenario and write its run directory at ``out``.
 
     ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
-    ``force`` replaces an existing output directory; ``progress`` draws a bar on stderr;
+    ``force`` replaces an existing run or compare directory (never anything robotarena did
+    not write: :mod:`~robotarena.scenarios.run.outdir`); ``progress`` draws a bar on stderr;
     ``on_step(sim)`` is called after every physics step. Returns the run's status and
     summary (times in s); ``interrupted``, ``diverged`` and ``failed`` runs still produce
     a complete directory with the data recorded so far.
@@ -228,7 +207,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         sim = Simulation(scenario, model)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    tmp = prepare_out_dir(out, force)
+    tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
         (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
         traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
@@ -290,8 +269,8 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     try:
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                           encoding="utf-8")
-        finish_out_dir(tmp, out)
+        finish_out_dir(tmp, out, force)
     except OSError as exc:
         raise UserError(f"run {status}, but finishing {out} failed ({exc.strerror or exc}); "
                         f"the data recorded so far is in {tmp}") from None
-    return RunResult(out, status, summary, message)
+    return RunResult(out, status, summary, message, stale_partials(out.parent))

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import sys
 import time
 from collections import Counter
@@ -30,6 +31,7 @@ from typing import Any
 
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import read_raw
+from robotarena.scenarios.run.outdir import output_kind, read_marker, stale_partials, write_marker
 from robotarena.scenarios.sweep.executors import (
     SweepProgress,
     connect_scheduler,
@@ -128,7 +130,7 @@ def check_out_dir(out: Path) -> None:
     if out.exists():
         if not out.is_dir():
             raise UserError(f"--out {out} exists and is not a directory")
-        if any(out.iterdir()) and not (out / MANIFEST).exists():
+        if any(out.iterdir()) and output_kind(out) != "sweep":
             raise UserError(f"--out {out} is not empty and holds no sweep ({MANIFEST}); "
                             "choose a new or empty directory")
         if not os.access(out, os.W_OK):
@@ -209,8 +211,12 @@ def run_sweep(config: SweepConfig) -> SweepResult:
         out = target.resolve()
         runs_dir = out / "runs"
         runs_dir.mkdir(parents=True, exist_ok=True)
+        if read_marker(out) is None:
+            write_marker(out, "sweep")
         manifest = json.dumps(_manifest(config, plan), indent=2) + "\n"
         (out / MANIFEST).write_text(manifest, encoding="utf-8")
+        for stale in stale_partials(runs_dir):  # runs of this sweep killed mid-way: redone
+            shutil.rmtree(stale, ignore_errors=True)
         outcomes: dict[str, RunOutcome] = {}
         tasks = _tasks(config, plan, runs_dir, outcomes)
         skipped = len(outcomes)
@@ -229,6 +235,8 @@ def run_sweep(config: SweepConfig) -> SweepResult:
         except KeyboardInterrupt:
             interrupted = True
         bar.draw(end=True)
+        for stale in stale_partials(runs_dir):  # left by workers stopped mid-run
+            shutil.rmtree(stale, ignore_errors=True)
         ran = len(outcomes) - skipped
         rows, files = write_results(out, config, plan, outcomes)
     finally:

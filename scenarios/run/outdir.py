@@ -1,0 +1,258 @@
+"""Output directories: what ``--out`` may name, the marker, the temporary name, the final rename.
+
+robotarena writes every output directory (a run's, a comparison's, a sweep's) with a small
+marker file, :data:`MARKER`, a JSON object ``{"robotarena": KIND, "version": ..., "pid": ...,
+"host": ...}`` with KIND ``run``, ``compare`` or ``sweep``. The marker is how a later command
+knows that a directory is one robotarena may replace. The rules for ``--out``:
+
+- a new path, or an empty directory, is written (its parent is created);
+- an existing run or compare directory (one with the marker, or a run directory written
+  before markers existed) is replaced only with ``--force``;
+- never replaced, with or without ``--force``: ``.``, ``..`` and ``""``; the current
+  directory or one of its parents; a symbolic link; a file, device, FIFO or socket; a
+  directory holding anything robotarena did not write (no marker); a sweep directory; a
+  directory that holds the scenario file being run.
+
+A run is written under ``.<name>.partial-<pid>`` beside the target (the marker goes in
+first) and renamed onto it at the end. The rename is exclusive: if another process put
+something at the target meanwhile, this run's data stays in its ``.partial`` folder and the
+command says so (exit status 2) instead of deleting the other result. A ``.partial``
+folder whose process is gone is a stale one (a run killed by SIGKILL or a crash): ``run``
+reports them, a sweep removes its own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import re
+import shutil
+import socket
+import stat
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from robotarena.scenarios.errors import UserError
+
+MARKER = ".robotarena"
+"""The marker file robotarena writes in every output directory it creates."""
+
+REPLACEABLE_KINDS = ("run", "compare")
+"""Kinds of output directory that ``--force`` may replace (a sweep directory never is)."""
+
+LEGACY_RUN_ENTRIES = frozenset({"scenario.yaml", "summary.json", "trajectory.parquet",
+                                "events.csv", "frames", "animation.mp4", "animation.gif",
+                                "report.html"})
+"""What a run directory written before markers existed may hold (and nothing else)."""
+
+PARTIAL_RE = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)$")
+MARKER_MAX_BYTES = 4096
+
+
+def write_marker(directory: Path, kind: str) -> None:
+    """Write :data:`MARKER` into ``directory`` (OSError if that fails)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        release = version("robotarena")
+    except PackageNotFoundError:
+        release = "unknown"
+    data = {"robotarena": kind, "version": release, "pid": os.getpid(),
+            "host": socket.gethostname()}
+    (directory / MARKER).write_text(json.dumps(data) + "\n", encoding="utf-8")
+
+
+def read_marker(directory: Path) -> dict[str, object] | None:
+    """The marker of ``directory`` as a mapping, or None if it has none (or a broken one)."""
+    path = directory / MARKER
+    try:
+        info = os.lstat(path)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > MARKER_MAX_BYTES:
+            return None
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or not isinstance(data.get("robotarena"), str):
+        return None
+    return data
+
+
+def _is_legacy_run(directory: Path) -> bool:
+    """A run directory written before markers: only run files, and robotarena's summary."""
+    try:
+        names = {p.name for p in directory.iterdir()}
+        summary = json.loads((directory / "summary.json").read_text(encoding="utf-8"))
+        versions = summary["run"]["versions"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return False
+    return names <= LEGACY_RUN_ENTRIES and isinstance(versions, dict) and (
+        "robotarena" in versions)
+
+
+def output_kind(directory: Path) -> str | None:
+    """``run``, ``compare`` or ``sweep`` if robotarena wrote ``directory``, else None."""
+    marker = read_marker(directory)
+    if marker is not None:
+        return str(marker["robotarena"])
+    if (directory / "sweep.json").is_file() and (directory / "runs").is_dir():
+        return "sweep"
+    return "run" if _is_legacy_run(directory) else None
+
+
+def _not_a_directory(mode: int) -> str:
+    for test, what in ((stat.S_ISREG, "a file"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return what
+    return "not a directory"
+
+
+def source_files(scenario: Any) -> list[Path]:
+    """The file a loaded scenario came from (none for a mapping): ``--out`` never holds it."""
+    source = getattr(scenario, "source", None)
+    if source is None:
+        return []
+    path = Path(source[1])
+    return [path] if path.is_file() else []
+
+
+def _contains(directory: Path, inner: Path) -> bool:
+    return inner == directory or directory in inner.parents
+
+
+def check_target(out: Path, *, force: bool, protect: Sequence[Path] = ()) -> None:
+    """Raise a UserError naming ``out`` and why, unless a run or compare may write it.
+
+    See the module docstring for the rules; ``protect`` are files that must survive (the
+    scenario file being run).
+    """
+    text = str(out)
+    if out.name in ("", ".", ".."):
+        raise UserError(f"--out {text!r} is not allowed: give a directory by name "
+                        "(e.g. runs/crossing), not '.', '..' or an empty path")
+    try:
+        info = os.lstat(out)
+    except FileNotFoundError:
+        info = None
+    except OSError as exc:
+        raise UserError(f"--out {text}: cannot look at it: {exc.strerror or exc}") from None
+    if info is not None and stat.S_ISLNK(info.st_mode):
+        raise UserError(f"--out {text} is a symbolic link; robotarena never replaces a link "
+                        "(or what it points to): give the real directory")
+    if info is not None and not stat.S_ISDIR(info.st_mode):
+        raise UserError(f"--out {text} is {_not_a_directory(info.st_mode)}, not a directory; "
+                        "robotarena replaces only empty directories and its own output "
+                        "directories: choose another --out")
+    resolved = out.resolve()
+    if _contains(resolved, Path.cwd().resolve()):
+        raise UserError(f"--out {text} is the current directory or one of its parents; "
+                        "choose a directory inside it, e.g. runs/NAME")
+    for path in protect:
+        if _contains(resolved, path.resolve()):
+            raise UserError(f"--out {text} holds the scenario file {path}; robotarena never "
+                            "replaces it: choose another --out")
+    if info is None or not any(out.iterdir()):
+        return
+    kind = output_kind(out)
+    if kind is None:
+        raise UserError(f"--out {text} is not empty and robotarena did not write it (no "
+                        f"{MARKER} marker); --force replaces only empty directories and "
+                        "robotarena output directories: choose another --out")
+    if kind not in REPLACEABLE_KINDS:
+        raise UserError(f"--out {text} is a robotarena {kind} directory; run and compare "
+                        "never replace one: choose another --out")
+    if not force:
+        raise UserError(f"--out {text} is an existing robotarena {kind} directory; use "
+                        "--force to replace it or --out to choose another")
+
+
+def prepare_out_dir(out: Path, force: bool, kind: str = "run",
+                    protect: Sequence[Path] = ()) -> Path:
+    """Check ``out`` (:func:`check_target`) and return a fresh temporary directory beside it,
+    holding the marker of ``kind``."""
+    check_target(out, force=force, protect=protect)
+    parent = out.parent
+    tmp = parent / f".{out.name}.partial-{os.getpid()}"
+    if os.path.lexists(tmp):
+        raise UserError(f"cannot write --out {out}: {tmp} exists (kept from an earlier run "
+                        "with this process id); look at it, then rename or remove it")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp.mkdir()
+    except OSError as exc:
+        raise UserError(f"cannot write --out {out}: {exc.strerror or exc}") from None
+    try:
+        write_marker(tmp, kind)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise UserError(f"cannot write --out {out}: {exc.strerror or exc}") from None
+    return tmp
+
+
+def finish_out_dir(tmp: Path, out: Path, force: bool = False) -> None:
+    """Rename the completed ``tmp`` onto ``out``, exclusively.
+
+    ``out`` is checked again (it may have changed while the run went on); an old output
+    directory is moved aside and deleted only once the new one is in place. If ``out``
+    is taken meanwhile (another run finished first), a UserError says so and ``tmp`` is
+    kept. OSError only from the file system itself.
+    """
+    try:
+        check_target(out, force=force)
+    except UserError:
+        raise UserError(f"--out {out} changed while this run was going (another run "
+                        "finished there first?); it was not replaced, and this run's data is "
+                        f"kept in {tmp}") from None
+    aside: Path | None = None
+    if out.is_dir() and any(out.iterdir()):
+        aside = out.parent / f".{out.name}.replaced-{os.getpid()}"
+        os.rename(out, aside)
+    try:
+        os.rename(tmp, out)  # onto a missing or empty directory only
+    except OSError as exc:
+        if aside is not None:
+            with contextlib.suppress(OSError):
+                os.rename(aside, out)
+            shutil.rmtree(aside, ignore_errors=True)  # not restored: --force replaced it
+        if out.exists():
+            raise UserError(f"--out {out} changed while this run was going (another run "
+                            "finished there first?); it was not replaced, and this run's data "
+                            f"is kept in {tmp}") from None
+        raise exc
+    if aside is not None:
+        shutil.rmtree(aside, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def stale_partials(directory: Path) -> list[Path]:
+    """``.NAME.partial-PID`` folders in ``directory`` written on this host by a robotarena
+    process that is no longer running (sorted)."""
+    found: list[Path] = []
+    host = socket.gethostname()
+    try:
+        entries = sorted(directory.iterdir())
+    except OSError:
+        return found
+    for entry in entries:
+        match = PARTIAL_RE.match(entry.name)
+        if match is None or entry.is_symlink() or not entry.is_dir():
+            continue
+        marker = read_marker(entry)
+        if marker is None or marker.get("host") != host:
+            continue
+        pid = int(match.group("pid"))
+        if pid != os.getpid() and not _alive(pid):
+            found.append(entry)
+    return found
