@@ -382,9 +382,9 @@ class RecordConfig(StrictModel):
 class RenderConfig(StrictModel):
     """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none),
     ``flash`` (s a contact flash stays visible), colours of border, obstacles, text and
-    flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius), and
-    whether planned ``paths`` and moving ``targets`` are drawn. Defaults are the renderer's
-    own (:class:`robotarena.world.render_style.RenderStyle`)."""
+    flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius),
+    whether planned ``paths`` and moving ``targets`` are drawn, and a ``legend`` of the
+    marks. Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
     fps: Positive = _STYLE.fps
     size: tuple[PositiveInt, PositiveInt] = _STYLE.size
@@ -398,3 +398,4 @@ class RenderConfig(StrictModel):
     labels: Literal["auto", "all", "none"] = "auto"
     paths: bool = _STYLE.paths
     targets: bool = _STYLE.targets
+    legend: bool = _STYLE.legend

@@ -241,3 +241,44 @@ def test_doctests() -> None:
 def test_transform_type() -> None:
     tf = WorldToPixel(scale=10.0, origin_px=(5.0, 105.0))
     assert tf.to_pixel(1.0, 1.0) == (15.0, 95.0) and tf.length(2.5) == 25.0
+
+
+def test_stalled_robot_gets_a_square_frame_in_the_text_colour() -> None:
+    renderer = Renderer(one_robot_scene(radius=0.2), plain_style(), margin=MARGIN)
+    moving = draw(renderer, state_at(2.0, 2.0, 0.0))
+    stuck = draw(renderer, FrameState(0.0, np.array([2.0]), np.array([2.0]), np.array([0.0]),
+                                      stalled=np.array([True])))  # fmt: skip
+    cx, cy = renderer.transform.to_pixel(2.0, 2.0)
+    ink = parse_color("#111111")
+    changed = np.argwhere(np.any(stuck != moving, axis=-1))
+    assert changed.size and np.all(stuck[changed[:, 0], changed[:, 1]] == ink)
+    rows, cols = changed[:, 0], changed[:, 1]
+    half = (cols.max() - cols.min()) / 2
+    assert half > 18 + 2  # outside the 18 px disc, with a gap
+    assert abs((cols.max() + cols.min()) / 2 - cx) <= 1
+    assert abs((rows.max() + rows.min()) / 2 - cy) <= 1
+    assert pixel(stuck, cols.max(), rows.max()) == ink  # a square: its corner is drawn
+    assert pixel(stuck, cx, cy - 9) == YELLOW  # the robot keeps its own colour
+
+
+def test_labels_scale_with_the_image_not_the_arena() -> None:
+    def label_height(arena: tuple[float, float], size: tuple[int, int]) -> int:
+        scene = RenderScene(arena, (), (RobotLook("bot07", "#ffdd00", 0.15),))
+        renderer = Renderer(scene, plain_style(size=size, labels="all"))
+        label = renderer._labels[0]
+        assert label is not None
+        return label.get_height()
+
+    big_arena = label_height((10.0, 8.0), (1000, 800))
+    assert big_arena == label_height((2.0, 2.0), (1000, 800))  # same image, same text
+    assert render_module.label_size((1000, 800)) == 22
+    assert big_arena >= 16  # pygame's default font draws size 22 about 17 px high
+    assert label_height((10.0, 8.0), (400, 320)) < big_arena
+
+
+def test_style_legend_key_and_schema_accept_it() -> None:
+    from robotarena.scenarios.loader import load_scenario
+
+    assert RenderStyle().legend is False and RenderStyle.from_mapping({"legend": True}).legend
+    scenario = load_scenario("crossing", ["render.legend=true"])
+    assert scenario.render.legend is True

@@ -220,6 +220,10 @@ def test_render_cli_writes_frames(pair: Path, tmp_path: Path, monkeypatch: pytes
     assert "frames: 5 PNG files" in capsys.readouterr().out
     with Image.open(tmp_path / "frames" / "frame_000004.png") as image:
         assert image.size == (120, 90)
+    argv = ["render", str(pair), "--format", "gif", "--fps", "5", "--out", str(tmp_path)]
+    assert cli(argv, monkeypatch) == 0  # with the progress bar (on stderr)
+    out, err = capsys.readouterr()
+    assert f"video: {tmp_path / 'animation.gif'}" in out and "5 frames at 5 fps" in err
 
 
 def test_benchmark_helper_returns_a_rate() -> None:
@@ -235,11 +239,13 @@ def test_doctests() -> None:
         assert result.failed == 0 and result.attempted > 0, module.__name__
 
 
-def test_run_frames_equal_render_frames(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_run_frames_equal_render_frames(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
     run_dir = tmp_path / "run"
     argv = ["run", "crossing", "--out", str(run_dir), "--duration", "0.3", "--frames",
             "--fps", "10", "--no-progress"]  # fmt: skip
     assert cli(argv, monkeypatch) == 0
+    assert f"frames: 3 PNG files in {run_dir / 'frames'}" in capsys.readouterr().out
     again = tmp_path / "again"
     argv = ["render", str(run_dir), "--format", "png", "--fps", "10", "--out", str(again),
             "--no-progress"]  # fmt: skip

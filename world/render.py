@@ -6,10 +6,15 @@ arrays. Importing this module sets ``SDL_VIDEODRIVER=dummy`` and
 only ``pygame.display`` and ``pygame.font``, so it works with no screen and no
 sound device.
 
-Speed: the arena, obstacles, planned paths and scale bar are drawn once into
-a static layer that each frame starts from; name labels are rendered once;
-per frame only trails, targets, robots, flashes and the time are drawn with
-``pygame.draw`` (a few calls per robot, no per-pixel Python).
+Speed: the arena, obstacles, planned paths, scale bar and legend are drawn once
+into a static layer that each frame starts from; name labels are rendered once;
+per frame only trails, targets, robots, stall marks, flashes and the time are drawn
+with ``pygame.draw`` (a few calls per robot, no per-pixel Python).
+
+Text scales with the image, not with the robots: names are :func:`label_size` px
+high whatever the arena's size in m, so they stay readable in a 10 x 8 m arena.
+Every mark is drawn by :mod:`robotarena.world.render_marks`, which the legend
+(:mod:`robotarena.world.render_legend`, ``render: {legend: true}``) uses too.
 """
 
 from __future__ import annotations
@@ -26,6 +31,18 @@ import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.render_legend import Legend  # noqa: E402
+from robotarena.world.render_marks import (  # noqa: E402
+    PATH_ALPHA,
+    TRAIL_BANDS,
+    flash_ring,
+    heading_width,
+    path_shade,
+    stall_box,
+    target_cross,
+    trail_shades,
+    waypoint_ring,
+)
 from robotarena.world.render_scene import (  # noqa: E402
     FloatArray,
     FrameState,
@@ -42,10 +59,13 @@ from robotarena.world.render_style import (  # noqa: E402
     parse_color,
 )
 
-TRAIL_BANDS = 4  # a trail is drawn as this many polylines, older ones paler
+__all__ = ["PATH_ALPHA", "TRAIL_BANDS", "Renderer", "init_pygame_headless", "label_size",
+           "scale_bar_length"]
+
 MAX_TRAIL_POINTS = 48  # longer trails are subsampled to this many points
 LABEL_MIN_RADIUS_PX = 6  # labels="auto" shows names only for robots at least this large
-PATH_ALPHA = 0.45  # planned paths: robot colour blended this much over the background
+LABEL_FRACTION = 0.028  # robot names: this fraction of the image's smaller side, in px
+TEXT_FRACTION = 0.035  # the time, scale bar and legend text: a little larger
 # 24-bit surfaces whose bytes are R, G, B in memory: frames leave as numpy views, no conversion.
 RGB_MASKS = (0x0000FF, 0x00FF00, 0xFF0000, 0)
 
@@ -56,6 +76,16 @@ def init_pygame_headless() -> None:
         pygame.display.init()
     if not pygame.font.get_init():
         pygame.font.init()
+
+
+def label_size(image_size: tuple[int, int]) -> int:
+    """Height (px) of robot names and legend text: 2.8 % of the image's smaller side, 12 to
+    32 px (pygame's default font; its capitals are about half as high).
+
+    >>> label_size((800, 800)), label_size((1000, 800)), label_size((300, 200))
+    (22, 22, 12)
+    """
+    return int(min(32, max(12, round(LABEL_FRACTION * min(image_size)))))
 
 
 def scale_bar_length(arena_width: float) -> float:
@@ -75,6 +105,7 @@ class Renderer:
 
     ``draw(state)`` returns the renderer's own surface (overwritten by the next
     call); ``rgb()`` copies the last frame out as an (height, width, 3) uint8 array.
+    With ``style.legend`` the key takes a strip at the bottom and the arena fits above it.
     """
 
     def __init__(self, scene: RenderScene, style: RenderStyle, *, margin: int | None = None):
@@ -83,7 +114,14 @@ class Renderer:
         self.style = style
         self.size = style.size
         self.margin = default_margin(style.size) if margin is None else margin
-        self.transform: WorldToPixel = fit_arena(scene.arena_size, style.size, self.margin)
+        self._text_font = pygame.font.Font(None, max(12, round(TEXT_FRACTION * min(style.size))))
+        self.legend: Legend | None = None
+        arena_box = style.size
+        if style.legend:
+            self.legend = Legend(style, pygame.font.Font(None, label_size(style.size)),
+                                 style.size[0], self.margin)  # fmt: skip
+            arena_box = (style.size[0], style.size[1] - self.legend.height)
+        self.transform: WorldToPixel = fit_arena(scene.arena_size, arena_box, self.margin)
         self.surface = self._new_surface()
         self._background = style.rgb("background")
         self._text_color = style.rgb("text_color")
@@ -93,17 +131,14 @@ class Renderer:
             parse_color(r.color, f"robots[{i}].color") for i, r in enumerate(scene.robots)
         ]
         self._heading_colors = [contrast_color(c) for c in self._colors]
-        self._trail_colors = [
-            [blend(c, self._background, 0.15 + 0.6 * (b + 1) / TRAIL_BANDS) for c in self._colors]
-            for b in range(TRAIL_BANDS)
-        ]
+        shades = [trail_shades(c, self._background) for c in self._colors]
+        self._trail_colors = [[s[b] for s in shades] for b in range(TRAIL_BANDS)]
         scale = self.transform.scale
         self._radius_px = [max(2, round(r.radius * scale)) for r in scene.robots]
         self._radius_arr = np.array(self._radius_px, dtype=np.float64).reshape(n)
         mean_r = float(np.mean(self._radius_arr)) if n else 5.0
         self._line_width = max(1, min(4, round(mean_r / 6)))
         self._flash_radius = max(4.0, 0.9 * mean_r)
-        self._text_font = pygame.font.Font(None, max(12, round(0.035 * min(style.size))))
         self._labels = self._make_labels()
         self._static = self._draw_static()
 
@@ -113,17 +148,11 @@ class Renderer:
 
     def _make_labels(self) -> list[pygame.Surface | None]:
         mode = self.style.labels
-        fonts: dict[int, pygame.font.Font] = {}
+        font = pygame.font.Font(None, label_size(self.size))
         labels: list[pygame.Surface | None] = []
         for robot, r_px in zip(self.scene.robots, self._radius_px, strict=True):
             show = mode == "all" or (mode == "auto" and r_px >= LABEL_MIN_RADIUS_PX)
-            if not show:
-                labels.append(None)
-                continue
-            size = int(min(18, max(11, round(1.1 * r_px))))
-            if size not in fonts:
-                fonts[size] = pygame.font.Font(None, size)
-            labels.append(fonts[size].render(robot.name, True, self._text_color))
+            labels.append(font.render(robot.name, True, self._text_color) if show else None)
         return labels
 
     def _px(self, point: tuple[float, float]) -> tuple[int, int]:
@@ -164,6 +193,9 @@ class Renderer:
         if self.style.paths:
             self._draw_paths(layer)
         self._draw_scale_bar(layer, rect)
+        if self.legend is not None:  # under the scale bar, or at the bottom when space is short
+            self.legend.draw(layer, min(self.size[1] - self.legend.height,
+                                        rect.bottom + self.margin))  # fmt: skip
         return layer
 
     def _draw_paths(self, layer: pygame.Surface) -> None:
@@ -171,14 +203,13 @@ class Renderer:
         for robot, color, r_px in looks:
             if not robot.path:
                 continue
-            faded = blend(color, self._background, PATH_ALPHA)
+            faded = path_shade(color, self._background)
             points = ([robot.start] if robot.start is not None else []) + list(robot.path)
             pixels = [self._px(p) for p in points]
             if len(pixels) >= 2:
                 pygame.draw.lines(layer, faded, False, pixels, 1)
-            marker = max(2, r_px // 3)
             for p in pixels[1:] if robot.start is not None else pixels:
-                pygame.draw.circle(layer, faded, p, marker, width=1)
+                waypoint_ring(layer, faded, p, r_px)
 
     def _draw_scale_bar(self, layer: pygame.Surface, arena: pygame.Rect) -> None:
         length = scale_bar_length(self.scene.arena_size[0])
@@ -211,6 +242,8 @@ class Renderer:
         if self.style.targets and state.target_x.size == n:
             self._draw_targets(state.target_x, state.target_y)
         self._draw_robots(state)
+        if state.stalled.size == n and state.stalled.any():
+            self._draw_stalls(state)
         if state.flash_age.size and self.style.flash > 0:
             self._draw_flashes(state)
         text = self._text_font.render(f"t = {state.t:.2f} s", True, self._text_color)
@@ -255,13 +288,9 @@ class Renderer:
         px, py = self._pixels(target_x, target_y)
         ok = np.flatnonzero(np.isfinite(px) & np.isfinite(py)).tolist()
         xs, ys = px.tolist(), py.tolist()
-        surface = self.surface
+        surface, colors, radii = self.surface, self._colors, self._radius_px
         for j in ok:
-            r = self._radius_px[j]
-            h, width = max(2, r // 2), 1 if r < 8 else 2  # a cross about the robot's radius
-            cx, cy, color = xs[j], ys[j], self._colors[j]
-            pygame.draw.line(surface, color, (cx - h, cy - h), (cx + h, cy + h), width)
-            pygame.draw.line(surface, color, (cx - h, cy + h), (cx + h, cy - h), width)
+            target_cross(surface, colors[j], (xs[j], ys[j]), radii[j])
 
     def _draw_robots(self, state: FrameState) -> None:
         px, py = self._pixels(state.x, state.y)
@@ -277,14 +306,21 @@ class Renderer:
             r = self._radius_px[j]
             center = (xs[j], ys[j])
             pygame.draw.circle(surface, self._colors[j], center, r)
-            if ok_heading[j]:
+            if ok_heading[j]:  # robot_disc's drawing, inlined: this loop runs per robot
                 pygame.draw.line(surface, self._heading_colors[j], center, (hxs[j], hys[j]),
-                                 max(1, round(r / 5)))  # fmt: skip
+                                 heading_width(r))  # fmt: skip
             label = self._labels[j]
             if label is not None:
                 labels.append((label, (xs[j] + 0.8 * r, ys[j] - 0.8 * r - label.get_height())))
         if labels:
             surface.blits(labels, doreturn=False)
+
+    def _draw_stalls(self, state: FrameState) -> None:
+        px, py = self._pixels(state.x, state.y)
+        shown = state.stalled & np.isfinite(px) & np.isfinite(py)
+        color = self._text_color
+        for j in np.flatnonzero(shown).tolist():
+            stall_box(self.surface, color, (float(px[j]), float(py[j])), self._radius_px[j])
 
     def _draw_flashes(self, state: FrameState) -> None:
         px, py = self._pixels(state.flash_x, state.flash_y)
@@ -294,4 +330,4 @@ class Renderer:
             f = float(frac[j])
             color = blend(self._flash_color, self._background, 1.0 - 0.7 * f)
             radius = round(self._flash_radius * (1.0 + f))
-            pygame.draw.circle(self.surface, color, (px[j], py[j]), radius, width=2)
+            flash_ring(self.surface, color, (px[j], py[j]), radius)

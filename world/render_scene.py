@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 from robotarena.world.obstacles import Obstacle
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 Point = tuple[float, float]
 _T = TypeVar("_T", float, FloatArray)
 
@@ -59,6 +60,10 @@ def _empty2() -> FloatArray:
     return np.zeros((0, 0), dtype=np.float64)
 
 
+def _no_flags() -> BoolArray:
+    return np.zeros(0, dtype=bool)
+
+
 @dataclass(frozen=True)
 class FrameState:
     """One snapshot at simulated time ``t`` (s), robots in scene order.
@@ -67,6 +72,7 @@ class FrameState:
     a non-finite entry hides that robot (or its target). ``trail_x``, ``trail_y``:
     shape (K, N), oldest row first, with ``trail_age`` (K,) in s before ``t``.
     ``flash_x``, ``flash_y``, ``flash_age``: contact points (m) and their age (s).
+    ``stalled``: (N,) bool, robots drawn with the stalled mark (empty: none).
     """
 
     t: float
@@ -81,6 +87,7 @@ class FrameState:
     flash_x: FloatArray = field(default_factory=_empty)
     flash_y: FloatArray = field(default_factory=_empty)
     flash_age: FloatArray = field(default_factory=_empty)
+    stalled: BoolArray = field(default_factory=_no_flags)
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,14 @@ trail               2.0           seconds of recent positions drawn as a trail
 flash               0.3           seconds a contact flash stays visible
 border_color        "#222222"     arena border (walls)
 obstacle_color      "#9e9e9e"     static obstacles
-text_color          "#111111"     robot names, time, scale bar
+text_color          "#111111"     robot names, time, scale bar, stalled mark
 flash_color         "#ff3b1f"     contact flashes
 labels              "auto"        robot names: "all", "none", or "auto" (only
                                   when a robot is at least 6 px in radius)
 paths               true          draw planned paths and their waypoints
 targets             true          draw each controller's moving target point
+legend              false         a key of the marks in a strip under the arena
+                                  (reports always draw it)
 ==================  ============  ==============================================
 
 Colours are ``"#rrggbb"`` strings or colour names pygame knows (``"red"``).
@@ -118,6 +120,7 @@ class RenderStyle:
     labels: str = "auto"
     paths: bool = True
     targets: bool = True
+    legend: bool = False
 
     def __post_init__(self) -> None:
         if not (isinstance(self.fps, int | float) and math.isfinite(self.fps) and self.fps > 0):

@@ -7,7 +7,13 @@ from typing import Annotated
 
 import typer
 
-from robotarena.scenarios.report.frames import FORMATS, check_format, check_fps, parse_size
+from robotarena.scenarios.report.frames import (
+    FORMATS,
+    check_format,
+    check_fps,
+    parse_size,
+    written_lines,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -48,12 +54,8 @@ def register(app: typer.Typer) -> None:
         parsed = parse_size(size) if size is not None else None
         written = render_run(run_dir, fps=fps, size=parsed, fmt=fmt, frames=frames,
                              t_from=t_from, t_to=t_to, out_dir=out, progress=progress)  # fmt: skip
-        pngs = [p for p in written if p.suffix == ".png"]
-        for path in written:
-            if path.suffix != ".png":
-                typer.echo(f"video: {path}")
-        if pngs:
-            typer.echo(f"frames: {len(pngs)} PNG files in {pngs[0].parent}")
+        for line in written_lines(written):
+            typer.echo(line)
 
     @app.command("report")
     def report(

@@ -63,9 +63,13 @@ def register(app: typer.Typer) -> None:
                        err=True)
         if video or frames:
             from robotarena.scenarios.api import render_run
+            from robotarena.scenarios.report.frames import written_lines
 
-            render_run(result.run_dir, fps=fps, size=None, fmt=video_format if video else "png",
-                       frames=frames, t_from=None, t_to=None, progress=progress)
+            written = render_run(result.run_dir, fps=fps, size=None,
+                                 fmt=video_format if video else "png", frames=frames,
+                                 t_from=None, t_to=None, progress=progress)  # fmt: skip
+            for line in written_lines(written):
+                typer.echo(line)
         if report:
             from robotarena.scenarios.api import write_report
 

@@ -124,7 +124,7 @@ def write_frames(
                     _fail(writer, writers, k, count, exc)
             done = k + 1
             if progress:
-                shown.update(1, current_item=k)
+                shown.update(1)
     for writer in writers:
         try:
             writer.close()
@@ -204,6 +204,16 @@ def render_run(
         typer.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
                    err=True)  # fmt: skip
     return written
+
+
+def written_lines(written: Sequence[Path]) -> list[str]:
+    """What ``render_run`` wrote, one line per output: ``video: PATH``, ``frames: N PNG files
+    in DIR``; the command line prints them whether or not a progress bar was shown."""
+    lines = [f"video: {path}" for path in written if path.suffix != ".png"]
+    pngs = [path for path in written if path.suffix == ".png"]
+    if pngs:
+        lines.append(f"frames: {len(pngs)} PNG files in {pngs[0].parent}")
+    return lines
 
 
 def render_frame(run: Path | str | RunRecording, t: float | None = None, *,

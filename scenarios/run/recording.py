@@ -85,6 +85,7 @@ class RunRecording:
         self._load_index()
         self._scene: RenderScene | None = None
         self._flashes: tuple[FloatArray, FloatArray, FloatArray] | None = None
+        self._stall_times: FloatArray | None = None
 
     # ------------------------------------------------------------------ loading
     def _load_mapping(self, name: str) -> dict[str, Any]:
@@ -327,9 +328,22 @@ class RunRecording:
                          np.array(ys, dtype=np.float64))  # fmt: skip
         return self._flashes
 
+    def stall_times(self) -> FloatArray:
+        """When each robot stalled (s, from its ``stalled`` event), inf if it never did; (N,)."""
+        if self._stall_times is None:
+            index = {n: j for j, n in enumerate(self.robot_names)}
+            times = np.full(len(self.robot_names), np.inf)
+            for event in self.events:
+                j = index.get(event.robot)
+                if event.kind == "stalled" and j is not None:
+                    times[j] = min(times[j], event.t)
+            self._stall_times = times
+        return self._stall_times
+
     def frame_state(self, t: float, trail: float = 2.0, flash: float = 0.3) -> FrameState:
-        """The snapshot at ``t`` (s): the tick at or before ``t``, its last ``trail`` s of positions
-        and the contacts that began within ``flash`` s before it."""
+        """The snapshot at ``t`` (s): the tick at or before ``t``, its last ``trail`` s of
+        positions, the contacts that began within ``flash`` s before it and the robots
+        stalled by then."""
         i = self.tick_at(t)
         ti = float(self.ticks[i])
         x, y, theta = self.column("x"), self.column("y"), self.column("theta")
@@ -347,4 +361,5 @@ class RunRecording:
             t=ti, x=x[i], y=y[i], theta=theta[i], target_x=tx, target_y=ty,
             trail_x=x[lo:i + 1], trail_y=y[lo:i + 1], trail_age=ti - self.ticks[lo:i + 1],
             flash_x=f_x[a:b], flash_y=f_y[a:b], flash_age=np.maximum(0.0, ti - f_t[a:b]),
+            stalled=self.stall_times() <= ti + TIME_TOLERANCE,
         )  # fmt: skip
