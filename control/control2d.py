@@ -119,7 +119,8 @@ class StraightLine2DMotion:
     ``evaluate(dt)`` advances the trapezoidal profile (VirtualRobot) and returns the
     target point ``(xt, yt)``; it ends exactly on ``end``, and a zero-length segment keeps
     the target on ``end``. Attributes (as arrays): ``heading`` (rad), ``distance`` (m),
-    ``virtual_robot``.
+    ``virtual_robot``, and after ``evaluate`` ``target_rows``, the (2, N) array whose rows
+    are the ``xt`` and ``yt`` returned.
 
     >>> line = StraightLine2DMotion(1.0, 2.0, 2.0)
     >>> line.start_motion((0.0, 0.0), (3.0, 4.0))
@@ -202,6 +203,7 @@ class StraightLine2DMotion:
         vr.evaluate(dt)
         remaining_fraction = (vr.distance - vr._p) * self._inv
         target = self._end - remaining_fraction * self._delta
+        self.target_rows = target
         return target[0], target[1]
 
     def evaluate(self, dt: float) -> tuple[FloatOrArray, FloatOrArray]:

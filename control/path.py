@@ -120,6 +120,14 @@ class Path2D:
         return self._active
 
     @property
+    def target(self) -> FloatArray:
+        """(N, 2): the targets ``(xt, yt)`` of the last ``evaluate_arrays``, as rows (m).
+
+        A view of the arrays returned (no copy); valid until the next evaluation.
+        """
+        return self.trajectory.target_rows.T
+
+    @property
     def all_active(self) -> bool:
         """True while every robot is ACTIVE."""
         return self._all_active
