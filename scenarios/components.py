@@ -1,5 +1,9 @@
 """The parts of a scenario file: obstacles, arena, controllers, robots, groups, record, render.
 
+The number types and :class:`StrictModel` live in :mod:`~robotarena.scenarios.fields`, the
+``control`` and ``sensors`` sections in :mod:`~robotarena.scenarios.control_config`; both
+are re-exported here.
+
 Every model rejects unknown keys (``extra="forbid"``) and non-finite numbers; numbers are
 strict (``"1.0"`` or ``true`` is not a number). Units are SI (m, kg, s, N, N m, rad);
 world frame: x right, y up, origin at the arena's lower-left corner, theta CCW from +x.
@@ -13,32 +17,91 @@ from types import SimpleNamespace
 from typing import Annotated, Any, Literal
 
 from pydantic import (
-    BaseModel,
-    ConfigDict,
     Discriminator,
     Field,
-    Strict,
-    StringConstraints,
     Tag,
     field_validator,
     model_validator,
 )
 
+from robotarena.scenarios.control_config import (
+    AngularSpeedConfig,
+    ControlConfig,
+    LinearSpeedConfig,
+    MotionConfig,
+    NeighboursConfig,
+    PIDConfig,
+    PolarConfig,
+    SensorsConfig,
+    SpeedProfileConfig,
+    controller_kind,
+)
+from robotarena.scenarios.fields import (
+    COLOR_PATTERN,
+    NAME_PATTERN,
+    Color,
+    Name,
+    NonNegative,
+    Number,
+    Point,
+    Pose,
+    Positive,
+    PositiveInt,
+    Region,
+    Size,
+    StrictModel,
+)
 from robotarena.world.render_style import RenderStyle
 
-COLOR_PATTERN = r"^#[0-9a-fA-F]{6}$"
-NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
-
-Number = Annotated[float, Strict()]
-Positive = Annotated[float, Strict(), Field(gt=0)]
-NonNegative = Annotated[float, Strict(), Field(ge=0)]
-PositiveInt = Annotated[int, Strict(), Field(ge=1)]
-Point = tuple[Number, Number]
-Pose = tuple[Number, Number, Number]
-Size = tuple[Positive, Positive]
-Region = tuple[Point, Point]
-Color = Annotated[str, Strict(), StringConstraints(pattern=COLOR_PATTERN)]
-Name = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN, max_length=64)]
+# the imported names are part of this module's interface too (re-exported)
+__all__ = [
+    "COLOR_PATTERN",
+    "NAME_PATTERN",
+    "PHYSICAL_FIELDS",
+    "AngularSpeedConfig",
+    "AntipodalGoals",
+    "ArenaConfig",
+    "BoxObstacle",
+    "CircleLayout",
+    "CircleObstacle",
+    "Color",
+    "ControlConfig",
+    "Goals",
+    "GridLayout",
+    "GroupEntry",
+    "Layout",
+    "LinearSpeedConfig",
+    "MirrorGoals",
+    "MotionConfig",
+    "Name",
+    "NeighboursConfig",
+    "NonNegative",
+    "Number",
+    "Obstacle",
+    "OffsetGoals",
+    "PIDConfig",
+    "Point",
+    "PolarConfig",
+    "PolygonObstacle",
+    "Pose",
+    "Positive",
+    "PositiveInt",
+    "RandomGoals",
+    "RecordConfig",
+    "Region",
+    "RenderConfig",
+    "RobotDefaults",
+    "RobotEntry",
+    "RobotOrGroup",
+    "RobotOverrides",
+    "SegmentObstacle",
+    "SensorsConfig",
+    "Size",
+    "SpeedProfileConfig",
+    "StrictModel",
+    "controller_kind",
+    "entry_kind",
+]
 
 PHYSICAL_FIELDS = (
     "mass",
@@ -53,12 +116,6 @@ PHYSICAL_FIELDS = (
 _STYLE: Any = SimpleNamespace(**{f.name: f.default for f in fields(RenderStyle)})
 """The renderer's defaults, the one source of the ``render`` section's defaults (read from
 the dataclass fields, so importing the schema does not import pygame)."""
-
-
-class StrictModel(BaseModel):
-    """Base of every scenario model: unknown keys and NaN/inf are errors; instances are frozen."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
 
 def _check_region(region: Region, what: str) -> None:
@@ -145,79 +202,6 @@ class ArenaConfig(StrictModel):
     obstacles: list[Obstacle] = Field(default_factory=list)
 
 
-# ---------------------------------------------------------------- control
-
-
-class PIDConfig(StrictModel):
-    """PIDSat gains: output ``clamp(kp e + ki int e + kd de/dt, +-saturation)``."""
-
-    kp: NonNegative
-    ki: NonNegative
-    kd: NonNegative
-    saturation: Positive
-    antiwindup: Annotated[bool, Strict()] = True
-
-
-class LinearSpeedConfig(PIDConfig):
-    """Speed loop v_target -> force (N); saturation in N."""
-
-    kp: NonNegative = 10.0
-    ki: NonNegative = 3.5
-    kd: NonNegative = 0.0
-    saturation: Positive = 5.0
-
-
-class AngularSpeedConfig(PIDConfig):
-    """Speed loop w_target -> torque (N m); saturation in N m."""
-
-    kp: NonNegative = 6.0
-    ki: NonNegative = 10.0
-    kd: NonNegative = 0.0
-    saturation: Positive = 4.0
-
-
-class PolarConfig(StrictModel):
-    """Polar2DController: v = kp_linear * distance (<= v_max m/s), w = kp_heading * error."""
-
-    kp_linear: NonNegative = 0.5
-    v_max: Positive = 2.0
-    kp_heading: NonNegative = 2.0
-    w_max: Positive = 2.0
-
-
-class MotionConfig(StrictModel):
-    """Path2D / StraightLine2DMotion profile (m/s, m/s^2) and waypoint threshold (m)."""
-
-    v_max: Positive = 1.5
-    accel: Positive = 2.0
-    decel: Positive = 2.0
-    threshold: Positive = 0.01
-
-
-class SpeedProfileConfig(StrictModel):
-    """SpeedProfileGenerator2D (linear, m/s, m/s^2) and the heading profile (rad/s, rad/s^2)."""
-
-    v_max: Positive = 0.2
-    accel: Positive = 0.5
-    decel: Positive = 0.5
-    w_max: Positive = 2.0
-    w_accel: Positive = 4.0
-    w_decel: Positive = 4.0
-
-
-class ControlConfig(StrictModel):
-    """Everything a robot's controllers need; omitted keys take the slides' values."""
-
-    mode: Literal["trajectory", "speed_profile"] = "trajectory"
-    linear_speed: LinearSpeedConfig = Field(default_factory=LinearSpeedConfig)
-    angular_speed: AngularSpeedConfig = Field(default_factory=AngularSpeedConfig)
-    polar: PolarConfig = Field(default_factory=PolarConfig)
-    motion: MotionConfig = Field(default_factory=MotionConfig)
-    speed_profile: SpeedProfileConfig = Field(default_factory=SpeedProfileConfig)
-    stall_timeout: Positive = 3.0
-    progress_distance: Positive = 0.01
-
-
 # ---------------------------------------------------------------- robots
 
 
@@ -235,13 +219,15 @@ class RobotDefaults(StrictModel):
     max_force: Positive | None = None
     max_torque: Positive | None = None
     control: ControlConfig = Field(default_factory=ControlConfig)
+    sensors: SensorsConfig = Field(default_factory=SensorsConfig)
 
 
 class RobotOverrides(StrictModel):
     """Keys a robot or group may override; a key left out inherits ``defaults``.
 
-    ``control`` is partial: only the keys written are taken, the rest come from
-    ``defaults.control`` (deep merge). ``max_force: null`` means unlimited.
+    ``control`` and ``sensors`` are partial: only the keys written are taken, the rest come
+    from ``defaults.control`` / ``defaults.sensors`` (deep merge; ``control.params`` merges
+    key by key). ``max_force: null`` means unlimited.
     """
 
     mass: Positive | None = None
@@ -252,9 +238,11 @@ class RobotOverrides(StrictModel):
     max_force: Positive | None = None
     max_torque: Positive | None = None
     control: ControlConfig | None = None
+    sensors: SensorsConfig | None = None
 
     @field_validator(
-        "mass", "radius", "linear_friction", "angular_friction", "grip", "control", mode="before"
+        "mass", "radius", "linear_friction", "angular_friction", "grip", "control", "sensors",
+        mode="before",
     )
     @classmethod
     def _no_null(cls, value: Any) -> Any:

@@ -16,6 +16,7 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
+from robotarena.scenarios.controllers import absolute_controller_paths, check_controllers
 from robotarena.scenarios.diagnostics import did_you_mean, error_items
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.overrides import (
@@ -101,21 +102,43 @@ def read_raw(source: str | Path) -> tuple[dict[str, Any], str]:
     return data, label
 
 
+def base_dir_of(label: str) -> Path:
+    """The folder that relative paths in a scenario are relative to: the scenario file's,
+    or the current directory for data that came from no file (a label like ``<scenario>``)."""
+    if label.startswith("<"):
+        return Path.cwd()
+    return Path(label).resolve().parent
+
+
 def scenario_from_dict(
-    raw: dict[str, Any], label: str = "<scenario>", overrides: Sequence[str] = ()
+    raw: dict[str, Any], label: str = "<scenario>", overrides: Sequence[str] = (), *,
+    base_dir: Path | None = None, sources: Mapping[str, str] | None = None,
 ) -> Scenario:
     """Validate plain data into a resolved Scenario (``raw`` is kept as its ``source``).
 
+    Controller files (``control.controller: file.py:Class``) are relative to ``base_dir``
+    (default: :func:`base_dir_of` the label) and stored as absolute paths; each named
+    controller class is built once with its params to check it, and the text of each
+    controller file read is kept with the scenario (``controller_sources``); ``sources``
+    (path -> text) supplies files that need not exist here (a sweep task carries them).
     ScenarioError lines read ``<label>: <field path>: <message>``; a problem under a key
     that one of ``overrides`` (``key=value`` texts) set says so.
     """
+    data = absolute_controller_paths(raw, base_dir if base_dir is not None
+                                     else base_dir_of(label))
     try:
-        scenario = Scenario.model_validate(raw).resolved()
+        validated = Scenario.model_validate(data)
     except ValidationError as exc:
         items = error_items(exc, Scenario)
     else:
-        scenario._source = (raw, label)
-        return scenario
+        found = dict(sources or {})
+        items = check_controllers(validated.defaults, validated.robots, validated._placed(),
+                                  found)
+        if not items:
+            scenario = validated.resolved()
+            scenario._source = (data, label)
+            scenario._controller_sources = found
+            return scenario
     set_keys = [(normalized_key(text), text) for text in overrides]
     lines = []
     for path, message in items:
@@ -126,7 +149,10 @@ def scenario_from_dict(
 
 
 def _under(path: str, key: str) -> bool:
-    return path == key or path.startswith(key + ".") or path.startswith(key + "[")
+    """True when ``key`` set ``path`` or something inside it (or ``path`` is inside a
+    free-form mapping that ``key`` set a key of, such as ``control.params``)."""
+    return (path == key or path.startswith(key + ".") or path.startswith(key + "[")
+            or (path.endswith(".params") and key.startswith(path + ".")))
 
 
 Overrides = Sequence[str] | Mapping[str, Any]

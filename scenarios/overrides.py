@@ -95,6 +95,12 @@ def _pick_member(tp: Any, node: Any) -> Any:
     return stripped
 
 
+def _open_mapping(tp: Any) -> bool:
+    """True for a field of free-form keys, such as ``control.params`` (dict[str, Any])."""
+    stripped = strip_type(tp)
+    return stripped is Any or typing.get_origin(stripped) is dict
+
+
 def _type_name(tp: Any) -> str:
     origin = typing.get_origin(strip_type(tp))
     if origin in (list, tuple):
@@ -109,6 +115,8 @@ def key_problem(raw: dict[str, Any], parts: Sequence[PathPart]) -> str | None:
     for i, part in enumerate(parts):
         here = format_path(parts[:i]) or "the top level"
         tp = _pick_member(tp, node)
+        if _open_mapping(tp):
+            return None  # free-form data (control.params): its owner validates it
         if isinstance(part, int):
             origin = typing.get_origin(strip_type(tp))
             if origin not in (list, tuple):

@@ -16,6 +16,7 @@ from robotarena.scenarios.components import (
     RobotDefaults,
     RobotEntry,
     RobotOverrides,
+    SensorsConfig,
 )
 from robotarena.scenarios.groups import expand_group, palette_color
 
@@ -34,7 +35,8 @@ class ResolvedRobot:
         start: (x m, y m, theta rad); path: waypoints (x m, y m) in visiting order.
         mass kg, radius m, linear_friction b N s/m, angular_friction beta N m s/rad,
         grip (lateral Coulomb mu), max_force N and max_torque N m (``inf`` = unlimited).
-        control: the robot's full controller configuration.
+        control: the robot's full controller configuration; sensors: what its controller
+        observes beyond its own state.
     """
 
     name: str
@@ -49,6 +51,7 @@ class ResolvedRobot:
     max_force: float
     max_torque: float
     control: ControlConfig
+    sensors: SensorsConfig
 
     @property
     def moment(self) -> float:
@@ -86,6 +89,7 @@ class ResolvedRobot:
             "max_force": None if math.isinf(self.max_force) else self.max_force,
             "max_torque": None if math.isinf(self.max_torque) else self.max_torque,
             "control": self.control.model_dump(mode="json"),
+            "sensors": self.sensors.model_dump(mode="json"),
         }
 
 
@@ -97,8 +101,9 @@ def _complete(model: BaseModel) -> bool:
 
 
 def overlay(base: ModelT, patch: BaseModel) -> ModelT:
-    """``base`` with the keys explicitly set in ``patch`` laid over it, recursively."""
-    if type(patch) is type(base) and _complete(patch):
+    """``base`` with the keys explicitly set in ``patch`` laid over it, recursively
+    (mappings such as ``control.params`` merge key by key)."""
+    if type(patch) is type(base) and _complete(patch) and not _has_mappings(patch):
         return patch
     updates: dict[str, Any] = {}
     for name in patch.model_fields_set:
@@ -106,13 +111,30 @@ def overlay(base: ModelT, patch: BaseModel) -> ModelT:
         current = getattr(base, name)
         if isinstance(value, BaseModel) and isinstance(current, BaseModel):
             updates[name] = overlay(current, value)
+        elif isinstance(value, dict) and isinstance(current, dict):
+            updates[name] = _merge(current, value)
         else:
             updates[name] = value
     return base.model_copy(update=updates)
 
 
+def _has_mappings(model: BaseModel) -> bool:
+    return any(isinstance(v, dict) and v or isinstance(v, BaseModel) and _has_mappings(v)
+               for v in model.__dict__.values())
+
+
+def _merge(base: dict[str, Any], patch: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``patch``'s keys laid over it; nested mappings merge too."""
+    out = dict(base)
+    for key, value in patch.items():
+        current = out.get(key)
+        out[key] = (_merge(current, value) if isinstance(value, dict)
+                    and isinstance(current, dict) else value)
+    return out
+
+
 def merged_parameters(defaults: RobotDefaults, entry: RobotOverrides) -> dict[str, Any]:
-    """Physical parameters and control of ``entry`` after inheriting ``defaults``."""
+    """Physical parameters, control and sensors of ``entry`` after inheriting ``defaults``."""
     params: dict[str, Any] = {}
     for name in PHYSICAL_FIELDS:
         value = getattr(entry if name in entry.model_fields_set else defaults, name)
@@ -122,7 +144,14 @@ def merged_parameters(defaults: RobotDefaults, entry: RobotOverrides) -> dict[st
     control = defaults.control
     if entry.control is not None:
         control = overlay(control, entry.control)
+    if control.mode != "custom" and (control.controller is not None or control.params):
+        # an inherited user controller that this robot's built-in mode does not use
+        control = control.model_copy(update={"controller": None, "params": {}})
     params["control"] = control
+    sensors = defaults.sensors
+    if entry.sensors is not None:
+        sensors = overlay(sensors, entry.sensors)
+    params["sensors"] = sensors
     return params
 
 

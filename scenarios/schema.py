@@ -123,6 +123,7 @@ class Scenario(StrictModel):
     render: RenderConfig = Field(default_factory=RenderConfig)
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
+    _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
 
     @model_validator(mode="after")
     def _cross_check(self) -> Scenario:
@@ -172,6 +173,15 @@ class Scenario(StrictModel):
         """
         return self._source
 
+    @property
+    def controller_sources(self) -> dict[str, str]:
+        """The text of each controller file (absolute path -> text) as read when loading.
+
+        Set by the loader; a run loads its controllers from this text, so a file edited
+        after loading does not change the run, and a sweep task carries it to workers.
+        """
+        return self._controller_sources
+
     def robots_resolved(self) -> list[ResolvedRobot]:
         """Every robot in scenario order: groups expanded, defaults merged, colours chosen."""
         return [p.robot for p in self._placed()]
@@ -185,7 +195,9 @@ class Scenario(StrictModel):
 
     def resolved(self) -> Scenario:
         """This scenario in resolved form (only plain, complete robot entries)."""
-        return Scenario.model_validate(self.resolved_dict())
+        out = Scenario.model_validate(self.resolved_dict())
+        out._controller_sources = self._controller_sources
+        return out
 
     def to_yaml(self) -> str:
         """The resolved scenario as YAML; loading it gives an equal, resolved Scenario."""

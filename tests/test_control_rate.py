@@ -10,7 +10,7 @@ import pytest
 
 from robotarena.control import Path2D
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.run.fleet import Fleet
+from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.runner import run_scenario
 from robotarena.scenarios.run.simulation import Simulation
 
@@ -44,14 +44,14 @@ def test_control_dt_equal_to_dt_writes_the_same_trajectory_file(tmp_path: Path) 
 def test_controllers_run_every_fifth_step_and_hold_force_between(
         monkeypatch: pytest.MonkeyPatch) -> None:
     calls: list[tuple[int, float]] = []
-    original = Fleet.control
+    original = ControlBank.control
     sim = Simulation(load_scenario("seed_trajectory", ["control_dt=0.005"]))
 
-    def counting(self: Fleet, dt: float, *state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def counting(self: ControlBank, dt: float, t: float) -> tuple[np.ndarray, np.ndarray]:
         calls.append((sim.steps, dt))
-        return original(self, dt, *state)
+        return original(self, dt, t)
 
-    monkeypatch.setattr(Fleet, "control", counting)
+    monkeypatch.setattr(ControlBank, "control", counting)
     assert sim.control_every == 5 and sim.control_dt == pytest.approx(0.005)
     held = []
     for _ in range(100):

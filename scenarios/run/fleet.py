@@ -1,10 +1,16 @@
-"""All robots' controllers as one vectorised bank.
+"""The slides' controllers as one built-in implementation of the controller contract.
 
-One :class:`Fleet` holds the slides' controllers for N robots, each robot with
-its own parameters (arrays of shape (N,)): the path follower (Path2D), the
-polar controller, the speed-profile generators, and the two PI speed loops.
-``control()`` maps the state arrays to force and torque arrays in a fixed
-number of numpy calls, whatever N is.
+:class:`Fleet` drives every robot whose ``control.mode`` is ``trajectory`` or
+``speed_profile``, each robot with its own parameters (arrays of shape (N,)):
+
+- ``trajectory``: the polar controller (Polar2DController) chases the path target, the
+  slides' virtual robot on the current segment (``obs.path_target``);
+- ``speed_profile``: SpeedProfileGenerator2D toward the current waypoint gives v, an
+  angular SpeedProfileGenerator retargeted each period to its heading gives w.
+
+It returns :class:`~robotarena.control.contract.SpeedTargets` with the point it tracks;
+the framework (:mod:`robotarena.scenarios.run.bank`) runs the path follower, holds done
+robots and closes the PIDSat speed loops, as for any controller.
 """
 
 from __future__ import annotations
@@ -16,33 +22,24 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import (
-    Path2D,
-    PIDSat,
     Polar2DController,
     SpeedProfileGenerator,
     SpeedProfileGenerator2D,
     normalize_angle,
 )
+from robotarena.control.contract import ArenaInfo, Observation, RobotSpecs, SpeedTargets
 
 FloatArray = NDArray[np.float64]
 
-
-class _Pid(Protocol):
-    kp: float
-    ki: float
-    kd: float
-    saturation: float
-    antiwindup: bool
+BUILTIN_MODES = ("trajectory", "speed_profile")
+"""The ``control.mode`` values that :class:`Fleet` implements."""
 
 
 class RobotControl(Protocol):
-    """The parts of a resolved robot that the fleet reads (see scenarios.schema)."""
+    """The parts of a resolved robot that the built-in controller reads (scenarios.schema)."""
 
     name: str
     start: tuple[float, float, float]
-    path: list[tuple[float, float]]
-    max_force: float | None
-    max_torque: float | None
 
     @property
     def control(self) -> object: ...
@@ -52,47 +49,22 @@ def _arr(values: Sequence[float]) -> FloatArray:
     return np.asarray(values, dtype=np.float64)
 
 
-def _limit(values: Sequence[float | None]) -> FloatArray:
-    return np.array([np.inf if v is None else float(v) for v in values])
-
-
-def _antiwindup(flags: list[bool]) -> bool:
-    if len(set(flags)) > 1:
-        raise ValueError("antiwindup must be the same for every robot of a scenario "
-                         f"(got {sorted(set(flags))})")
-    return flags[0] if flags else True
-
-
-def _pid(configs: Sequence[_Pid]) -> PIDSat:
-    return PIDSat(_arr([c.kp for c in configs]), _arr([c.ki for c in configs]),
-                  _arr([c.kd for c in configs]), _arr([c.saturation for c in configs]),
-                  antiwindup=_antiwindup([bool(c.antiwindup) for c in configs]))
-
-
 class Fleet:
-    """Controllers for N robots; call :meth:`control` once per control period.
+    """The slides' polar and speed-profile controllers for N robots (the built-in modes).
 
-    Mode ``trajectory``: Path2D gives the moving target, the polar controller the
-    speed targets. Mode ``speed_profile``: the current waypoint drives
-    SpeedProfileGenerator2D (v target) and an angular SpeedProfileGenerator
-    retargeted to its heading (w target). Robots whose path is finished,
-    stalled or empty get zero speed targets (they hold their pose).
+    ``robots`` are the resolved robots it drives, in scenario order; their ``control``
+    sections give the parameters (``polar``, ``speed_profile``) and the mode per robot.
     """
+
+    label = "built-in (trajectory, speed_profile)"
+    """How messages name this controller."""
 
     def __init__(self, robots: Sequence[RobotControl]) -> None:
         self.n = len(robots)
         ctl = [r.control for r in robots]
-        self.names = [r.name for r in robots]
-        motion = [c.motion for c in ctl]  # type: ignore[attr-defined]
         polar = [c.polar for c in ctl]  # type: ignore[attr-defined]
         prof = [c.speed_profile for c in ctl]  # type: ignore[attr-defined]
-        self.path = Path2D(_arr([m.v_max for m in motion]), _arr([m.accel for m in motion]),
-                           _arr([m.decel for m in motion]), _arr([m.threshold for m in motion]),
-                           stall_timeout=_arr([c.stall_timeout for c in ctl]),  # type: ignore[attr-defined]
-                           progress_distance=_arr([c.progress_distance for c in ctl]))  # type: ignore[attr-defined]
-        self.path.set_paths([[tuple(p) for p in r.path] for r in robots])
         starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
-        self.path.start(starts[:, :2])
         self.polar = Polar2DController(_arr([p.kp_linear for p in polar]),
                                        _arr([p.v_max for p in polar]),
                                        _arr([p.kp_heading for p in polar]),
@@ -106,53 +78,34 @@ class Fleet:
         self.turn = SpeedProfileGenerator(starts[:, 2], _arr([p.w_max for p in prof]),
                                           _arr([p.w_accel for p in prof]),
                                           _arr([p.w_decel for p in prof]))
-        self.linear = _pid([c.linear_speed for c in ctl])  # type: ignore[attr-defined]
-        self.angular = _pid([c.angular_speed for c in ctl])  # type: ignore[attr-defined]
-        self.max_force = _limit([r.max_force for r in robots])
-        self.max_torque = _limit([r.max_torque for r in robots])
-        # clamping to +-inf changes nothing (NaN stays NaN), so skip it when unlimited
-        self._limit_force = bool(np.isfinite(self.max_force).any())
-        self._limit_torque = bool(np.isfinite(self.max_torque).any())
-        self.target_x = starts[:, 0].copy()
-        self.target_y = starts[:, 1].copy()
-        self.v_target = np.zeros(self.n)
-        self.w_target = np.zeros(self.n)
+        self._zeros = np.zeros(self.n)
 
-    @property
-    def status(self) -> NDArray[np.int8]:
-        """Per-robot path status (Path2D.ACTIVE, COMPLETED, STALLED, EMPTY)."""
-        return self.path.status
+    def reset(self, names: Sequence[str], specs: RobotSpecs, dt: float,
+              rng: np.random.Generator, arena: ArenaInfo) -> None:
+        """Check that the framework gives the robots this controller was built for."""
+        if len(names) != self.n:
+            raise ValueError(f"the built-in controller was built for {self.n} robots, "
+                             f"reset with {len(names)}")
 
-    def control(self, dt: float, x: FloatArray, y: FloatArray, theta: FloatArray,
-                v: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Force (N) and torque (N m) for every robot from its state; ``dt`` in s."""
-        pose = (x, y, theta)
-        xt, yt = self.path.evaluate_arrays(dt, pose)
+    def compute(self, obs: Observation) -> SpeedTargets:
+        """Speed targets (m/s, rad/s) and the tracked point (m) for every robot."""
+        dt = obs.dt
+        pose = (obs.x, obs.y, obs.theta)
+        xt, yt = obs.path_target[:, 0], obs.path_target[:, 1]
         if self.any_trajectory:
             v_pol, w_pol = self.polar.evaluate(dt, xt, yt, pose)
             v_t, w_t = np.asarray(v_pol), np.asarray(w_pol)
         else:
-            v_t, w_t = np.zeros(self.n), np.zeros(self.n)
+            v_t, w_t = self._zeros, self._zeros
         if self.any_profiled:
-            goal = self.path.goal
-            self.profile.set_target(goal)
+            waypoint = obs.waypoint
+            self.profile.set_target(waypoint)
             v_p = np.asarray(self.profile.evaluate(dt, pose))
+            theta = obs.theta
             self.turn.set_target(theta + normalize_angle(self.profile.target_heading - theta))
             w_p = np.asarray(self.turn.evaluate(dt, theta))
             v_t = np.where(self.profiled, v_p, v_t)
             w_t = np.where(self.profiled, w_p, w_t)
-            xt = np.where(self.profiled, goal[:, 0], xt)
-            yt = np.where(self.profiled, goal[:, 1], yt)
-        if not self.path.all_active:  # cached by the path until a status changes
-            holding = ~self.path.active
-            v_t = np.where(holding, 0.0, v_t)
-            w_t = np.where(holding, 0.0, w_t)
-        force = np.asarray(self.linear.evaluate(dt, v_t, v))
-        torque = np.asarray(self.angular.evaluate(dt, w_t, w))
-        self.target_x, self.target_y = xt, yt
-        self.v_target, self.w_target = v_t, w_t
-        if self._limit_force:
-            force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
-        if self._limit_torque:
-            torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
-        return force, torque
+            xt = np.where(self.profiled, waypoint[:, 0], xt)
+            yt = np.where(self.profiled, waypoint[:, 1], yt)
+        return SpeedTargets(v_t, w_t, xt, yt)

@@ -15,7 +15,7 @@ import shutil
 import signal
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +26,7 @@ import numpy as np
 
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.bank import ControllerError
 from robotarena.scenarios.run.outdir import (
     finish_out_dir,
     prepare_out_dir,
@@ -123,7 +124,7 @@ class Progress:
 def _record(rec: TrajectoryRecorder, sim: Simulation) -> None:
     w = sim.world
     rec.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
-                       sim.fleet.target_x, sim.fleet.target_y))
+                       sim.bank.target_x, sim.bank.target_y))
 
 
 def _events(ev: EventRecorder, sim: Simulation, change: Any) -> None:
@@ -190,21 +191,24 @@ def record_tick(step: int, ticks_per_step: float) -> int:
 
 def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
-                 on_step: Callable[[Simulation], None] | None = None) -> RunResult:
+                 on_step: Callable[[Simulation], None] | None = None,
+                 controllers: Mapping[str, object] | None = None) -> RunResult:
     """Run a loaded scenario and write its run directory at ``out``.
 
     ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
     ``force`` replaces an existing run or compare directory (never anything robotarena did
     not write: :mod:`~robotarena.scenarios.run.outdir`); ``progress`` draws a bar on stderr;
-    ``on_step(sim)`` is called after every physics step. Returns the run's status and
-    summary (times in s); ``interrupted``, ``diverged`` and ``failed`` runs still produce
-    a complete directory with the data recorded so far.
+    ``on_step(sim)`` is called after every physics step; ``controllers`` gives the
+    controllers that robots name in ``control.controller`` (see :class:`Simulation`).
+    Returns the run's status and summary (times in s); ``interrupted``, ``diverged`` and
+    ``failed`` runs (a controller that raised or returned something unusable, say) still
+    produce a complete directory with the data recorded so far.
     """
     out = Path(out)
     if model not in MODELS:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
     try:
-        sim = Simulation(scenario, model)
+        sim = Simulation(scenario, model, controllers=controllers)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
@@ -253,6 +257,8 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                 _record(traj, sim)  # the final state, whatever ended the run
     except KeyboardInterrupt:
         stopped, message = "interrupted", "stopped by SIGINT"
+    except ControllerError as exc:  # the message names the controller and its robots
+        stopped, message = "failed", str(exc)
     except Exception as exc:  # keep what was recorded and say what happened
         stopped, message = "failed", f"{type(exc).__name__}: {exc}"
     finally:

@@ -1,11 +1,12 @@
-"""One scenario stepping on one model: world + fleet + statuses + metrics.
+"""One scenario stepping on one model: world + controllers + statuses + metrics.
 
 :class:`Simulation` owns the fixed order of one step (the arena's step is the
 middle of it):
 
-1. every ``control_every``-th step, the fleet maps the state to force and
-   torque (held constant in between: the control rate may be below the
-   physics rate);
+1. every ``control_every``-th step, the control bank (path followers, every
+   controller group, speed loops; :mod:`robotarena.scenarios.run.bank`) maps the
+   state to force and torque (held constant in between: the control rate may be
+   below the physics rate);
 2. the world (engine :class:`~robotarena.world.Arena` or analytic
    :class:`~robotarena.world.AnalyticWorld`) steps by ``dt``;
 3. metrics and contact begin/end pairs are updated from the new state;
@@ -17,6 +18,7 @@ Recording and output files are the runner's business (scenarios.runner).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,7 +27,9 @@ from numpy.typing import NDArray
 
 from robotarena.control import Path2D
 from robotarena.robots.spec import RobotSpec
-from robotarena.scenarios.run.fleet import Fleet
+from robotarena.scenarios.run.assign import controller_groups
+from robotarena.scenarios.run.bank import ControlBank
+from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
 
 FloatArray = NDArray[np.float64]
@@ -74,9 +78,16 @@ class Simulation:
         scenario: a validated :class:`robotarena.scenarios.schema.Scenario`.
         model: ``engine`` (pymunk, collisions) or ``analytic`` (Cart2D).
         dt: physics step override, s (default: the scenario's).
+        controllers: controllers by name, for robots whose ``control.controller`` is a
+            name: an object with ``reset`` and ``compute`` (see
+            :mod:`robotarena.control.contract`) used as it is, or a class built with the
+            robots' ``control.params``.
+
+    Raises ValueError (naming the robot and field) for a controller that cannot be built.
     """
 
-    def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None) -> None:
+    def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None,
+                 controllers: Mapping[str, object] | None = None) -> None:
         self.scenario = scenario
         self.model = model
         self.dt = float(dt if dt is not None else scenario.dt)
@@ -92,7 +103,12 @@ class Simulation:
         self.starts = np.array([r.start for r in self.robots], dtype=np.float64).reshape(-1, 3)
         self.radius = np.array([s.radius for s in self.specs])
         self.world = build_world(scenario, self.specs, self.starts, model)
-        self.fleet = Fleet(self.robots)
+        specs = all_specs(self.specs)
+        groups = controller_groups(self.robots, specs, controllers,
+                                   getattr(scenario, "controller_sources", None))
+        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+        self.bank = ControlBank(self.robots, specs, self.world, groups,
+                                arena_info(self.world.size, obstacles), int(scenario.seed))
         self.size = self.world.size
         self.steps = 0
         self.diverged_index = -1
@@ -110,19 +126,19 @@ class Simulation:
         self.reached = self._no_flags
         self.newly_completed = self._no_flags
         self.newly_stalled = self._no_flags
-        self._all_done = not bool((self.fleet.status == Path2D.ACTIVE).any())
+        self._all_done = not bool((self.bank.status == Path2D.ACTIVE).any())
         self._path_events = False
         # robot i is inside while -r_i <= x_i <= width + r_i (same for y); with the
         # smallest radius these bounds are sufficient for every robot at once
         r_min = float(self.radius.min()) if self.n else 0.0
         self._inside = (-r_min, self.size[0] + r_min, self.size[1] + r_min)
-        empty = self.fleet.status == Path2D.EMPTY
+        empty = self.bank.status == Path2D.EMPTY
         self.metrics.completion_time[empty] = 0.0
 
     @property
     def status(self) -> NDArray[np.int8]:
         """Path status per robot (Path2D.ACTIVE / COMPLETED / STALLED / EMPTY)."""
-        return self.fleet.status
+        return self.bank.status
 
     @property
     def pose(self) -> FloatArray:
@@ -149,12 +165,10 @@ class Simulation:
 
     def control_phase(self) -> None:
         """Step 1: on a control tick, new force and torque and the path flags."""
-        world = self.world
         self._path_events = False
         if self.steps % self.control_every == 0:
-            self.force, self.torque = self.fleet.control(
-                self.control_dt, world.x, world.y, world.theta, world.v, world.w)
-            path = self.fleet.path
+            self.force, self.torque = self.bank.control(self.control_dt, self.t)
+            path = self.bank.path
             self.reached = path.reached
             self.newly_completed = path.newly_completed
             self.newly_stalled = path.newly_stalled
@@ -190,8 +204,8 @@ class Simulation:
         np.subtract(y, py, out=dy)
         m.path_length += np.hypot(dx, dy, out=dx)
         self._prev_xy = (x, y)  # the worlds make fresh state arrays every step
-        ex = np.subtract(x, self.fleet.target_x, out=dx)
-        ey = np.subtract(y, self.fleet.target_y, out=dy)
+        ex = np.subtract(x, self.bank.target_x, out=dx)
+        ey = np.subtract(y, self.bank.target_y, out=dy)
         ex *= ex
         ey *= ey
         ex += ey

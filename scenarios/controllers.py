@@ -1,0 +1,296 @@
+"""User controllers named in a scenario: finding the class, building it, checking it.
+
+``control.controller`` is one of
+
+- ``package.module:ClassName``: imported with :func:`importlib.import_module`;
+- ``path/to/file.py:ClassName``: a single Python file, relative to the scenario file
+  (the loader stores it as an absolute path, so a run's ``scenario.yaml`` still works);
+  it is executed as a module of its own, named after the file and a hash of its text;
+- a bare ``name``: a controller given from Python (``run_scenario(..., controllers=...)``).
+
+``params`` are passed to the class as keyword arguments; the class validates them. Every
+problem is a :class:`ControllerSetupError` (a ValueError) naming what is wrong and what is
+allowed; the loader turns them into scenario errors naming the field, exit status 2.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import inspect
+import sys
+import types
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from robotarena.scenarios.components import controller_kind
+
+USER_MODULE_PREFIX = "robotarena_user_controller"
+"""Modules loaded from controller files are registered in ``sys.modules`` under
+``<prefix>_<file stem>_<hash of the text>`` (dataclasses and pickling need an entry)."""
+
+RESET_ARGS = ("names", "specs", "dt", "rng", "arena")
+
+
+class ControllerSetupError(ValueError):
+    """A controller that cannot be found, built or used; ``field`` is ``controller`` or
+    ``params`` (the key of ``control`` that is wrong)."""
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.message = message
+        super().__init__(message)
+
+
+def split_spec(text: str) -> tuple[str, str, str]:
+    """``(kind, target, class name)``: kind ``module``, ``file`` or ``name`` (then the class
+    name is empty). ControllerSetupError for any other text."""
+    kind = controller_kind(text)
+    if kind is None:
+        raise ControllerSetupError("controller", f"{text!r} is not 'package.module:ClassName', "
+                                   "'path/to/file.py:ClassName' or a name")
+    if kind == "name":
+        return kind, text, ""
+    target, _, cls = text.rpartition(":")
+    return kind, target, cls
+
+
+def absolute_spec(text: str, base_dir: Path) -> str:
+    """A ``file.py:Class`` spec with its path made absolute against ``base_dir``; any
+    other spec unchanged."""
+    if controller_kind(text) != "file":
+        return text
+    target, _, cls = text.rpartition(":")
+    path = Path(target).expanduser()
+    if not path.is_absolute():
+        path = base_dir / path
+    return f"{path.resolve()}:{cls}"
+
+
+def read_source(path: str, sources: Mapping[str, str] | None) -> str:
+    """The text of controller file ``path``: from ``sources`` when it has it (a sweep task
+    carries the files it needs), else from disk."""
+    if sources is not None and path in sources:
+        return sources[path]
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ControllerSetupError("controller", f"no such file {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ControllerSetupError("controller", f"cannot read {path}: {exc}") from None
+
+
+def _module_from_text(path: str, text: str) -> types.ModuleType:
+    digest = hashlib.sha256(text.encode()).hexdigest()[:12]
+    stem = "".join(c if c.isalnum() else "_" for c in Path(path).stem)
+    name = f"{USER_MODULE_PREFIX}_{stem}_{digest}"
+    module = sys.modules.get(name)
+    if module is not None:
+        return module
+    module = types.ModuleType(name)
+    module.__file__ = path
+    sys.modules[name] = module
+    try:
+        exec(compile(text, path, "exec"), module.__dict__)  # noqa: S102 - the user's own file
+    except BaseException as exc:
+        del sys.modules[name]
+        if isinstance(exc, SyntaxError):
+            raise ControllerSetupError("controller", f"{path} line {exc.lineno}: syntax error: "
+                                       f"{exc.msg}") from None
+        if not isinstance(exc, Exception):
+            raise
+        raise ControllerSetupError("controller", f"loading {path} raised "
+                                   f"{type(exc).__name__}: {exc}") from None
+    return module
+
+
+def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
+    """The class that ``spec`` (``module:Class`` or ``file.py:Class``) names."""
+    kind, target, cls_name = split_spec(spec)
+    if kind == "name":
+        raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
+    if kind == "module":
+        try:
+            module = importlib.import_module(target)
+        except ImportError as exc:
+            raise ControllerSetupError("controller", f"cannot import module {target!r} "
+                                       f"({exc}); is it installed or on the Python path?"
+                                       ) from None
+        except Exception as exc:
+            raise ControllerSetupError("controller", f"importing {target!r} raised "
+                                       f"{type(exc).__name__}: {exc}") from None
+    else:
+        module = _module_from_text(target, read_source(target, sources))
+    try:
+        cls = getattr(module, cls_name)
+    except AttributeError:
+        classes = sorted(n for n, v in vars(module).items()
+                         if isinstance(v, type) and not n.startswith("_")
+                         and getattr(v, "__module__", None) == module.__name__)
+        listed = ", ".join(classes) if classes else "none"
+        raise ControllerSetupError("controller", f"{target} has no {cls_name!r}; classes "
+                                   f"defined there: {listed}") from None
+    if not isinstance(cls, type):
+        raise ControllerSetupError("controller", f"{spec} is a {type(cls).__name__}, not a "
+                                   "class")
+    return cls
+
+
+def _signature(cls: Callable[..., Any]) -> str:
+    try:
+        sig = inspect.signature(cls).replace(return_annotation=inspect.Signature.empty)
+    except (TypeError, ValueError):
+        return f"{cls.__name__}(...)"
+    return f"{cls.__name__}{sig}"
+
+
+def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
+    """``cls(**params)``, checked to be a controller; ControllerSetupError otherwise."""
+    try:
+        inspect.signature(cls).bind(**params)
+    except TypeError as exc:
+        raise ControllerSetupError("params", f"{label}: {exc}; its signature is "
+                                   f"{_signature(cls)}") from None
+    except ValueError:
+        pass  # no signature to inspect (a C type): let the call tell
+    try:
+        obj = cls(**params)
+    except (TypeError, ValueError) as exc:
+        raise ControllerSetupError("params", f"{label} rejected its params "
+                                   f"{dict(params)!r}: {exc}") from None
+    except Exception as exc:
+        raise ControllerSetupError("params", f"{label}({_kwargs(params)}) raised "
+                                   f"{type(exc).__name__}: {exc}") from None
+    check_interface(obj, label)
+    return obj
+
+
+def _kwargs(params: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k}={v!r}" for k, v in params.items())
+
+
+def check_interface(obj: object, label: str) -> None:
+    """ControllerSetupError unless ``obj`` has ``reset(names, specs, dt, rng, arena)`` and
+    ``compute(obs)`` methods that accept those arguments."""
+    wanted = {"reset": RESET_ARGS, "compute": ("obs",)}
+    for method, args in wanted.items():
+        fn = getattr(obj, method, None)
+        if not callable(fn):
+            raise ControllerSetupError(
+                "controller", f"{label} has no {method}() method; a controller needs "
+                "reset(names, specs, dt, rng, arena) and compute(obs) (see "
+                "robotarena.control.contract.Controller)")
+        try:
+            inspect.signature(fn).bind(*args)
+        except TypeError as exc:
+            raise ControllerSetupError(
+                "controller", f"{label}.{method}{inspect.signature(fn)} cannot be called as "
+                f"{method}({', '.join(args)}): {exc}") from None
+        except ValueError:
+            pass
+
+
+def build_spec(spec: str, params: Mapping[str, Any],
+               sources: Mapping[str, str] | None = None) -> object:
+    """A controller instance for ``spec`` (``module:Class`` or ``file.py:Class``) and
+    ``params``."""
+    return build(load_class(spec, sources), params, spec)
+
+
+# ---------------------------------------------------------------- checking a scenario
+
+
+def canonical_params(params: Mapping[str, Any]) -> str:
+    """A stable text of ``params`` (robots with equal texts share one controller)."""
+    import json
+
+    return json.dumps(params, sort_keys=True, separators=(",", ":"), default=repr)
+
+
+def _origin(entry: Any, source: str, key: str) -> str:
+    """Where ``control.<key>`` of a robot was written: its entry or ``defaults``."""
+    control = getattr(entry, "control", None)
+    if control is not None and key in control.model_fields_set:
+        return f"{source}.control.{key}"
+    return f"defaults.control.{key}"
+
+
+def check_controllers(defaults: Any, entries: Any, placed: Any,
+                      sources: dict[str, str]) -> list[tuple[str, str]]:
+    """``(field path, message)`` for every controller problem of a validated scenario.
+
+    ``defaults``, ``entries`` and ``placed`` are the scenario's ``defaults``, ``robots``
+    and resolved robots (each with the ``robots[i]`` it came from). Each distinct
+    ``(controller, params)`` is built once, to check it; the text of every controller
+    file read is added to ``sources`` (path -> text). Bare names are not checked here
+    (only Python can give them, at run time).
+    """
+    problems: list[tuple[str, str]] = []
+    built: dict[tuple[str, str], ControllerSetupError | None] = {}
+    inherited_used = False
+    for item in placed:
+        robot, source = item.robot, item.source
+        entry = entries[int(source[len("robots["):-1])]
+        ctl = robot.control
+        if ctl.mode != "custom":
+            own = getattr(entry, "control", None)
+            written = [] if own is None else [k for k in ("controller", "params")
+                                              if k in own.model_fields_set and getattr(own, k)]
+            if written:
+                problems.append((f"{source}.control.{written[0]}",
+                                 f"is used only with mode: custom; this robot's mode is "
+                                 f"{ctl.mode!r}"))
+            continue
+        if ctl.controller is None:
+            problems.append((_origin(entry, source, "controller"),
+                             "mode: custom needs a controller: 'package.module:ClassName', "
+                             "'path/to/file.py:ClassName' or a name given from Python"))
+            continue
+        if _origin(entry, source, "controller").startswith("defaults"):
+            inherited_used = True
+        kind = controller_kind(ctl.controller)
+        if kind == "name":
+            continue
+        key = (ctl.controller, canonical_params(ctl.params))
+        if key not in built:
+            built[key] = None
+            try:
+                if kind == "file":
+                    path = ctl.controller.rpartition(":")[0]
+                    sources[path] = read_source(path, sources)
+                build_spec(ctl.controller, ctl.params, sources)
+            except ControllerSetupError as exc:
+                built[key] = exc
+                problems.append((_origin(entry, source, exc.field), exc.message))
+    dctl = defaults.control
+    if (dctl.controller is not None and dctl.mode != "custom" and not inherited_used
+            and "controller" in dctl.model_fields_set):
+        problems.append(("defaults.control.controller", "is set but no robot has mode: custom "
+                         "(set defaults.control.mode: custom, or mode: custom on a group)"))
+    return problems
+
+
+def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, Any]:
+    """``raw`` with every ``control.controller`` that names a relative ``.py`` file made
+    absolute against ``base_dir`` (the scenario file's folder); ``raw`` itself is not
+    changed (the parts that change are copied)."""
+
+    def fixed(section: Any) -> Any:
+        if not isinstance(section, dict):
+            return section
+        control = section.get("control")
+        if not isinstance(control, dict) or not isinstance(control.get("controller"), str):
+            return section
+        spec = absolute_spec(control["controller"], base_dir)
+        if spec == control["controller"]:
+            return section
+        return {**section, "control": {**control, "controller": spec}}
+
+    out = dict(raw)
+    if "defaults" in raw:
+        out["defaults"] = fixed(raw["defaults"])
+    robots = raw.get("robots")
+    if isinstance(robots, list):
+        out["robots"] = [fixed(entry) for entry in robots]
+    return out

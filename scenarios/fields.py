@@ -1,0 +1,30 @@
+"""The building blocks of every scenario model: strict numbers, names, colours, StrictModel.
+
+Units are SI (m, kg, s, N, N m, rad). Numbers are strict: ``"1.0"`` or ``true`` is not a
+number; NaN and infinities are rejected by :class:`StrictModel`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints
+
+COLOR_PATTERN = r"^#[0-9a-fA-F]{6}$"
+NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
+
+Number = Annotated[float, Strict()]
+Positive = Annotated[float, Strict(), Field(gt=0)]
+NonNegative = Annotated[float, Strict(), Field(ge=0)]
+PositiveInt = Annotated[int, Strict(), Field(ge=1)]
+Point = tuple[Number, Number]
+Pose = tuple[Number, Number, Number]
+Size = tuple[Positive, Positive]
+Region = tuple[Point, Point]
+Color = Annotated[str, Strict(), StringConstraints(pattern=COLOR_PATTERN)]
+Name = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN, max_length=64)]
+
+class StrictModel(BaseModel):
+    """Base of every scenario model: unknown keys and NaN/inf are errors; instances are frozen."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)

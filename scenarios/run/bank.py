@@ -1,0 +1,291 @@
+"""The control bank: every robot's controller, its path follower and its speed loops.
+
+One control period (:meth:`ControlBank.control`), for all N robots at once:
+
+1. the path follower (Path2D) moves each robot's virtual target along its current
+   segment, checks waypoint arrival and stalls (completion and stall detection serve
+   every controller, built-in or not);
+2. each controller group gets its :class:`~robotarena.control.contract.Observation` and
+   returns speed targets or a wrench (user outputs are checked: type, shape, finite);
+3. robots that are done get zero speed targets, whatever their controller returned;
+4. the PIDSat speed loops turn speed targets into force and torque; wrench robots take
+   their controller's force and torque instead;
+5. force and torque are clamped to each robot's limits.
+
+Every stage is a few numpy calls over all robots; the only Python loop is over the
+controller groups (one when every robot uses the built-in modes).
+"""
+
+from __future__ import annotations
+
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.control import Path2D, PIDSat
+from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
+from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
+
+FloatArray = NDArray[np.float64]
+Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
+"""Force (N), torque (N m) and which robots they drive (None: all of them)."""
+
+MAX_NAMED = 5
+"""Robots named in a controller's error message before the rest are counted."""
+
+
+class ControllerError(RuntimeError):
+    """A controller failed during a run: it raised, or returned something unusable."""
+
+
+class _Pid(Protocol):
+    kp: float
+    ki: float
+    kd: float
+    saturation: float
+    antiwindup: bool
+
+
+def _arr(values: Sequence[float]) -> FloatArray:
+    return np.asarray(values, dtype=np.float64)
+
+
+def _antiwindup(flags: list[bool]) -> bool:
+    if len(set(flags)) > 1:
+        raise ValueError("antiwindup must be the same for every robot of a scenario "
+                         f"(got {sorted(set(flags))})")
+    return flags[0] if flags else True
+
+
+def speed_loop(configs: Sequence[_Pid]) -> PIDSat:
+    """One PIDSat over N robots from their ``linear_speed`` or ``angular_speed`` sections."""
+    return PIDSat(_arr([c.kp for c in configs]), _arr([c.ki for c in configs]),
+                  _arr([c.kd for c in configs]), _arr([c.saturation for c in configs]),
+                  antiwindup=_antiwindup([bool(c.antiwindup) for c in configs]))
+
+
+def robots_text(names: Sequence[str]) -> str:
+    """``robot 'a'`` / ``robots 'a', 'b' and 3 more``."""
+    shown = ", ".join(repr(n) for n in names[:MAX_NAMED])
+    more = len(names) - MAX_NAMED
+    tail = f" and {more} more" if more > 0 else ""
+    return f"robot{'s' if len(names) > 1 else ''} {shown}{tail}"
+
+
+@dataclass
+class ControllerGroup:
+    """One controller and the robots it drives; ``trusted`` outputs are not checked."""
+
+    label: str
+    controller: Any
+    view: GroupView
+    trusted: bool = False
+
+    def failure(self, what: str) -> ControllerError:
+        """A ControllerError naming this controller and its robots."""
+        return ControllerError(f"controller {self.label} ({robots_text(self.view.names)}) "
+                               f"{what}")
+
+
+def _where(exc: BaseException) -> str:
+    frames = traceback.extract_tb(exc.__traceback__)
+    if not frames:
+        return ""
+    last = frames[-1]
+    return f" at {last.filename}:{last.lineno}"
+
+
+def _column(group: ControllerGroup, name: str, value: object) -> FloatArray:
+    """``value`` as a finite float64 array of the group's shape (N,); ControllerError else."""
+    m = group.view.rows.shape[0]
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise group.failure(f"returned {name} = {value!r:.80}, which is not numeric") from None
+    if arr.shape != (m,):
+        raise group.failure(f"returned {name} of shape {arr.shape}; expected ({m},), one "
+                            "value per robot of the group") from None
+    if not np.isfinite(arr).all():
+        bad = np.flatnonzero(~np.isfinite(arr))
+        names = [group.view.names[i] for i in bad]
+        kind = "NaN" if np.isnan(arr[bad[0]]) else "inf"
+        raise group.failure(f"returned {name} = {kind} for {robots_text(names)}")
+    return arr
+
+
+def checked(group: ControllerGroup, out: object
+            ) -> tuple[bool, FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
+    """``(is_wrench, a, b, target_x, target_y)`` from a controller's output, checked."""
+    if isinstance(out, SpeedTargets):
+        wrench, a, b = False, _column(group, "v", out.v), _column(group, "w", out.w)
+    elif isinstance(out, Wrench):
+        wrench = True
+        a, b = _column(group, "force", out.force), _column(group, "torque", out.torque)
+    else:
+        raise group.failure(f"returned {type(out).__name__}; compute(obs) must return "
+                            "SpeedTargets(v, w) or Wrench(force, torque)")
+    if (out.target_x is None) != (out.target_y is None):
+        raise group.failure("returned only one of target_x and target_y; give both or neither")
+    if out.target_x is None:
+        return wrench, a, b, None, None
+    return (wrench, a, b, _column(group, "target_x", out.target_x),
+            _column(group, "target_y", out.target_y))
+
+
+class ControlBank:
+    """Controllers, path followers and speed loops of N robots (see the module docstring).
+
+    Args:
+        robots: the resolved robots, scenario order (their ``control`` sections give the
+            path follower's and the speed loops' parameters).
+        specs: their :class:`RobotSpecs`.
+        world: the world they live in (its state arrays are read each period).
+        groups: the controllers, covering every robot exactly once.
+        arena: what controllers know of the arena.
+        seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
+    """
+
+    def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
+                 groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int) -> None:
+        self.n = n = len(robots)
+        ctl = [r.control for r in robots]
+        motion = [c.motion for c in ctl]
+        self.path = Path2D(_arr([m.v_max for m in motion]), _arr([m.accel for m in motion]),
+                           _arr([m.decel for m in motion]), _arr([m.threshold for m in motion]),
+                           stall_timeout=_arr([c.stall_timeout for c in ctl]),
+                           progress_distance=_arr([c.progress_distance for c in ctl]))
+        paths = [[tuple(p) for p in r.path] for r in robots]
+        self.path.set_paths(paths)
+        starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
+        self.path.start(starts[:, :2])
+        goals = np.array([p[-1] if p else tuple(s[:2]) for p, s in zip(paths, starts,
+                                                                       strict=True)],
+                         dtype=np.float64).reshape(-1, 2)
+        self.linear = speed_loop([c.linear_speed for c in ctl])
+        self.angular = speed_loop([c.angular_speed for c in ctl])
+        self.max_force = specs.max_force
+        self.max_torque = specs.max_torque
+        # clamping to +-inf changes nothing (NaN stays NaN), so skip it when unlimited
+        self._limit_force = bool(np.isfinite(self.max_force).any())
+        self._limit_torque = bool(np.isfinite(self.max_torque).any())
+        self.target_x = starts[:, 0].copy()
+        self.target_y = starts[:, 1].copy()
+        self.v_target = np.zeros(n)
+        self.w_target = np.zeros(n)
+        self.groups = list(groups)
+        rows = [g.view.rows for g in self.groups]
+        covered = np.sort(np.concatenate(rows)) if rows else np.zeros(0, dtype=np.int64)
+        if not np.array_equal(covered, np.arange(n)):
+            raise ValueError("controller groups must cover every robot exactly once")
+        whole = len(self.groups) == 1 and self.groups[0].view.whole
+        self._single = self.groups[0] if whole else None
+        self.observations = ObservationBuilder(world, self.path, paths, goals)
+        self.arena = arena
+        self.seed = seed
+        self._reset_done = False
+
+    @property
+    def status(self) -> NDArray[np.int8]:
+        """Per-robot path status (Path2D.ACTIVE, COMPLETED, STALLED, EMPTY)."""
+        return self.path.status
+
+    def reset(self, dt: float) -> None:
+        """Call every controller's ``reset`` (once, before the first control period)."""
+        self._reset_done = True
+        for i, group in enumerate(self.groups):
+            rng = np.random.default_rng([self.seed, i])
+            view = group.view
+            try:
+                group.controller.reset(list(view.names), view.spec, dt, rng, self.arena)
+            except Exception as exc:
+                raise group.failure(f"raised {type(exc).__name__} in reset(){_where(exc)}: "
+                                    f"{exc}") from exc
+
+    def _compute(self, group: ControllerGroup) -> object:
+        obs = self.observations.observation(group.view)
+        try:
+            return group.controller.compute(obs)
+        except ControllerError:
+            raise
+        except Exception as exc:
+            raise group.failure(f"raised {type(exc).__name__} in compute(){_where(exc)}: "
+                                f"{exc}") from exc
+
+    def control(self, dt: float, t: float) -> tuple[FloatArray, FloatArray]:
+        """Force (N) and torque (N m) for every robot from the world's state at time ``t``
+        (s), for the control period ``dt`` (s)."""
+        if not self._reset_done:
+            self.reset(dt)
+        world = self.observations.world
+        v, w = world.v, world.w
+        path = self.path
+        xt, yt = path.evaluate_arrays(dt, (world.x, world.y, world.theta))
+        if path.any_reached or path.any_stalled:
+            self.observations.refresh_status()
+        self.observations.begin(t, dt, path.target)
+        wrench: Wrenches | None = None
+        single = self._single
+        if single is not None and single.trusted:
+            out: Any = self._compute(single)
+            v_t, w_t = out.v, out.w
+            if out.target_x is not None:
+                xt, yt = out.target_x, out.target_y
+        elif single is not None:
+            is_wrench, a, b, gx, gy = checked(single, self._compute(single))
+            if gx is not None and gy is not None:
+                xt, yt = gx, gy
+            if is_wrench:
+                wrench = (a, b, None)
+                v_t, w_t = v, w  # the speed loops idle (zero error) while unused
+            else:
+                v_t, w_t = a, b
+        else:
+            v_t, w_t, xt, yt, wrench = self._dispatch(xt, yt, v, w)
+        if not path.all_active:  # cached by the path until a status changes
+            holding = ~path.active
+            v_t = np.where(holding, 0.0, v_t)
+            w_t = np.where(holding, 0.0, w_t)
+        force = np.asarray(self.linear.evaluate(dt, v_t, v))
+        torque = np.asarray(self.angular.evaluate(dt, w_t, w))
+        if wrench is not None:  # done robots keep the speed loops' hold
+            wrench_force, wrench_torque, mask = wrench
+            use = path.active if mask is None else mask & path.active
+            force = np.where(use, wrench_force, force)
+            torque = np.where(use, wrench_torque, torque)
+        self.target_x, self.target_y = xt, yt
+        self.v_target, self.w_target = v_t, w_t
+        if self._limit_force:
+            force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
+        if self._limit_torque:
+            torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
+        return force, torque
+
+    def _dispatch(self, xt: FloatArray, yt: FloatArray, v: FloatArray, w: FloatArray
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None]:
+        """Several groups: gather their outputs into (N,) arrays."""
+        n = self.n
+        v_t, w_t = np.zeros(n), np.zeros(n)
+        tx, ty = xt.copy(), yt.copy()
+        wrench: tuple[FloatArray, FloatArray, NDArray[np.bool_]] | None = None
+        for group in self.groups:
+            out = self._compute(group)
+            sel = group.view.select
+            if group.trusted:
+                is_wrench, a, b = False, out.v, out.w  # type: ignore[attr-defined]
+                gx, gy = out.target_x, out.target_y  # type: ignore[attr-defined]
+            else:
+                is_wrench, a, b, gx, gy = checked(group, out)
+            if is_wrench:
+                if wrench is None:
+                    wrench = (np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool))
+                wrench[0][sel], wrench[1][sel], wrench[2][sel] = a, b, True
+                v_t[sel], w_t[sel] = v[sel], w[sel]
+            else:
+                v_t[sel], w_t[sel] = a, b
+            if gx is not None:
+                tx[sel], ty[sel] = gx, gy
+        return v_t, w_t, tx, ty, wrench

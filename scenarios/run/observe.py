@@ -1,0 +1,242 @@
+"""Building each controller group's :class:`~robotarena.control.contract.Observation`.
+
+Once per control period :meth:`ObservationBuilder.begin` takes the world's state and the
+path follower's; :meth:`ObservationBuilder.observation` then gives a group its view: the
+state arrays themselves when the group is every robot in order, slices when its robots
+are contiguous, gathered copies otherwise. The costly parts (contacts, neighbours, the
+path distances) are built on first access, the neighbour tree once per period for all
+groups. World frame, SI units.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from robotarena.control import Path2D
+from robotarena.control.contract import (
+    ArenaInfo,
+    ContactsSeen,
+    Observation,
+    RobotSpecs,
+    obstacle_code,
+)
+from robotarena.control.neighbours import nearest_neighbours, position_tree
+from robotarena.world import Box, Circle, Obstacle, Polygon, Segment
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+
+def arena_info(size: tuple[float, float], obstacles: Sequence[Obstacle]) -> ArenaInfo:
+    """The arena as a controller sees it (:class:`ArenaInfo`): size and obstacle surfaces."""
+    circles: list[tuple[float, float, float]] = []
+    circle_code: list[int] = []
+    edges: list[tuple[float, float, float, float, float]] = []
+    edge_code: list[int] = []
+    for i, obstacle in enumerate(obstacles):
+        code = obstacle_code(i)
+        if isinstance(obstacle, Circle):
+            circles.append((*obstacle.center, obstacle.radius))
+            circle_code.append(code)
+        elif isinstance(obstacle, Segment):
+            edges.append((*obstacle.a, *obstacle.b, obstacle.radius))
+            edge_code.append(code)
+        elif isinstance(obstacle, Box | Polygon):
+            pts = obstacle.vertices()
+            for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
+                edges.append((*a, *b, 0.0))
+                edge_code.append(code)
+    return ArenaInfo((float(size[0]), float(size[1])),
+                     np.array(circles, dtype=np.float64).reshape(-1, 3),
+                     np.array(edges, dtype=np.float64).reshape(-1, 5),
+                     np.array(circle_code, dtype=np.int64),
+                     np.array(edge_code, dtype=np.int64))
+
+
+def all_specs(specs: Sequence[Any]) -> RobotSpecs:
+    """:class:`RobotSpecs` of robots given as :class:`robotarena.robots.RobotSpec` objects."""
+    def col(name: str) -> FloatArray:
+        return np.array([float(getattr(s, name)) for s in specs], dtype=np.float64)
+
+    return RobotSpecs(col("mass"), col("radius"), col("linear_friction"),
+                      col("angular_friction"), col("grip"), col("max_force"), col("max_torque"))
+
+
+def remaining_lengths(paths: Sequence[Sequence[tuple[float, float]]]) -> FloatArray:
+    """(N, L): the path length (m) from waypoint j to the last one, per robot (0 past it)."""
+    longest = max((len(p) for p in paths), default=0)
+    out = np.zeros((len(paths), max(1, longest)))
+    for i, path in enumerate(paths):
+        if len(path) > 1:
+            pts = np.asarray(path, dtype=np.float64)
+            seg = np.hypot(*np.diff(pts, axis=0).T)
+            out[i, : len(path) - 1] = np.cumsum(seg[::-1])[::-1]
+    return out
+
+
+def _readonly(array: NDArray[Any]) -> NDArray[Any]:
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
+@dataclass
+class GroupView:
+    """A controller group's robots: global indices, how to select them, what they sense."""
+
+    rows: IntArray
+    select: slice | IntArray
+    whole: bool
+    names: list[str]
+    spec: RobotSpecs
+    local: IntArray
+    """(N,): each robot's index in the group, -1 for robots of other groups."""
+    k: IntArray
+    max_range: FloatArray
+    senses_neighbours: bool
+
+
+def group_view(rows: Sequence[int], n: int, names: Sequence[str], specs: RobotSpecs,
+               neighbours: Sequence[tuple[int, float] | None]) -> GroupView:
+    """The :class:`GroupView` of the robots ``rows`` (ascending global indices) of ``n``;
+    ``neighbours[i]`` is robot i's ``(k, range)`` sensor, or None."""
+    idx = np.asarray(rows, dtype=np.int64)
+    whole = idx.size == n and bool((idx == np.arange(n)).all())
+    contiguous = idx.size > 0 and int(idx[-1]) - int(idx[0]) + 1 == idx.size
+    select: slice | IntArray = slice(int(idx[0]), int(idx[-1]) + 1) if contiguous else idx
+    local = np.full(n, -1, dtype=np.int64)
+    local[idx] = np.arange(idx.size)
+    sensed = [neighbours[i] for i in idx]
+    k = np.array([0 if s is None else s[0] for s in sensed], dtype=np.int64)
+    max_range = np.array([0.0 if s is None else s[1] for s in sensed], dtype=np.float64)
+    return GroupView(idx, select, whole, [names[i] for i in idx], specs.take(idx), local,
+                     k, max_range, bool(k.any()))
+
+
+class ObservationBuilder:
+    """Observations of every controller group, from the world and the path follower."""
+
+    def __init__(self, world: Any, path: Path2D, paths: Sequence[Sequence[tuple[float, float]]],
+                 goals: FloatArray) -> None:
+        self.world = world
+        self.path = path
+        self.n = path.n
+        self._remaining = remaining_lengths(paths)
+        self._goal = _readonly(goals)
+        self._index = _readonly(np.arange(self.n, dtype=np.int64))
+        # Path2D updates these in place: read-only views see every change
+        self._waypoint = _readonly(path.goal)
+        self._waypoint_index = _readonly(path.waypoint_index)
+        self.t = 0.0
+        self.dt = 0.0
+        self._state: tuple[FloatArray, ...] = ()
+        self._target: FloatArray = np.zeros((self.n, 2))
+        self._done: BoolArray = np.zeros(self.n, dtype=bool)
+        self._stalled: BoolArray = self._done
+        self._tree: Any = None
+        self._velocity: tuple[FloatArray, FloatArray] | None = None
+        self.refresh_status()
+
+    def refresh_status(self) -> None:
+        """Re-read the path statuses (after a robot completed or stalled)."""
+        status = self.path.status
+        self._done = _readonly(status != Path2D.ACTIVE)
+        self._stalled = _readonly(status == Path2D.STALLED)
+
+    def begin(self, t: float, dt: float, target: FloatArray) -> None:
+        """A new control period at time ``t`` (s), period ``dt`` (s); ``target`` (N, 2) is
+        the path follower's target point of every robot (m)."""
+        world = self.world
+        self.t, self.dt = t, dt
+        self._state = (world.x, world.y, world.theta, world.v, world.w)
+        self._target = target
+        self._tree = None
+        self._velocity = None
+
+    def observation(self, group: GroupView) -> Observation:
+        """The observation of ``group`` for the current period."""
+        x, y, theta, v, w = self._state
+        if group.whole:
+            return Observation(t=self.t, dt=self.dt, index=self._index, names=group.names,
+                               x=x, y=y, theta=theta, v=v, w=w, waypoint=self._waypoint,
+                               waypoint_index=self._waypoint_index, goal=self._goal,
+                               path_target=self._target, done=self._done,
+                               stalled=self._stalled, spec=group.spec, parts=_Parts(self, group))
+        s = group.select
+        return Observation(t=self.t, dt=self.dt, index=group.rows, names=group.names,
+                           x=x[s], y=y[s], theta=theta[s], v=v[s], w=w[s],
+                           waypoint=self._waypoint[s], waypoint_index=self._waypoint_index[s],
+                           goal=self._goal[s], path_target=self._target[s],
+                           done=self._done[s], stalled=self._stalled[s], spec=group.spec,
+                           parts=_Parts(self, group))
+
+    # -- the lazy parts ------------------------------------------------------------------
+    def velocity(self) -> tuple[FloatArray, FloatArray]:
+        """Every robot's velocity (vx, vy), world frame, m/s (heading and lateral speed)."""
+        if self._velocity is None:
+            world = self.world
+            c, s = np.cos(world.theta), np.sin(world.theta)
+            v, lat = world.v, world.lateral_speed
+            self._velocity = (v * c - lat * s, v * s + lat * c)
+        return self._velocity
+
+    def tree(self) -> Any:
+        """The k-d tree over every robot's position, once per period."""
+        if self._tree is None:
+            self._tree = position_tree(self._state[0], self._state[1])
+        return self._tree
+
+    def contacts(self, group: GroupView) -> ContactsSeen:
+        """The last step's contacts of ``group``'s robots, both sides of robot pairs."""
+        c = self.world.contacts
+        if c.a.size == 0:
+            return ContactsSeen.empty()
+        local = group.local
+        la = local[c.a]
+        robot_b = c.b >= 0
+        lb = np.where(robot_b, local[np.where(robot_b, c.b, 0)], -1)
+        from_a, from_b = la >= 0, lb >= 0
+        robot = np.concatenate((la[from_a], lb[from_b]))
+        other = np.concatenate((c.b[from_a], c.a[from_b]))
+        impulse = np.concatenate((c.impulse[from_a], c.impulse[from_b]))
+        order = np.argsort(robot, kind="stable")
+        return ContactsSeen(robot[order], other[order], impulse[order])
+
+    def distances(self, obs: Observation) -> tuple[FloatArray, FloatArray]:
+        """``(distance_to_waypoint, distance_to_goal)`` (m) of the observed robots."""
+        to_waypoint = np.hypot(obs.waypoint[:, 0] - obs.x, obs.waypoint[:, 1] - obs.y)
+        rest = self._remaining[obs.index, obs.waypoint_index]
+        return to_waypoint, to_waypoint + rest
+
+
+class _Parts:
+    """The lazy fields of one group's observation (see Observation)."""
+
+    __slots__ = ("builder", "group")
+
+    def __init__(self, builder: ObservationBuilder, group: GroupView) -> None:
+        self.builder = builder
+        self.group = group
+
+    def build(self, name: str, obs: Observation) -> object:
+        builder, group = self.builder, self.group
+        if name in ("distance_to_waypoint", "distance_to_goal"):
+            to_waypoint, to_goal = builder.distances(obs)
+            obs._cache["distance_to_waypoint"] = to_waypoint
+            obs._cache["distance_to_goal"] = to_goal
+            return to_waypoint if name == "distance_to_waypoint" else to_goal
+        if name == "contacts":
+            return builder.contacts(group)
+        if name == "neighbours":
+            if not group.senses_neighbours:
+                return None
+            vx, vy = builder.velocity()
+            return nearest_neighbours(builder.tree(), group.rows, obs.theta, vx, vy, group.k,
+                                      group.max_range)
+        return None  # lidar, odometry: issue 12's sensors
