@@ -7,7 +7,9 @@ overlaps the shape (touching is not overlapping).
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -25,6 +27,9 @@ BoolArray = NDArray[np.bool_]
 
 TOUCH_TOLERANCE = 1e-9
 """Overlaps shallower than this (m) count as touching, so a robot may sit against a wall."""
+SMALL_CROWD = 64
+"""Up to this many robots :func:`overlapping_pairs` tests every pair (2016 pairs take about
+a millisecond) instead of importing scipy's k-d tree, which takes 0.2-0.4 s."""
 
 
 def _segment_distance(
@@ -97,10 +102,14 @@ def overlapping_pairs(x: FloatArray, y: FloatArray, r: FloatArray) -> list[tuple
     n = len(x)
     if n < 2:
         return []
-    from scipy.spatial import cKDTree
+    pairs: Iterable[tuple[int, int]]
+    if n <= SMALL_CROWD:
+        pairs = itertools.combinations(range(n), 2)
+    else:  # only pairs closer than the largest diameter can overlap
+        from scipy.spatial import cKDTree
 
-    tree = cKDTree(np.column_stack([x, y]))
-    pairs = sorted(tree.query_pairs(2.0 * float(np.max(r))))
+        tree = cKDTree(np.column_stack([x, y]))
+        pairs = sorted(tree.query_pairs(2.0 * float(np.max(r))))
     found = []
     for i, j in pairs:
         d = math.hypot(float(x[i] - x[j]), float(y[i] - y[j]))

@@ -11,22 +11,19 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
-from pydantic import ValidationError
 
-from robotarena.scenarios.controllers import absolute_controller_paths, check_controllers
-from robotarena.scenarios.diagnostics import did_you_mean, error_items
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.overrides import (
-    apply_overrides,
-    apply_values,
-    check_key,
-    normalized_key,
-)
-from robotarena.scenarios.schema import Scenario
 from robotarena.scenarios.yamlio import parse_yaml
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
+
+# The schema, the overrides, the controller checks and the diagnostics (pydantic, numpy
+# and the physical checks) are imported where they are used: finding and reading a
+# scenario file, which ``robotarena list`` does for every built-in, needs none of them.
 
 BUILTIN_DIR = Path(__file__).resolve().parent / "builtin"
 """Where the built-in ``*.yaml`` scenarios ship (``scenarios/builtin/`` in the package)."""
@@ -41,6 +38,8 @@ def builtin_path(name: str) -> Path:
     """Path of the built-in scenario ``name``; ScenarioError for an unknown name."""
     path = BUILTIN_DIR / f"{name}.yaml"
     if name not in builtin_names():
+        from robotarena.scenarios.diagnostics import did_you_mean
+
         names = builtin_names()
         raise ScenarioError(
             f"unknown built-in scenario {name!r}{did_you_mean(name, names)}; "
@@ -65,6 +64,8 @@ def resolve_source(source: str | Path) -> Path:
         return path  # reading it reports what it is
     if path.suffix in (".yaml", ".yml") or "/" in text or "\\" in text:
         return path  # reading it reports "no such file"
+    from robotarena.scenarios.diagnostics import did_you_mean
+
     names = builtin_names()
     raise ScenarioError(
         f"{text}: no such file and no built-in scenario of that name"
@@ -124,6 +125,13 @@ def scenario_from_dict(
     ScenarioError lines read ``<label>: <field path>: <message>``; a problem under a key
     that one of ``overrides`` (``key=value`` texts) set says so.
     """
+    from pydantic import ValidationError
+
+    from robotarena.scenarios.controllers import absolute_controller_paths, check_controllers
+    from robotarena.scenarios.diagnostics import error_items
+    from robotarena.scenarios.overrides import normalized_key
+    from robotarena.scenarios.schema import Scenario
+
     data = absolute_controller_paths(raw, base_dir if base_dir is not None
                                      else base_dir_of(label))
     try:
@@ -160,6 +168,8 @@ Overrides = Sequence[str] | Mapping[str, Any]
 
 
 def _overridden(raw: dict[str, Any], label: str, overrides: Overrides) -> Scenario:
+    from robotarena.scenarios.overrides import apply_overrides, apply_values
+
     if isinstance(overrides, Mapping):
         data = apply_values(raw, overrides, label=label)
         texts = [f"{key}={value!r}" for key, value in overrides.items()]
@@ -204,5 +214,7 @@ def check_override_key(scenario_source: str | Path, key: str) -> None:
     ``scenario_source`` is a path or a built-in name. For sweeps: check ``--grid`` keys
     before any run starts.
     """
+    from robotarena.scenarios.overrides import check_key
+
     raw, label = read_raw(scenario_source)
     check_key(raw, key, label=label)

@@ -11,11 +11,12 @@ import pytest
 from PIL import Image
 from render_support import BLUE, RED, hex_rgb, moving_pair
 
-import robotarena.scenarios.report.frames as video_module
+import robotarena.scenarios.report.options as options_module
 import robotarena.scenarios.run.contact_points as contacts_module
 import robotarena.scenarios.run.recording as recording_module
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.report.frames import parse_size, render_benchmark, render_run
+from robotarena.scenarios.report.frames import render_benchmark, render_run
+from robotarena.scenarios.report.options import parse_size
 from robotarena.scenarios.report.writers import Mp4Writer, encode_png
 from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.world.render_scene import default_margin, fit_arena
@@ -234,7 +235,7 @@ def test_benchmark_helper_returns_a_rate() -> None:
 
 
 def test_doctests() -> None:
-    for module in (recording_module, contacts_module, video_module):
+    for module in (recording_module, contacts_module, options_module):
         result = doctest.testmod(module)
         assert result.failed == 0 and result.attempted > 0, module.__name__
 

@@ -1,7 +1,46 @@
-"""The arena: pymunk space, walls, obstacles, contacts, stepping, recording, rendering."""
+"""The arena: pymunk space, walls, obstacles, contacts, stepping, recording, rendering.
 
-from robotarena.world.arena import WALL, AnalyticWorld, Arena, Contacts, World, partner_name
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment, obstacle_from_dict
+The names below load on first use (PEP 562), so importing one module of the package (the
+scenario format reads ``world.render_style`` for its defaults) does not import the engine.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from robotarena.world.arena import (
+        WALL,
+        AnalyticWorld,
+        Arena,
+        Contacts,
+        World,
+        partner_name,
+    )
+    from robotarena.world.obstacles import (
+        Box,
+        Circle,
+        Obstacle,
+        Polygon,
+        Segment,
+        obstacle_from_dict,
+    )
+
+_HOME = {"WALL": "arena", "AnalyticWorld": "arena", "Arena": "arena", "Contacts": "arena",
+         "World": "arena", "partner_name": "arena", "Box": "obstacles", "Circle": "obstacles",
+         "Obstacle": "obstacles", "Polygon": "obstacles", "Segment": "obstacles",
+         "obstacle_from_dict": "obstacles"}
 
 __all__ = ["WALL", "AnalyticWorld", "Arena", "Box", "Circle", "Contacts", "Obstacle", "Polygon",
            "Segment", "World", "obstacle_from_dict", "partner_name"]
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name from its module on first use."""
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'robotarena.world' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"robotarena.world.{home}"), name)
+    globals()[name] = value
+    return value

@@ -7,13 +7,7 @@ from typing import Annotated
 
 import typer
 
-from robotarena.scenarios.report.frames import (
-    FORMATS,
-    check_format,
-    check_fps,
-    parse_size,
-    written_lines,
-)
+from robotarena.scenarios.report.options import FORMATS, check_format, check_fps, parse_size
 
 
 def register(app: typer.Typer) -> None:
@@ -47,6 +41,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Re-render RUN_DIR from its trajectory, events and scenario into video or frames."""
         from robotarena.scenarios.api import render_run
+        from robotarena.scenarios.report.frames import written_lines
 
         check_format(fmt)
         if fps is not None:

@@ -5,19 +5,22 @@ from __future__ import annotations
 import json
 import textwrap
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.loader import builtin_names, builtin_path, load_scenario, read_raw
-from robotarena.scenarios.schema import Scenario
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
 
 def scenario_json_schema() -> dict[str, Any]:
     """JSON Schema (draft 2020-12) of the scenario YAML format, for editors."""
+    from robotarena.scenarios.schema import Scenario
+
     schema = Scenario.model_json_schema()
     return {
         "$schema": JSON_SCHEMA_DIALECT,
@@ -60,6 +63,8 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Check SCENARIO (schema and physical checks); print a one-line summary."""
+        from robotarena.scenarios.loader import load_scenario
+
         loaded = load_scenario(scenario, list(set_ or []))
         typer.echo(f"ok: {summary_line(loaded)}")
 
@@ -83,6 +88,8 @@ def register(app: typer.Typer) -> None:
     @app.command("list")
     def list_builtins() -> None:
         """List the built-in scenarios with their robot counts and descriptions."""
+        from robotarena.scenarios.loader import builtin_names, builtin_path, read_raw
+
         names = builtin_names()
         width = max(len(n) for n in names)
         for name in names:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import contextlib
 import math
-import re
 import sys
 import tempfile
 import time
@@ -23,6 +22,7 @@ import numpy as np
 import typer
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.report.options import check_format, check_fps
 from robotarena.scenarios.report.writers import (
     FrameWriter,
     GifWriter,
@@ -34,36 +34,6 @@ from robotarena.scenarios.run.recording import RunRecording
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
-
-FORMATS = ("mp4", "gif", "png")
-_SIZE_RE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """``"800x600"`` -> ``(800, 600)``; anything else is a UserError saying what is allowed.
-
-    >>> parse_size("640x480")
-    (640, 480)
-    """
-    match = _SIZE_RE.match(text)
-    if not match or int(match.group(1)) <= 0 or int(match.group(2)) <= 0:
-        raise UserError(f"--size {text!r} is not allowed; use WxH with positive integers, "
-                        "e.g. 800x600")  # fmt: skip
-    return (int(match.group(1)), int(match.group(2)))
-
-
-def check_fps(fps: float) -> float:
-    """``fps`` if it is a finite number > 0, else a UserError."""
-    if not (isinstance(fps, int | float) and math.isfinite(fps) and fps > 0):
-        raise UserError(f"--fps {fps!r} is not allowed; use a number of frames per second > 0")
-    return float(fps)
-
-
-def check_format(fmt: str) -> str:
-    """``fmt`` if it is one of mp4, gif, png, else a UserError."""
-    if fmt not in FORMATS:
-        raise UserError(f"--format {fmt!r} is not allowed; use one of {', '.join(FORMATS)}")
-    return fmt
 
 
 def writable_dir(path: Path) -> Path:

@@ -1,0 +1,43 @@
+"""The command line assembles its commands without importing their work: each command
+imports what it uses, so ``list`` and ``validate`` start in a fraction of a second."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+HEAVY = ("numpy", "pymunk", "pyarrow", "pygame", "scipy", "matplotlib", "PIL", "imageio",
+         "robotarena.scenarios.schema", "robotarena.world.arena", "robotarena.robots.engine")
+"""Modules a command loads only when it needs them."""
+
+PROBE = """
+import json, sys
+from robotarena.scenarios.cli.main import main
+heavy = set(json.loads(sys.argv[2]))
+sys.argv = ["robotarena", *json.loads(sys.argv[1])]
+try:
+    main()
+except SystemExit:
+    pass
+print(json.dumps(sorted(heavy & set(sys.modules))), file=sys.stderr)
+"""
+
+
+def loaded_by(args: list[str]) -> list[str]:
+    """Which of HEAVY a fresh interpreter has imported after ``robotarena ARGS...``."""
+    done = subprocess.run([sys.executable, "-c", PROBE, json.dumps(args), json.dumps(HEAVY)],
+                          capture_output=True, text=True, timeout=120, check=True)
+    return list(json.loads(done.stderr.strip().splitlines()[-1]))
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["render", "--help"],
+                                  ["list"]])
+def test_help_and_list_import_none_of_the_heavy_modules(args: list[str]) -> None:
+    assert loaded_by(args) == []
+
+
+def test_validate_imports_the_format_but_not_the_engine_or_the_outputs() -> None:
+    assert loaded_by(["validate", "crossing"]) == ["numpy", "robotarena.scenarios.schema"]
