@@ -14,12 +14,22 @@ theta in rad counter-clockwise from +x, v in m/s along the heading, w in rad/s.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+import math
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+Trig = Callable[[Any], Any]
+
+SCALAR_MAX = 8
+"""Up to this many robots the robot models' per-step arithmetic (:func:`cart2d_step`, the
+engine cylinders' forces) runs on Python floats, robot by robot; above it on numpy arrays.
+numpy costs about 0.4-0.8 us a call whatever the array's length, so on a few robots floats
+are faster (measured crossover 8-10 robots). Both ways run the same functions, operation
+for operation, so the results are bitwise equal (tested)."""
 
 
 class CartState(NamedTuple):
@@ -32,15 +42,24 @@ class CartState(NamedTuple):
     w: FloatArray
 
 
-def linear_speed_update(
-    v: FloatArray, force: FloatArray, dt: float, mass: FloatArray, b: FloatArray
-) -> FloatArray:
+def linear_speed_update(v: Any, force: Any, dt: float, mass: Any, b: Any) -> Any:
     """``v (1 - b dt / M) + dt F / M``: the slides' speed update, m/s.
 
-    The engine cylinder (robots/engine.py) repeats this arithmetic inline, in the
-    same order, so both models get bitwise-equal speeds from equal inputs.
+    The engine cylinder (:func:`robotarena.robots.engine.drive`) repeats this arithmetic
+    in the same order, so both models get bitwise-equal speeds from equal inputs. Floats
+    or arrays alike.
     """
     return v * (1 - b * dt / mass) + dt * force / mass
+
+
+def cart2d_update(x: Any, y: Any, theta: Any, v: Any, w: Any, force: Any, torque: Any,
+                  dt: float, mass: Any, b: Any, beta: Any, Iz: Any, cos: Trig = np.cos,
+                  sin: Trig = np.sin) -> tuple[Any, Any, Any, Any, Any]:
+    """The model's step ``dt`` (s) on floats (one robot, with ``math.cos``/``math.sin``) or
+    on arrays (N robots, with numpy's): ``(x, y, theta, v, w)`` after it, units as above."""
+    return (x + v * dt * cos(theta), y + v * dt * sin(theta), theta + dt * w,
+            linear_speed_update(v, force, dt, mass, b),
+            linear_speed_update(w, torque, dt, Iz, beta))
 
 
 def cart2d_step(
@@ -55,7 +74,9 @@ def cart2d_step(
 ) -> CartState:
     """One step of the slides' model: state in, state out (shapes (N,)).
 
-    ``force`` in N along the heading, ``torque`` in N m, ``dt`` in s.
+    ``force`` in N along the heading, ``torque`` in N m, ``dt`` in s. Up to
+    :data:`SCALAR_MAX` robots the arithmetic runs on floats, robot by robot, through the
+    same :func:`cart2d_update` (bitwise the same numbers, faster than numpy on a few).
 
     >>> one = np.ones(1)
     >>> s = CartState(0 * one, 0 * one, 0 * one, one, 0 * one)
@@ -65,12 +86,20 @@ def cart2d_step(
     """
     f = np.asarray(force, dtype=np.float64)
     t = np.asarray(torque, dtype=np.float64)
-    v_new = linear_speed_update(state.v, f, dt, mass, b)
-    w_new = linear_speed_update(state.w, t, dt, Iz, beta)
-    x = state.x + state.v * dt * np.cos(state.theta)
-    y = state.y + state.v * dt * np.sin(state.theta)
-    theta = state.theta + dt * state.w
-    return CartState(x, y, theta, v_new, w_new)
+    n = state.x.size
+    if n > SCALAR_MAX:
+        return CartState(*cart2d_update(*state, f, t, dt, mass, b, beta, Iz))
+    out: list[float] = []
+    columns = (_floats(a, n) for a in (*state, f, t, mass, b, beta, Iz))
+    for x, y, theta, v, w, fi, ti, m, bi, be, iz in zip(*columns, strict=True):
+        out += cart2d_update(x, y, theta, v, w, fi, ti, dt, m, bi, be, iz, math.cos, math.sin)
+    return CartState(*np.array(out).reshape(n, 5).T)
+
+
+def _floats(values: ArrayLike, n: int) -> list[float]:
+    """``values`` as n floats (a scalar is repeated)."""
+    array = np.asarray(values, dtype=np.float64)
+    return (array if array.shape == (n,) else np.broadcast_to(array, (n,))).tolist()
 
 
 class Cart2D:

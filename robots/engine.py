@@ -29,13 +29,18 @@ Units SI, world frame (x right, y up), theta counter-clockwise from +x.
 
 from __future__ import annotations
 
+import math
+import struct
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
 from numpy.typing import ArrayLike, NDArray
 
+from robotarena.robots.cart2d import SCALAR_MAX, Trig
 from robotarena.robots.spec import GRAVITY, RobotSpec
 
 FloatArray = NDArray[np.float64]
@@ -52,6 +57,61 @@ ROBOT_COLLISION_TYPE = 1
 """pymunk collision type of robot shapes."""
 
 
+
+@dataclass(frozen=True)
+class SpeedFactors:
+    """The per-robot factors of one step ``dt`` (s) of the slides' speed updates: numpy arrays
+    (N,) for all robots, or the floats of one robot."""
+
+    lin_keep: Any
+    """``1 - b dt / M``: what is left of the heading speed after the friction of one step."""
+    ang_keep: Any
+    """``1 - beta dt / Iz``: likewise for the turn rate."""
+    mass: Any
+    """M, kg."""
+    moment: Any
+    """Iz, kg m^2."""
+    mass_dt: Any
+    """M / dt, kg/s: the force that changes the speed by 1 m/s in one step."""
+    moment_dt: Any
+    """Iz / dt, kg m^2/s: the torque that changes the turn rate by 1 rad/s in one step."""
+
+
+def heading_speed(vx: Any, vy: Any, cos_theta: Any, sin_theta: Any) -> Any:
+    """Speed along the heading (``cos_theta``, ``sin_theta``), m/s, of the world-frame
+    velocity (``vx``, ``vy``) in m/s: floats or arrays alike."""
+    return vx * cos_theta + vy * sin_theta
+
+
+def drive(theta: Any, vx: Any, vy: Any, w: Any, v: Any, force: Any, torque: Any, dt: float,
+          k: SpeedFactors, cos: Trig, sin: Trig) -> tuple[Any, Any, Any, Any, Any, Any]:
+    """The engine inputs of one step from the state after the previous one.
+
+    Takes heading ``theta`` (rad), velocity ``vx``, ``vy`` (m/s, world frame), turn rate
+    ``w`` (rad/s), heading speed ``v`` (m/s), the driving ``force`` (N, along the heading)
+    and ``torque`` (N m), the step ``dt`` (s) and its factors ``k``; floats with
+    ``math.cos``/``math.sin`` (one robot) or arrays with ``np.cos``/``np.sin`` (all robots).
+    Returns ``(th1, cos th1, sin th1, fx, fy, torque)``: the heading the engine reaches
+    with its position update, ``th1 = theta + w dt``, and the world-frame force (N) and
+    torque (N m) that make the speed along ``th1`` equal to the slides' ``v1 = v (1 - b dt
+    / M) + dt F / M`` and the turn rate ``w1 = w (1 - beta dt / Iz) + dt T / Iz`` (the
+    order of :func:`~robotarena.robots.cart2d.linear_speed_update`, so bitwise Cart2D's).
+    """
+    th1 = theta + w * dt
+    c1 = cos(th1)
+    s1 = sin(th1)
+    v1 = v * k.lin_keep + force * dt / k.mass
+    w1 = w * k.ang_keep + torque * dt / k.moment
+    f_long = (v1 - heading_speed(vx, vy, c1, s1)) * k.mass_dt
+    return th1, c1, s1, f_long * c1, f_long * s1, k.moment_dt * (w1 - w)
+
+
+def _per_robot(values: ArrayLike, n: int) -> FloatArray:
+    """``values`` as a float array (n,) (a scalar is broadcast)."""
+    array = np.asarray(values, dtype=np.float64)
+    return array if array.shape == (n,) else np.broadcast_to(array, (n,))
+
+
 class EngineCylinders:
     """N robots as pymunk cylinders in an existing space.
 
@@ -60,6 +120,12 @@ class EngineCylinders:
     before adding any other non-static body. The grip joints are added to ``space``;
     their rails to a private space of their own, which nothing else may touch: its batch
     write assumes exactly the N rails (even reading its ``static_body`` would add a row).
+
+    State (after :meth:`refresh`): ``theta``, ``x``, ``y``, ``vx``, ``vy``, ``w``,
+    ``cos_theta``, ``sin_theta``, ``heading_speed``, arrays (N,) in rad, m, m/s, rad/s.
+    ``scalar`` (True up to :data:`SCALAR_MAX` robots) says whether the step's arithmetic
+    runs on floats, robot by robot, or on arrays; either gives the same numbers, and
+    state moves through ``pymunk.batch`` either way (one read, two writes per step).
 
     Args:
         space: the pymunk space (gravity must be zero: the plane is horizontal).
@@ -81,6 +147,7 @@ class EngineCylinders:
         self.space = space
         self.specs = list(specs)
         self.n = len(self.specs)
+        self.scalar = self.n <= SCALAR_MAX
         self.mass = np.array([s.mass for s in self.specs])
         self.radius = np.array([s.radius for s in self.specs])
         self.b = np.array([s.linear_friction for s in self.specs])
@@ -117,16 +184,22 @@ class EngineCylinders:
         self._buf = batch.Buffer()
         self._write_buf = batch.Buffer()
         self._write = np.zeros(0)
+        self._write_view = self._write.data
         self._rail_buf = batch.Buffer()
         self._rail_angle = pose[:, 2].copy()  # rail headings; the buffer below views it
         self._rail_buf.set_float_buf(self._rail_angle)
+        self._rail_view = self._rail_angle.data
         self._rows = 0
+        # the robots' rows of the batch buffers as floats (the scalar path)
+        self._unpack = struct.Struct(f"{_READ_STRIDE * self.n}d")
+        self._pack_forces = struct.Struct(f"{_WRITE_STRIDE * self.n}d")
+        self._pack_rails = struct.Struct(f"{self.n}d")
         self.body_ids = np.array([b.id for b in self.bodies], dtype=np.uint64)
-        # hot-path scratch (apply() writes into these instead of allocating temporaries)
-        self._scratch = np.zeros((6, self.n))
-        self._coef_dt = 0.0
-        self._lin_keep = self._ang_keep = self._mass_dt = self._moment_dt = np.zeros(self.n)
-        self._trig_ahead = False  # scratch rows 1, 2 hold cos/sin of the rails' headings
+        self._factors_dt = 0.0
+        self._factors: SpeedFactors | None = None  # all robots' (arrays), set per dt
+        self._robot_factors: list[SpeedFactors] = []  # each robot's (floats)
+        self._values: list[float] = []  # scalar path: the state, 9 floats per robot
+        self._trig_ahead: tuple[FloatArray, FloatArray] | None = None  # cos, sin of th1
         self._check_layout()
         self.refresh()
 
@@ -151,9 +224,10 @@ class EngineCylinders:
         rows = raw.size // _READ_STRIDE
         self._check_layout()
         self._write = np.zeros((rows, _WRITE_STRIDE))
+        self._write_view = self._write.data
         self._rows = rows
         self._write_buf.set_float_buf(self._write)
-        self._trig_ahead = False
+        self._trig_ahead = None
 
     def refresh(self) -> None:
         """Read the state of every robot from the engine into the state arrays.
@@ -163,27 +237,45 @@ class EngineCylinders:
         buf = self._buf
         buf.clear()
         batch.get_space_bodies(self.space, _READ, buf)
-        raw = np.frombuffer(buf.float_buf(), dtype=np.float64)
-        if raw.size != self._rows * _READ_STRIDE:
+        raw = buf.float_buf()
+        if len(raw) != self._rows * _READ_STRIDE * 8:  # bytes of float64
             self._sync_rows()
+        if self.scalar:
+            state = self._refresh_scalar(self._unpack.unpack_from(raw))
+        else:
+            values = np.frombuffer(raw, dtype=np.float64)
+            state = self._refresh_arrays(values[: self.n * _READ_STRIDE])
+        (self.theta, self.x, self.y, self.vx, self.vy, self.w, self.cos_theta,
+         self.sin_theta, self._heading_speed) = state
+
+    def _refresh_scalar(self, values: Sequence[float]) -> FloatArray:
+        """The state rows (9, N) from the read values (6 floats per robot), robot by robot."""
+        out: list[float] = []
+        for i in range(self.n):
+            th, x, y, vx, vy, w = values[_READ_STRIDE * i:_READ_STRIDE * (i + 1)]
+            c, s = math.cos(th), math.sin(th)
+            out += (th, x, y, vx, vy, w, c, s, heading_speed(vx, vy, c, s))
+        self._values = out
+        return np.array(out).reshape(self.n, 9).T
+
+    def _refresh_arrays(self, raw: FloatArray) -> FloatArray:
+        """The state rows (9, N) from the read values, as arrays of all robots."""
         n = self.n
         # one transposing copy: rows angle, x, y, vx, vy, w, then cos, sin, heading speed
         state = np.empty((9, n))
-        state[:6] = raw[: n * _READ_STRIDE].reshape(n, _READ_STRIDE).T
-        self.theta, self.x, self.y, self.vx, self.vy, self.w = state[:6]
-        scratch = self._scratch
-        if self._trig_ahead and (self.theta == self._rail_angle).all():
+        state[:6] = raw.reshape(n, _READ_STRIDE).T
+        theta, vx, vy = state[0], state[3], state[4]
+        ahead = self._trig_ahead
+        if ahead is not None and (theta == self._rail_angle).all():
             # the engine reached the predicted headings (always so unless a contact's
             # position correction turned a robot): reuse apply()'s cos and sin
-            state[6:8] = scratch[1:3]
+            state[6], state[7] = ahead
         else:
-            np.cos(self.theta, out=state[6])
-            np.sin(self.theta, out=state[7])
-        self._trig_ahead = False
-        self.cos_theta, self.sin_theta = state[6], state[7]
-        speed = np.multiply(self.vx, self.cos_theta, out=state[8])
-        speed += np.multiply(self.vy, self.sin_theta, out=scratch[0])
-        self._heading_speed = speed
+            np.cos(theta, out=state[6])
+            np.sin(theta, out=state[7])
+        self._trig_ahead = None
+        state[8] = heading_speed(vx, vy, state[6], state[7])
+        return state
 
     @property
     def heading_speed(self) -> FloatArray:
@@ -195,18 +287,23 @@ class EngineCylinders:
         """Speed to the left of the heading, m/s (zero while the grip holds)."""
         return -self.vx * self.sin_theta + self.vy * self.cos_theta
 
-    def _coefficients(self, dt: float) -> None:
+    def _speed_factors(self, dt: float) -> SpeedFactors:
         """Per-robot factors of the speed updates for step ``dt``, computed once per dt.
 
         Same arithmetic as :func:`linear_speed_update` (``1 - b dt / M``), so ``v1`` and
         ``w1`` stay bitwise equal to Cart2D's speed updates.
         """
-        if dt != self._coef_dt:
-            self._lin_keep = 1 - self.b * dt / self.mass
-            self._ang_keep = 1 - self.beta * dt / self.moment
-            self._mass_dt = self.mass / dt
-            self._moment_dt = self.moment / dt
-            self._coef_dt = dt
+        k = self._factors
+        if dt != self._factors_dt or k is None:
+            k = SpeedFactors(1 - self.b * dt / self.mass, 1 - self.beta * dt / self.moment,
+                             self.mass, self.moment, self.mass / dt, self.moment / dt)
+            self._factors = k
+            columns = zip(k.lin_keep.tolist(), k.ang_keep.tolist(), k.mass.tolist(),
+                          k.moment.tolist(), k.mass_dt.tolist(), k.moment_dt.tolist(),
+                          strict=True)
+            self._robot_factors = [SpeedFactors(*c) for c in columns]
+            self._factors_dt = dt
+        return k
 
     def apply(
         self,
@@ -223,37 +320,53 @@ class EngineCylinders:
             torque: driving torque, N m, shape (N,).
             external_force: optional extra world-frame force (N, 2) in N (a push).
         """
-        f = np.asarray(force, dtype=np.float64)
-        t = np.asarray(torque, dtype=np.float64)
-        self._coefficients(dt)
         n = self.n
-        out = self._write
-        c1, s1, v1, w1, tmp = self._scratch[1:]
-        # heading after the engine's position update; written straight into the rail rows
-        th1 = np.add(self.theta, np.multiply(self.w, dt, out=tmp), out=self._rail_angle)
-        np.cos(th1, out=c1)
-        np.sin(th1, out=s1)
-        self._trig_ahead = True
-        # v1 = vf (1 - b dt / M) + dt F / M and w1 likewise (linear_speed_update's order)
-        np.multiply(self.heading_speed, self._lin_keep, out=v1)
-        v1 += np.divide(np.multiply(f, dt, out=tmp), self.mass, out=tmp)
-        np.multiply(self.w, self._ang_keep, out=w1)
-        w1 += np.divide(np.multiply(t, dt, out=tmp), self.moment, out=tmp)
-        # longitudinal force that makes the speed along th1 equal v1
-        f_long = np.multiply(self.vx, c1, out=tmp)
-        f_long += np.multiply(self.vy, s1, out=out[:n, 0])
-        np.subtract(v1, f_long, out=f_long)
-        f_long *= self._mass_dt
-        np.multiply(f_long, c1, out=out[:n, 0])
-        np.multiply(f_long, s1, out=out[:n, 1])
-        np.subtract(w1, self.w, out=w1)
-        np.multiply(self._moment_dt, w1, out=out[:n, 2])
-        if external_force is not None:
-            ext = np.asarray(external_force, dtype=np.float64).reshape(n, 2)
-            out[:n, 0] += ext[:, 0]
-            out[:n, 1] += ext[:, 1]
+        f = _per_robot(force, n)
+        t = _per_robot(torque, n)
+        ext = (None if external_force is None
+               else np.asarray(external_force, dtype=np.float64).reshape(n, 2))
+        self._speed_factors(dt)
+        if self.scalar:
+            self._apply_scalar(dt, f.tolist(), t.tolist(), None if ext is None else ext.tolist())
+        else:
+            self._apply_arrays(dt, f, t, ext)
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
         batch.set_space_bodies(self._rail_space, _RAIL_WRITE, self._rail_buf)
+
+    def _apply_arrays(self, dt: float, force: FloatArray, torque: FloatArray,
+                      ext: FloatArray | None) -> None:
+        """:meth:`apply`'s arithmetic on arrays of all robots, into the write buffers."""
+        assert self._factors is not None
+        th1, c1, s1, fx, fy, torque_z = drive(self.theta, self.vx, self.vy, self.w,
+                                              self.heading_speed, force, torque, dt,
+                                              self._factors, np.cos, np.sin)
+        n, out = self.n, self._write
+        self._rail_angle[:] = th1  # in place: the rail buffer views this array
+        self._trig_ahead = (c1, s1)
+        out[:n, 0] = fx
+        out[:n, 1] = fy
+        out[:n, 2] = torque_z
+        if ext is not None:
+            out[:n, 0] += ext[:, 0]
+            out[:n, 1] += ext[:, 1]
+
+    def _apply_scalar(self, dt: float, force: list[float], torque: list[float],
+                      ext: list[list[float]] | None) -> None:
+        """:meth:`apply`'s arithmetic on floats, robot by robot, into the write buffers."""
+        values, factors = self._values, self._robot_factors
+        rows: list[float] = []
+        rails: list[float] = []
+        for i in range(self.n):
+            th, _, _, vx, vy, w, _, _, v = values[9 * i:9 * (i + 1)]
+            th1, _, _, fx, fy, torque_z = drive(th, vx, vy, w, v, force[i], torque[i], dt,
+                                                factors[i], math.cos, math.sin)
+            if ext is not None:
+                fx += ext[i][0]
+                fy += ext[i][1]
+            rows += (fx, fy, torque_z)
+            rails.append(th1)
+        self._pack_forces.pack_into(self._write_view, 0, *rows)  # the robots' rows come first
+        self._pack_rails.pack_into(self._rail_view, 0, *rails)
 
 
 class EngineCart:
@@ -325,4 +438,5 @@ class EngineCart:
         return (self.v, self.w)
 
 
-__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE"]
+__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE", "SCALAR_MAX", "SpeedFactors",
+           "drive", "heading_speed"]

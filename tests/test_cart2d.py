@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from robotarena.robots import Cart2D, RoboticSystem, RobotSpec
+from robotarena.robots.cart2d import SCALAR_MAX
 
 
 class SlidesCart2D:
@@ -72,9 +73,9 @@ def test_angular_step_response() -> None:
     assert cart.w == pytest.approx(torque / beta * (1 - (1 - beta * dt / iz) ** 100), rel=1e-12)
 
 
-def test_vectorised_equals_scalar() -> None:
+@pytest.mark.parametrize("n", [5, SCALAR_MAX + 3])  # a group on floats, then on arrays
+def test_vectorised_equals_scalar(n: int) -> None:
     rng = np.random.default_rng(7)
-    n = 5
     mass = rng.uniform(0.5, 2, n)
     radius = rng.uniform(0.1, 0.3, n)
     b = rng.uniform(0.1, 1, n)
@@ -88,10 +89,8 @@ def test_vectorised_equals_scalar() -> None:
         group.evaluate(1e-3, f, t)
         for i, single in enumerate(singles):
             single.evaluate(1e-3, float(f[i]), float(t[i]))
-    x = np.array([s.x for s in singles])
-    theta = np.array([s.theta for s in singles])
-    assert np.array_equal(group.x, x)
-    assert np.array_equal(group.theta, theta)
+    for name in ("x", "y", "theta", "v", "w"):
+        assert np.array_equal(getattr(group, name), [getattr(s, name) for s in singles]), name
 
 
 def test_rejects_non_physical_parameters() -> None:

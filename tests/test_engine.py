@@ -91,3 +91,48 @@ def test_robot_driven_into_a_wall_stops_at_it() -> None:
     assert peak > 0.0  # it did hit the wall
     assert list(arena.contacts.b) == [-1]
     assert abs(float(arena.v[0])) < 1e-6
+
+
+def _crowd(scalar: bool) -> Arena:
+    """Three robots driven into each other and into a wall, on one arithmetic path."""
+    specs = [RobotSpec(m, r, b, beta, grip=g, name=f"r{i}") for i, (m, r, b, beta, g) in
+             enumerate([(1.0, 0.15, 0.8, 0.8, 0.8), (2.5, 0.3, 0.2, 0.1, 0.3),
+                        (0.5, 0.1, 1.5, 0.02, 1.0)])]
+    starts = np.array([[1.0, 1.0, 0.0], [1.8, 1.05, np.pi], [1.4, 0.3, 1.6]])
+    arena = Arena((3.0, 2.0), [], specs, starts)
+    arena.robots.scalar = scalar
+    arena.robots.refresh()
+    return arena
+
+
+def test_scalar_and_array_paths_agree_bitwise_through_contacts_and_pushes() -> None:
+    floats, arrays = _crowd(scalar=True), _crowd(scalar=False)
+    rng = np.random.default_rng(3)
+    touching = 0
+    for k, (force, torque) in enumerate(_inputs(2500)):
+        f = force * np.array([2.0, 3.0, 1.5]) + rng.normal(0.0, 0.5, 3)
+        t = torque * np.array([1.0, -2.0, 0.3])
+        push = rng.normal(0.0, 2.0, (3, 2)) if k % 7 == 0 else None
+        dt = DT if k < 2000 else 2 * DT  # a new step recomputes the speed factors
+        for arena in (floats, arrays):
+            arena.step(dt, f, t, push)
+        for name in ("theta", "x", "y", "vx", "vy", "w", "cos_theta", "sin_theta",
+                     "heading_speed"):
+            assert np.array_equal(getattr(floats.robots, name), getattr(arrays.robots, name)), \
+                (k, name)
+        assert floats.contacts.key.tolist() == arrays.contacts.key.tolist()
+        touching += floats.contacts.a.size
+    assert floats.robots.scalar and not arrays.robots.scalar
+    assert touching > 100  # robots and the wall touched for a good part of the run
+    assert np.hypot(floats.x - 1.0, floats.y - 1.0).max() > 0.3  # they moved
+
+
+def test_robot_counts_up_to_scalar_max_take_the_float_path() -> None:
+    from robotarena.robots.engine import SCALAR_MAX
+
+    def arena(n: int) -> Arena:
+        specs = [RobotSpec(1.0, 0.1, 0.8, 0.8, name=f"r{i}") for i in range(n)]
+        return Arena((20.0, 2.0), [], specs, [[0.5 + i, 1.0, 0.0] for i in range(n)])
+
+    assert arena(1).robots.scalar and arena(SCALAR_MAX).robots.scalar
+    assert not arena(SCALAR_MAX + 1).robots.scalar
