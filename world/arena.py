@@ -223,10 +223,11 @@ class Arena:
         buf = self._arb_buf
         buf.clear()
         batch.get_space_arbiters(self.space, _ARBITER_FIELDS, buf)
-        ids = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 2)
-        if ids.size == 0:
+        raw_ids = buf.int_buf()
+        if len(raw_ids) == 0:
             self._raw_pairs = self._raw_impulses = b""
         else:
+            ids = np.frombuffer(raw_ids, dtype=np.uintp).reshape(-1, 2)
             # the engine may swap a pair's bodies from one step to the next: keep (low, high)
             pairs = np.empty_like(ids)
             np.minimum(ids[:, 0], ids[:, 1], out=pairs[:, 0])

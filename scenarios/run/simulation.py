@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -29,12 +29,15 @@ from robotarena.control import Path2D
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
+from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
 
 FloatArray = NDArray[np.float64]
 
 MODELS = ("engine", "analytic")
+SMALL_FLEET = 8
+"""Up to this many robots the divergence screen runs on Python floats."""
 
 
 @dataclass
@@ -46,18 +49,6 @@ class ContactChange:
     begin_impulse: FloatArray
     end_a: NDArray[np.int64]
     end_b: NDArray[np.int64]
-
-
-@dataclass
-class Metrics:
-    """Per-robot accumulators (arrays of shape (N,))."""
-
-    path_length: FloatArray
-    tracking_sq: FloatArray
-    tracking_steps: int
-    max_speed: FloatArray
-    collisions: NDArray[np.int64]
-    completion_time: FloatArray = field(default_factory=lambda: np.zeros(0))
 
 
 def build_world(scenario: Any, specs: list[RobotSpec], starts: FloatArray, model: str) -> World:
@@ -115,14 +106,15 @@ class Simulation:
         self.t = 0.0
         self.force = np.zeros(self.n)
         self.torque = np.zeros(self.n)
-        self.metrics = Metrics(np.zeros(self.n), np.zeros(self.n), 0, np.zeros(self.n),
-                               np.zeros(self.n, dtype=np.int64), np.full(self.n, np.nan))
-        self._prev_xy = (self.world.x.copy(), self.world.y.copy())
+        # the tally keeps path length, tracking and peak speed (a chunk behind until read);
+        # collisions and completion times are counted here as they happen
+        self._metrics = Metrics(np.zeros(self.n), np.zeros(self.n), 0, np.zeros(self.n),
+                                np.zeros(self.n, dtype=np.int64), np.full(self.n, np.nan))
+        self._tally = MetricsTally(self._metrics, self.world.x, self.world.y)
         self._no_flags = np.zeros(self.n, dtype=bool)
         self._no_flags.flags.writeable = False
         none = np.zeros(0, dtype=np.int64)
         self._no_change = ContactChange(none, none, np.zeros(0), none, none)
-        self._scratch = np.zeros((2, self.n))
         self.reached = self._no_flags
         self.newly_completed = self._no_flags
         self.newly_stalled = self._no_flags
@@ -134,6 +126,12 @@ class Simulation:
         self._inside = (-r_min, self.size[0] + r_min, self.size[1] + r_min)
         empty = self.bank.status == Path2D.EMPTY
         self.metrics.completion_time[empty] = 0.0
+
+    @property
+    def metrics(self) -> Metrics:
+        """Per-robot path length, tracking error, peak speed, collisions and completion
+        times, up to date with every step taken."""
+        return self._tally.metrics
 
     @property
     def status(self) -> NDArray[np.int8]:
@@ -195,23 +193,10 @@ class Simulation:
         self.t = self.steps * self.dt
 
     def update_metrics(self) -> None:
-        """Accumulate path length, tracking error and peak speed from the new state."""
-        world, m = self.world, self.metrics
-        x, y = world.x, world.y
-        px, py = self._prev_xy
-        dx, dy = self._scratch
-        np.subtract(x, px, out=dx)
-        np.subtract(y, py, out=dy)
-        m.path_length += np.hypot(dx, dy, out=dx)
-        self._prev_xy = (x, y)  # the worlds make fresh state arrays every step
-        ex = np.subtract(x, self.bank.target_x, out=dx)
-        ey = np.subtract(y, self.bank.target_y, out=dy)
-        ex *= ex
-        ey *= ey
-        ex += ey
-        m.tracking_sq += ex
-        m.tracking_steps += 1
-        np.maximum(m.max_speed, np.abs(world.v, out=dx), out=m.max_speed)
+        """Accumulate path length, tracking error and peak speed from the new state (the
+        arithmetic runs a chunk of steps at a time: see :class:`MetricsTally`)."""
+        world = self.world
+        self._tally.add(world.x, world.y, self.bank.target_x, self.bank.target_y, world.v)
 
     def contact_phase(self) -> ContactChange:
         """The contacts that began or ended in the last world step; counts collisions."""
@@ -221,9 +206,9 @@ class Simulation:
         change = ContactChange(events.begin_a, events.begin_b, events.begin_impulse,
                                events.end_a, events.end_b)
         if change.begin_a.size:
-            np.add.at(self.metrics.collisions, change.begin_a, 1)
+            np.add.at(self._metrics.collisions, change.begin_a, 1)
             robot_b = change.begin_b[change.begin_b >= 0]
-            np.add.at(self.metrics.collisions, robot_b, 1)
+            np.add.at(self._metrics.collisions, robot_b, 1)
         return change
 
     def divergence(self) -> str | None:
@@ -233,11 +218,7 @@ class Simulation:
         """
         world = self.world
         x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
-        low, high_x, high_y = self._inside
-        # fast path: everyone inside and finite (NaN fails every comparison)
-        if (self.n == 0 or (x.min() >= low and x.max() <= high_x and y.min() >= low
-                            and y.max() <= high_y
-                            and math.isfinite(th.sum() + v.sum() + w.sum()))):
+        if self._all_sound(x, y, th, v, w):
             return None
         total = x + y + th + v + w
         width, height = self.size
@@ -254,6 +235,25 @@ class Simulation:
         else:
             what = f"left the arena at ({x[index]:.4g}, {y[index]:.4g}) m"
         return f"robot {name!r}: {what} at step {self.steps} (t = {self.t:.6g} s)"
+
+    def _all_sound(self, x: FloatArray, y: FloatArray, th: FloatArray, v: FloatArray,
+                   w: FloatArray) -> bool:
+        """True when every robot is surely finite and inside (robot i is inside while
+        -r_i <= x_i <= width + r_i, likewise y; these bounds use the smallest radius);
+        False sends :meth:`divergence` to its robot-by-robot check."""
+        low, high_x, high_y = self._inside
+        if self.n == 0:
+            return True
+        if self.n > SMALL_FLEET:  # NaN fails every comparison
+            return bool(x.min() >= low and x.max() <= high_x and y.min() >= low
+                        and y.max() <= high_y and math.isfinite(th.sum() + v.sum() + w.sum()))
+        # a few robots: Python floats beat numpy's reductions (about 1.5 us a call); the
+        # sum is finite only if every value is, and then min and max are well defined
+        xs, ys = x.tolist(), y.tolist()
+        if not math.isfinite(sum(xs) + sum(ys) + sum(th.tolist()) + sum(v.tolist())
+                             + sum(w.tolist())):
+            return False
+        return low <= min(xs) and max(xs) <= high_x and low <= min(ys) and max(ys) <= high_y
 
     def tracking_error_rms(self) -> FloatArray:
         """Root-mean-square distance robot to controller target so far, m."""

@@ -1,0 +1,42 @@
+"""One step's bookkeeping: the divergence check of small and large fleets."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robotarena.scenarios.bench.suite import bench_scenario
+from robotarena.scenarios.run.simulation import SMALL_FLEET, Simulation
+
+
+@pytest.mark.parametrize("n", [2, SMALL_FLEET + 4])  # Python floats, then numpy
+@pytest.mark.parametrize("bad", ["nan_x", "inf_w", "nan_v", "left"])
+def test_divergence_names_the_first_bad_robot(n: int, bad: str) -> None:
+    sim = Simulation(bench_scenario(n))
+    for _ in range(5):
+        sim.step()
+    assert sim.divergence() is None
+    body = sim.world.robots.bodies[1]  # type: ignore[union-attr]
+    if bad == "nan_x":
+        body.position = (math.nan, body.position.y)
+    elif bad == "inf_w":
+        body.angular_velocity = math.inf
+    elif bad == "nan_v":
+        body.velocity = (math.nan, 0.0)
+    else:
+        body.position = (body.position.x, -1.0)  # below the floor wall, radius 0.15 m
+    sim.world.robots.refresh()  # type: ignore[union-attr]
+    message = sim.divergence()
+    assert message is not None and sim.diverged_index == 1
+    assert ("left the arena" in message) == (bad == "left")
+
+
+def test_a_robot_touching_the_border_is_not_diverged() -> None:
+    sim = Simulation(bench_scenario(1))
+    body = sim.world.robots.bodies[0]  # type: ignore[union-attr]
+    body.position = (-0.15, 0.5)  # its rim on the wall line: still inside
+    sim.world.robots.refresh()  # type: ignore[union-attr]
+    assert sim.divergence() is None
+    assert np.isfinite(sim.pose).all()
