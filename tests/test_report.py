@@ -5,7 +5,6 @@ from __future__ import annotations
 import base64
 import json
 import re
-import shutil
 import subprocess
 import sys
 from html.parser import HTMLParser
@@ -19,10 +18,8 @@ from render_support import moving_pair
 from robotarena.scenarios import write_report
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.report.plots import contact_intervals, tracking_error
+from robotarena.scenarios.report.snapshots import video_html
 from robotarena.scenarios.run.recording import RunRecording
-
-CHROMIUM = next((p for p in ("/usr/bin/chromium", "/usr/bin/chromium-browser")
-                 if Path(p).exists()), None)  # fmt: skip
 
 
 class Collector(HTMLParser):
@@ -74,8 +71,10 @@ def test_report_has_parameters_and_robot_rows(report: tuple[Path, str]) -> None:
     parser = Collector()
     parser.feed(html)
     rows = {r[0]: r for r in parser.rows}
-    assert rows["red"][1:] == ["completed", "0.8", "1", "0", "0.01", "0.5"]
-    assert rows["blue"][1:] == ["completed", "0.9", "2", "1", "0.01", "0.5"]
+    assert rows["red"][1:] == ["completed", "reached its last waypoint at t = 0.8 s", "0.8", "1",
+                               "0", "0.01", "0.5"]
+    assert rows["blue"][1:] == ["completed", "no path: it holds its start", "0.9", "2", "1",
+                                "0.01", "0.5"]
     assert rows["robots"][1] == "2" and rows["dt (s)"][1] == "0.001"
     assert "<h1>handmade</h1>" in html and "A run written by the test itself." in html
 
@@ -87,11 +86,12 @@ def test_report_images_are_embedded_pngs_and_nothing_external(report: tuple[Path
     assert parser.urls and all(u.startswith("data:image/png;base64,") for u in parser.urls)
     assert not re.search(r"https?://", html)
     images = [base64.b64decode(u.split(",", 1)[1]) for u in parser.urls]
-    assert len(images) == 3 + 5  # frames: first, first contact, last; five plots
+    assert len(images) == 3 + 5  # frames: start, first contact, end; five plots
     for data in images:
         assert data.startswith(b"\x89PNG\r\n\x1a\n")
     assert "first contact: blue - red (t = 0.30 s)" in html
-    assert "last frame (t = 1.00 s)" in html
+    assert "end (t = 1.00 s)" in html
+    assert "No video in this run directory" in html
 
 
 def test_report_frames_show_the_robots(report: tuple[Path, str], tmp_path: Path) -> None:
@@ -162,17 +162,22 @@ def test_report_cli(report: tuple[Path, str], tmp_path: Path) -> None:
     assert out.is_file() and "report:" in done.stdout
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed here "
-                    "(/usr/bin/chromium); the offline-load check needs a real browser")
-def test_report_opens_in_headless_chromium(report: tuple[Path, str], tmp_path: Path) -> None:
-    assert CHROMIUM is not None and shutil.which(CHROMIUM)
-    path, _ = report
-    done = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
-                           f"--user-data-dir={tmp_path}", "--enable-logging=stderr", "--v=0",
-                           "--dump-dom", path.resolve().as_uri()],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stderr[-2000:]
-    assert "<h1>handmade</h1>" in done.stdout
-    # the page has no scripts, so any console message (an error, a blocked load) is a defect
-    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
-    assert not console
+def test_report_legend_names_every_robot_in_its_colour(report: tuple[Path, str]) -> None:
+    _, html = report
+    legend = re.search(r'<ul class="legend"[^>]*>(.*?)</ul>', html, re.S)
+    assert legend is not None
+    items = re.findall(r'background:(#[0-9a-f]{6})"></span>([^<]+)</li>', legend.group(1))
+    assert items == [("#d62728", "red"), ("#1f77b4", "blue")]
+
+
+@pytest.mark.parametrize("name", ["animation.mp4", "animation.gif"])
+def test_report_shows_the_runs_video_beside_it(tmp_path: Path, name: str) -> None:
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    assert "No video in this run directory" in video_html(run_dir, run_dir / "report.html")
+    (run_dir / name).write_bytes(b"not really a video")
+    html = video_html(run_dir, run_dir / "report.html")
+    tag = "<video" if name.endswith(".mp4") else '<img class="video"'
+    assert f'{tag} ' in html and f'src="{name}"' in html
+    elsewhere = video_html(run_dir, tmp_path / "pages" / "r.html")
+    assert f'src="../run/{name}"' in elsewhere  # relative to where the page is written

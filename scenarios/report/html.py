@@ -1,7 +1,8 @@
 """Small HTML builders for self-contained reports: escaped text, tables, embedded PNG images.
 
 Everything is inline (CSS in a ``<style>`` element, images as
-``data:image/png;base64`` URIs), so a report opens offline and can be mailed as one file.
+``data:image/png;base64`` URIs), so a report opens offline and its figures survive being
+mailed as one file; only a run's video is linked (it lives beside the report).
 """
 
 from __future__ import annotations
@@ -28,6 +29,12 @@ figcaption { font-size: 0.85em; color: #555; }
 .swatch { display: inline-block; width: 0.9em; height: 0.9em; margin-right: 0.4em;
           border-radius: 50%; vertical-align: middle; }
 .note { color: #555; font-size: 0.9em; }
+.legend { list-style: none; padding: 0; display: flex; flex-wrap: wrap; gap: 0.3em 1.2em;
+          font-size: 0.9em; }
+.frames { display: grid; grid-template-columns: repeat(auto-fill, minmax(420px, 1fr));
+          gap: 0.8em; }
+.frames figure { margin: 0; }
+.video { max-width: 100%; max-height: 80vh; border: 1px solid #eee; }
 """
 
 

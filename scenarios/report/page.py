@@ -1,32 +1,33 @@
-"""``report.html``: one self-contained page per run.
+"""``report.html``: one page per run; everything is embedded but the video, which is
+linked beside it (:func:`robotarena.scenarios.report.snapshots.video_html` says why).
 
-A run report holds the scenario's name, description and key parameters, the
-per-robot table from ``summary.json``, plots (trajectories over the arena,
-speeds, force and torque with limits, tracking error, contact timeline) and
-three frames drawn by the renderer: the first, the first contact and the last.
+A run report holds the scenario's name, description and key parameters, a legend
+of the robots' colours, the per-robot status table from ``summary.json`` with the
+reason of each stall and time-out, the run's video when it has one (linked beside
+the page), frames at the moments that matter (:mod:`robotarena.scenarios.report.
+snapshots`) and plots (trajectories over the arena, speeds, force and torque with
+limits, tracking error, a contact timeline of every robot that touched something).
 A compare output directory has its own report (:mod:`robotarena.scenarios.compare.report`);
 :func:`robotarena.scenarios.api.write_report` picks the right one.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from collections import Counter
 from html import escape
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from robotarena.scenarios.report.html import image, page, swatch, table, write_page
-from robotarena.scenarios.report.writers import encode_png
+from robotarena.scenarios.report.snapshots import report_frames, video_html
+from robotarena.scenarios.report.status import robot_reasons
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.world.render import Renderer
 from robotarena.world.render_style import parse_color, to_hex
 
-FRAME_MAX_PX = 640  # report frames are scaled down to this longest side
+LEGEND_ROBOTS_MAX = 60  # the legend names each robot up to this many, else each group
 ROBOT_COLUMNS = (
     ("status", "status"),
+    ("reason", "why"),
     ("completion_time", "completion time (s)"),
     ("path_length", "path length (m)"),
     ("collisions", "collisions"),
@@ -38,8 +39,8 @@ ROBOT_COLUMNS = (
 def write_report(run_dir: Path, out: Path | None = None) -> Path:
     """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``)."""
     run_dir = Path(run_dir)
-    html = run_report_html(RunRecording(run_dir))
-    return write_page(Path(out) if out is not None else run_dir / "report.html", html)
+    target = Path(out) if out is not None else run_dir / "report.html"
+    return write_page(target, run_report_html(RunRecording(run_dir), target))
 
 
 def _get(mapping: Any, *keys: str) -> Any:
@@ -83,46 +84,37 @@ def parameters_rows(rec: RunRecording) -> list[tuple[str, object]]:
 
 
 def robot_rows(rec: RunRecording) -> list[list[object]]:
-    """Per-robot rows (first cell: swatch HTML) in scenario order, from ``summary.json``."""
+    """Per-robot rows (first cell: swatch HTML) in scenario order, from ``summary.json``,
+    with the reason of each robot's status."""
     robots = rec.summary.get("robots") or {}
+    reasons = robot_reasons(rec)
     rows: list[list[object]] = []
     names = list(rec.robot_names) + [n for n in robots if n not in rec.robot_names]
     colors = {look.name: to_hex(parse_color(look.color)) for look in rec.scene().robots}
     for name in names:
         entry = robots.get(name) if isinstance(robots, dict) else None
-        entry = entry if isinstance(entry, dict) else {}
+        entry = dict(entry) if isinstance(entry, dict) else {}
+        entry["reason"] = reasons.get(name, "")
         rows.append([swatch(colors.get(name, "#888888"), name)]
                     + [entry.get(key) for key, _ in ROBOT_COLUMNS])  # fmt: skip
     return rows
 
 
-def report_frames(rec: RunRecording) -> list[tuple[str, bytes]]:
-    """(caption, PNG) of the first frame, the first contact (if any) and the last frame."""
-    style = rec.style()
-    w, h = style.size
-    if max(w, h) > FRAME_MAX_PX:
-        k = FRAME_MAX_PX / max(w, h)
-        style = dataclasses.replace(style, size=(max(1, round(w * k)), max(1, round(h * k))))
-    renderer = Renderer(rec.scene(), style)
-    moments = [("first frame", rec.t_start)]
-    contacts = rec.contacts()
-    if contacts:
-        first = contacts[0]
-        # the first recorded tick at or after the contact, so its flash is drawn
-        after = min(int(np.searchsorted(rec.ticks, first.t - 1e-9)), rec.ticks.size - 1)
-        moments.append((f"first contact: {first.robot} - {first.other or '?'}",
-                        float(rec.ticks[after])))  # fmt: skip
-    moments.append(("last frame", rec.t_end))
-    shots = []
-    for caption, t in moments:
-        state = rec.frame_state(t, style.trail, style.flash)
-        renderer.draw(state)
-        shots.append((f"{caption} (t = {state.t:.2f} s)", encode_png(renderer.rgb(), 6)))
-    return shots
+def legend_html(rec: RunRecording) -> str:
+    """The robots' colours as a list (the plots shade robots that share a colour)."""
+    from robotarena.scenarios.report.plots import panels_of, styles_of
+
+    styles = styles_of(rec)
+    if len(styles) <= LEGEND_ROBOTS_MAX:
+        items = [swatch(s.color, s.name) for s in styles]
+    else:
+        items = [swatch(styles[p.robots[0]].color, p.title) for p in panels_of(rec)]
+    entries = "".join(f"<li>{item}</li>" for item in items)
+    return f'<ul class="legend" aria-label="robots and their colours">{entries}</ul>'
 
 
-def run_report_html(rec: RunRecording) -> str:
-    """The report page for one run."""
+def run_report_html(rec: RunRecording, target: Path | None = None) -> str:
+    """The report page for one run, to be written at ``target`` (links are relative to it)."""
     from robotarena.scenarios.report import plots
 
     name = str(rec.scenario.get("name") or rec.run_dir.name)
@@ -130,26 +122,31 @@ def run_report_html(rec: RunRecording) -> str:
     parts = [f"<h1>{escape(name)}</h1>"]
     if description:
         parts.append(f"<p>{escape(description)}</p>")
-    parts.append(f'<p class="note">Run directory: {escape(str(rec.run_dir.resolve()))}</p>')
-    parts.append("<h2>Parameters</h2>")
-    parts.append(table(["parameter", "value"], parameters_rows(rec)))
+    parts.append(f'<p class="note">Run directory: {escape(str(rec.run_dir.resolve()))}; '
+                 "units and columns of its files: docs/DATA.md.</p>")  # fmt: skip
     parts.append("<h2>Robots</h2>")
+    parts.append(legend_html(rec))
     parts.append(table(["robot"] + [label for _, label in ROBOT_COLUMNS], robot_rows(rec),
                        raw_first=True))  # fmt: skip
     counts = Counter(e.kind for e in rec.events)
     if counts:
-        parts.append("<p>Events: " + escape(", ".join(f"{k} {v}" for k, v in sorted(
-            counts.items()))) + "</p>")  # fmt: skip
+        parts.append('<p class="note">Events: ' + escape(", ".join(f"{k} {v}" for k, v in sorted(
+            counts.items()))) + " (a contact between two robots is one event)</p>")  # fmt: skip
+    parts.append("<h2>Video</h2>")
+    parts.append(video_html(rec.run_dir, target or rec.run_dir / "report.html"))
     parts.append("<h2>Frames</h2>")
-    parts += [image(png, caption) for caption, png in report_frames(rec)]
+    parts.append('<div class="frames">' + "".join(image(png, caption) for caption, png in
+                                                  report_frames(rec)) + "</div>")  # fmt: skip
     parts.append("<h2>Plots</h2>")
     parts.append(image(plots.xy_plot(rec), "x-y trajectories over the arena"))
     parts.append(image(plots.speeds_plot(rec), "linear speed v and angular speed w"))
-    parts.append(image(plots.force_plot(rec), "force and torque with limits"))
+    parts.append(image(plots.force_plot(rec), "commanded force and torque with limits"))
     parts.append(image(plots.tracking_plot(rec), "tracking error: distance to the target point"))
     contact_png = plots.contact_plot(rec)
     if contact_png is None:
         parts.append("<p>No contacts were recorded.</p>")
     else:
         parts.append(image(contact_png, "contact timeline"))
+    parts.append("<h2>Parameters</h2>")
+    parts.append(table(["parameter", "value"], parameters_rows(rec)))
     return page(f"robotarena report: {name}", "\n".join(parts))

@@ -80,6 +80,30 @@ def contact_sides(events: Iterable[Event], robots: Collection[str]) -> list[Even
     return out
 
 
+def contact_intervals(events: Iterable[Event], t_end: float
+                      ) -> dict[str, list[tuple[float, float, str]]]:
+    """Per robot, ``(begin, end, other)`` of each contact in ``events`` (times in s), each
+    robot from its own side when the events come from :func:`contact_sides`; a contact
+    still open at the end lasts to ``t_end``.
+
+    >>> rows = [Event(1.0, "contact_begin", "b", "a", 0.1), Event(1.5, "contact_end", "b", "a",
+    ...         0.0), Event(2.0, "contact_begin", "a", "wall", 0.1)]
+    >>> contact_intervals(contact_sides(rows, {"a", "b"}), 3.0)
+    {'b': [(1.0, 1.5, 'a')], 'a': [(1.0, 1.5, 'b'), (2.0, 3.0, 'wall')]}
+    """
+    open_: dict[tuple[str, str], float] = {}
+    spans: dict[str, list[tuple[float, float, str]]] = {}
+    for event in events:
+        key = (event.robot, event.other)
+        if event.kind == "contact_begin":
+            open_.setdefault(key, event.t)
+        elif event.kind == "contact_end" and key in open_:
+            spans.setdefault(event.robot, []).append((open_.pop(key), event.t, event.other))
+    for (robot, other), begin in open_.items():
+        spans.setdefault(robot, []).append((begin, t_end, other))
+    return spans
+
+
 def events_dataframe(events: Iterable[Event], robots: Collection[str] | None = None) -> Any:
     """The events as a pandas DataFrame (columns t, kind, robot, other, impulse).
 
