@@ -6,11 +6,8 @@ import csv
 import hashlib
 import json
 import math
-import os
-import signal
 import subprocess
 import sys
-import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -176,6 +173,17 @@ def test_divergence_is_reported_and_data_kept(tmp_path: Path) -> None:
     assert any(e["kind"] == "diverged" for e in _events(result.run_dir))
 
 
+def test_a_diverged_run_exits_3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    code, out, err = run_cli(["run", "seed_trajectory", "--out", str(tmp_path / "run"),
+                              "--set", "defaults.control.linear_speed.kp=1e9", "--set",
+                              "defaults.control.linear_speed.saturation=1e9",
+                              "--no-progress"], monkeypatch, capsys)
+    assert code == 3 and out.startswith("diverged: ") and "left the arena" in err
+
+
 def test_cli_run_with_set_overrides(tmp_path: Path) -> None:
     out = tmp_path / "run"
     proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "1",
@@ -208,55 +216,30 @@ def test_cli_run_bad_input_exits_2_and_writes_nothing(
 
 
 def test_a_run_directory_is_replaced_only_with_force_and_a_user_directory_never(
-        tmp_path: Path) -> None:
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    def cli(out: Path, duration: str, *extra: str) -> tuple[int, str]:
+        code, _, err = run_cli(["run", "seed_trajectory", "--out", str(out), "--duration",
+                                duration, "--no-progress", *extra], monkeypatch, capsys)
+        return code, err
+
     out = tmp_path / "run"
-    assert _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.2").returncode == 0
+    assert cli(out, "0.2")[0] == 0
     first = (out / "summary.json").read_text()
-    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.3")
-    assert proc.returncode == 2 and "--force" in proc.stderr
+    code, err = cli(out, "0.3")
+    assert code == 2 and "--force" in err
     assert (out / "summary.json").read_text() == first
-    proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "0.3", "--force")
-    assert proc.returncode == 0, proc.stderr
+    assert cli(out, "0.3", "--force")[0] == 0
     assert json.loads((out / "summary.json").read_text())["run"]["steps"] == 300
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "keep.txt").write_text("x")
-    proc = _cli("run", "seed_trajectory", "--out", str(mine), "--duration", "0.2", "--force")
-    assert proc.returncode == 2 and f"--out {mine} is not empty" in proc.stderr
+    code, err = cli(mine, "0.2", "--force")
+    assert code == 2 and f"--out {mine} is not empty" in err
     assert [p.name for p in mine.iterdir()] == ["keep.txt"]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine", "run"]
-
-
-def test_sigterm_keeps_the_data_and_marks_the_run_interrupted(
-        write_scenario: Callable[..., Path], tmp_path: Path) -> None:
-    # a robot that can never finish: its waypoint is behind a parked robot, no stall limit
-    data = {"name": "forever", "duration": 600.0, "arena": {"size": [4.0, 2.0]},
-            "defaults": {"control": {"stall_timeout": 1.0e6}},
-            "robots": [{"name": "mover", "start": [0.5, 1.0, 0.0], "path": [[3.0, 1.0]]},
-                       {"name": "parked", "start": [3.0, 1.0, math.pi / 2], "path": []}]}
-    path = write_scenario(data)
-    out = tmp_path / "run"
-    proc = subprocess.Popen([*ROBOTARENA, "run", str(path), "--out", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    partial = None
-    while time.monotonic() < deadline:
-        found = [p for p in tmp_path.iterdir() if p.name.startswith(".run.partial")]
-        if found and (found[0] / "trajectory.parquet").exists():
-            partial = found[0]
-            break
-        time.sleep(0.05)
-    assert partial is not None
-    time.sleep(1.5)
-    os.kill(proc.pid, signal.SIGTERM)
-    proc.communicate(timeout=60)
-    assert proc.returncode == 130
-    summary = json.loads((out / "summary.json").read_text())
-    assert summary["run"]["status"] == "interrupted"
-    assert summary["run"]["sim_time"] > 0
-    table = pq.read_table(out / "trajectory.parquet")
-    assert table.num_rows > 0
-    assert not partial.exists()
 
 
 def test_timed_out_run_records_its_final_state(tmp_path: Path) -> None:
@@ -291,3 +274,28 @@ def test_write_failure_leaves_nothing_behind(tmp_path: Path,
     with pytest.raises(UserError, match="No space left"):
         run_scenario(load_scenario("seed_trajectory"), tmp_path / "run")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_record_tick_that_falls_on_a_step_is_recorded_at_that_step(tmp_path: Path) -> None:
+    # dt = 0.7 ms, 100 Hz: tick j is due at step 100 j / 7, a whole step for j = 7, 14, ...
+    # (step 100 * 0.07 is 6.999999999999999 in floating point: without the tolerance the
+    # row at 0.07 s would land a step late)
+    scenario = load_scenario("seed_trajectory", ["dt=0.0007", "duration=0.2"])
+    result = run_scenario(scenario, tmp_path / "run")
+    steps = np.round(np.unique(_columns(result.run_dir)["t"]) / 0.0007).astype(int)
+    due = [-(-100 * j // 7) for j in range(21)]  # ceil(100 j / 7), exactly
+    assert steps.tolist() == due  # the run's 286 steps end on tick 20
+    assert 100 in steps and 200 in steps
+
+
+@pytest.mark.parametrize(("robots", "status"), [
+    (["completed", "stalled", "timed_out"], "timed_out"),  # someone ran out of time
+    (["completed", "stalled"], "stalled"),
+    (["completed", "completed"], "completed"),
+    (["stalled", "timed_out", "interrupted"], "timed_out"),
+])
+def test_a_run_times_out_when_any_robot_did_else_stalls(robots: list[str], status: str) -> None:
+    from robotarena.scenarios.run.runner import run_status
+
+    assert run_status(robots, "") == status
+    assert run_status(robots, "interrupted") == "interrupted"

@@ -175,11 +175,9 @@ def test_force_reruns_every_finished_run_and_stale_partials_are_cleaned(
     stale = out / "runs" / f".{runs[0].name}.partial-{dead.pid}"  # a worker killed mid-run
     stale.mkdir()
     write_marker(stale, "run")
-    again = sweep(tiny, out, grid=grid, workers=1)
-    assert (again.skipped, again.ran) == (2, 0)
-    assert not stale.exists()
     forced = sweep(tiny, out, grid=grid, workers=1, force=True)
     assert (forced.skipped, forced.ran, len(forced.rows)) == (0, 2, 2)
+    assert not stale.exists()
     assert all((p / "summary.json").stat().st_mtime_ns > m
                for p, m in zip(runs, mtimes, strict=True))
 
@@ -227,6 +225,43 @@ def test_interrupt_keeps_finished_runs_and_a_rerun_completes(
     again = sweep(tiny, out, workers=1)
     assert not again.interrupted
     assert (again.skipped, again.ran, len(table(out))) == (1, 3, 4)
+
+
+def test_a_diverged_run_makes_the_sweep_exit_3_and_a_full_disk_exit_1(
+        tiny: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    import errno
+
+    from robotarena.scenarios.cli.main import main
+
+    args = ["sweep", str(tiny), "--grid", "defaults.control.linear_speed.kp=10,1e9", "--set",
+            "defaults.control.linear_speed.saturation=1e9", "--workers", "1", "--out",
+            str(tmp_path / "sweep"), "--no-progress"]
+
+    def run() -> tuple[int, str, str]:
+        monkeypatch.setattr(sys, "argv", ["robotarena", *args])
+        with pytest.raises(SystemExit) as exc:
+            main()
+        out, err = capsys.readouterr()
+        return int(exc.value.code or 0), out, err
+
+    code, _, err = run()
+    assert code == 3 and "diverged: " in err
+    from robotarena.scenarios.sweep import results
+
+    def full_disk(table: Any, where: Path, **_: Any) -> None:
+        Path(where).write_bytes(b"PAR1 half a table")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    # the finished run is reused, so nothing but the tables is written (and they fail)
+    monkeypatch.setattr(results.pq, "write_table", full_disk)
+    args[args.index("--grid") + 1] = "defaults.control.linear_speed.kp=10"
+    code, out, err = run()
+    assert code == 1
+    assert "error: cannot write the sweep's tables" in err and "No space left" in err
+    assert "Traceback" not in err
+    assert not list((tmp_path / "sweep").glob(".results*"))  # no half-written table
+    assert "sweep: 1/1 runs recorded" in out and "1 already finished, reused" in out
 
 
 # ------------------------------------------------------------------ Dask

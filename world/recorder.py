@@ -1,14 +1,26 @@
 """Streaming recorders: the trajectory as Parquet row groups, events as CSV.
 
-Memory stays bounded however long the run: rows are buffered for a fixed
-number of record ticks and then written as one Parquet row group. Every column's
-unit and meaning travel in the Parquet schema (field metadata ``unit`` and
-``description``; see :mod:`robotarena.world.data_dictionary` and ``docs/DATA.md``).
+Memory stays bounded however long the run, and a run that is killed (SIGKILL, a crash,
+a full disk) loses at most the last few simulated seconds. While it runs, the trajectory
+is a directory ``trajectory.parquet/`` of complete Parquet files ``part-NNNNNN.parquet``:
+the first holds the first tick alone, each later one at most :data:`FLUSH_SECONDS`
+simulated seconds and :data:`FLUSH_BYTES` of rows (``pyarrow.parquet.read_table`` and
+pandas read the directory as one table); ``events.csv`` is appended at the same moments,
+whole lines only. Closing the recorder rewrites the parts into the single file
+``trajectory.parquet`` (row groups of about 200,000 rows, as if written in one go); if
+that fails, the directory stays. Every column's unit and meaning travel in the Parquet
+schema (field metadata ``unit`` and ``description``; see
+:mod:`robotarena.world.data_dictionary` and ``docs/DATA.md``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import errno
+import io
+import os
+import shutil
 from collections.abc import Sequence
 from pathlib import Path
 from typing import IO
@@ -51,57 +63,141 @@ SCHEMA = pa.schema(
 )
 
 
-class TrajectoryRecorder:
-    """Writes one row per robot per record tick to a Parquet file.
+FLUSH_SECONDS = 2.0
+"""Simulated seconds of rows a trajectory part holds at most (s)."""
 
-    Rows are ordered by tick, then by robot in scenario order. ``ticks_per_group``
-    ticks are buffered (``ticks_per_group * N`` rows) before a row group is written.
+FLUSH_BYTES = 4 * 2**20
+"""Bytes of buffered rows (float64 columns) after which a part is written."""
+
+GROUP_ROWS = 200_000
+"""Rows per row group of the final ``trajectory.parquet`` (whole ticks, at least one)."""
+
+WRITE_OPTIONS = {"compression": "zstd", "use_dictionary": ["robot"]}
+
+
+class TrajectoryRecorder:
+    """Writes one row per robot per record tick to ``path`` (``trajectory.parquet``).
+
+    Rows are ordered by tick, then by robot in scenario order. While recording, ``path``
+    is a directory of parts (see the module docstring); :meth:`close` turns it into one
+    file with row groups of ``ticks_per_group`` ticks (``ticks_per_group * N`` rows).
+    A failed write raises OSError once; the parts written before it stay readable.
     """
 
-    def __init__(self, path: Path, names: Sequence[str], ticks_per_group: int = 0) -> None:
+    def __init__(self, path: Path, names: Sequence[str], ticks_per_group: int = 0,
+                 flush_seconds: float = FLUSH_SECONDS, flush_bytes: int = FLUSH_BYTES) -> None:
         self.path = path
         self.n = len(names)
         if ticks_per_group <= 0:
-            ticks_per_group = max(1, 200_000 // max(1, self.n))
+            ticks_per_group = max(1, GROUP_ROWS // max(1, self.n))
         self.ticks_per_group = ticks_per_group
-        self._buf = np.zeros((ticks_per_group, len(TRAJECTORY_COLUMNS), self.n))
+        tick_bytes = 8 * len(TRAJECTORY_COLUMNS) * max(1, self.n)
+        self.ticks_per_part = max(1, min(ticks_per_group, flush_bytes // tick_bytes))
+        self.flush_seconds = flush_seconds
+        self._buf = np.zeros((self.ticks_per_part, len(TRAJECTORY_COLUMNS), self.n))
         self._fill = 0
-        self._names_full = pa.array(list(names) * ticks_per_group, type=pa.string())
-        self._writer: pq.ParquetWriter | None = pq.ParquetWriter(
-            str(path), SCHEMA, compression="zstd", use_dictionary=["robot"])
+        self._names = list(names)
+        self._names_full = pa.array(self._names * self.ticks_per_part, type=pa.string())
+        path.mkdir()
+        self.parts = 0
         self.rows_written = 0
+        self.closed = False
+        self.failed: OSError | None = None
+        self.segmented = True
+        """True while (or if, after a failed close) ``path`` is a directory of parts."""
 
     def record(self, t: float, columns: Sequence[NDArray[np.float64]]) -> None:
-        """Buffer one tick: ``columns`` are the arrays after ``t`` in TRAJECTORY_COLUMNS order."""
+        """Buffer one tick: ``columns`` are the arrays after ``t`` in TRAJECTORY_COLUMNS order.
+
+        Writes a part when the buffer is full or spans ``flush_seconds``; OSError if that
+        fails (the recorder then records nothing more).
+        """
+        if self.closed or self.failed is not None:
+            return
         row = self._buf[self._fill]
         row[0] = t
         for index, values in enumerate(columns, start=1):
             row[index] = values
         self._fill += 1
-        if self._fill == self.ticks_per_group:
-            self.flush()
+        span = t - self._buf[0, 0, 0] + 1e-9  # s; the tolerance keeps 4.1 - 2.1 = 2 whole
+        if self._fill == self.ticks_per_part or span >= self.flush_seconds or self.parts == 0:
+            self.flush()  # the first tick at once: from then on the folder always reads
 
-    def flush(self) -> None:
-        """Write the buffered ticks as one row group."""
-        if self._writer is None or self._fill == 0:
-            return
-        ticks = self._fill
+    def _table(self, ticks: int) -> pa.Table:
         block = self._buf[:ticks]
         arrays: list[pa.Array] = []
         for index, name in enumerate(TRAJECTORY_COLUMNS):
             arrays.append(pa.array(block[:, index, :].reshape(-1)))
             if name == "t":
                 arrays.append(self._names_full.slice(0, ticks * self.n))
-        self._writer.write_table(pa.Table.from_arrays(arrays, schema=SCHEMA))
-        self.rows_written += ticks * self.n
+        return pa.Table.from_arrays(arrays, schema=SCHEMA)
+
+    def flush(self) -> None:
+        """Write the buffered ticks as the next part (written hidden, then renamed)."""
+        if not self.closed and self.failed is None:
+            self._write_part()
+
+    def _write_part(self) -> None:
+        if self._fill == 0:
+            return
+        name = f"part-{self.parts:06d}.parquet"
+        hidden = self.path / f".{name}"
+        try:
+            pq.write_table(self._table(self._fill), hidden, **WRITE_OPTIONS)
+            os.rename(hidden, self.path / name)
+        except OSError as exc:
+            self.failed = exc
+            with contextlib.suppress(OSError):
+                hidden.unlink()
+            raise
+        self.parts += 1
+        self.rows_written += self._fill * self.n
         self._fill = 0
 
     def close(self) -> None:
-        """Flush and close the file (safe to call twice)."""
-        if self._writer is not None:
-            self.flush()
-            self._writer.close()
-            self._writer = None
+        """Write what is buffered and merge the parts into one file (safe to call twice).
+
+        After an earlier failure nothing more is written and nothing is raised; the parts
+        stay as they are. Otherwise an OSError of the last part or of the merge is raised
+        once, and the parts (all but a failed last one) stay readable in ``path``.
+        """
+        if self.closed:
+            return
+        self.closed = True
+        if self.failed is None:
+            self._write_part()
+            self._merge()
+            self.segmented = False
+
+    def _merge(self) -> None:
+        parts = [self.path / f"part-{k:06d}.parquet" for k in range(self.parts)]
+        merged = self.path.with_name(f".{self.path.name}.merged")
+        aside = self.path.with_name(f".{self.path.name}.parts")
+        group = self.ticks_per_group * self.n
+        writer = pq.ParquetWriter(str(merged), SCHEMA, **WRITE_OPTIONS)
+        try:
+            pending: list[pa.Table] = []
+            rows = 0
+            for part in parts:
+                table = pq.read_table(part)
+                pending.append(pa.Table.from_arrays(table.columns, schema=SCHEMA))
+                rows += table.num_rows
+                while rows >= group:
+                    combined = pa.concat_tables(pending)
+                    writer.write_table(combined.slice(0, group))
+                    pending, rows = [combined.slice(group)], rows - group
+            if rows:
+                writer.write_table(pa.concat_tables(pending))
+            writer.close()
+            os.rename(self.path, aside)
+        except BaseException:
+            with contextlib.suppress(Exception):
+                writer.close()
+            with contextlib.suppress(OSError):
+                merged.unlink()
+            raise
+        os.rename(merged, self.path)
+        shutil.rmtree(aside, ignore_errors=True)
 
 
 class EventRecorder:
@@ -109,15 +205,21 @@ class EventRecorder:
 
     Event times are multiples of the physics step ``dt`` (s); they are written rounded to
     dt's decimals (``2.558``, not ``2.5580000000000003``). Without ``dt`` they are written
-    as given.
+    as given. Lines are buffered and appended by :meth:`flush` (the runner calls it with
+    each trajectory part); a failed write is cut back to the last whole line, so the file
+    always ends with one, and raises OSError once.
     """
 
     def __init__(self, path: Path, dt: float | None = None) -> None:
         self.path = path
         self._decimals = None if dt is None else time_decimals(dt)
-        self._file: IO[str] | None = path.open("w", newline="", encoding="utf-8")
-        self._csv = csv.writer(self._file, lineterminator="\n")
+        self._text = io.StringIO()
+        self._csv = csv.writer(self._text, lineterminator="\n")
+        self._file: IO[bytes] | None = path.open("wb", buffering=0)
+        self._size = 0
+        self.failed: OSError | None = None
         self._csv.writerow(EVENT_COLUMNS)
+        self.flush()
         self.count = 0
 
     def add(self, t: float, kind: str, robot: str, other: str = "", impulse: float = 0.0) -> None:
@@ -128,8 +230,34 @@ class EventRecorder:
         self._csv.writerow([when, kind, robot, other, repr(float(impulse))])
         self.count += 1
 
+    def flush(self) -> None:
+        """Append the buffered lines; OSError (once) if that fails, the file cut back."""
+        data = self._text.getvalue().encode("utf-8")
+        if self._file is None or self.failed is not None or not data:
+            return
+        self._text.seek(0)
+        self._text.truncate()
+        view = memoryview(data)
+        try:
+            while view:
+                written = self._file.write(view)
+                view = view[written or 0:]
+                if not written:
+                    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(self.path))
+        except OSError as exc:
+            self.failed = exc
+            with contextlib.suppress(OSError):
+                os.ftruncate(self._file.fileno(), self._size)
+            raise
+        self._size += len(data)
+
     def close(self) -> None:
-        """Close the file (safe to call twice)."""
-        if self._file is not None:
+        """Append what is buffered and close the file (safe to call twice; after an
+        earlier failure it only closes)."""
+        if self._file is None:
+            return
+        try:
+            self.flush()
+        finally:
             self._file.close()
             self._file = None

@@ -10,6 +10,9 @@ import typer
 
 from robotarena.scenarios.errors import UserError
 
+EXIT_CODES = {"failed": 1, "diverged": 3, "interrupted": 130}
+"""Exit status of ``run`` per run status (0 for completed, timed_out and stalled)."""
+
 
 def default_run_dir(name: str) -> Path:
     """``runs/<name>-<YYYYmmdd-HHMMSS>`` under the current directory."""
@@ -74,7 +77,6 @@ def register(app: typer.Typer) -> None:
             from robotarena.scenarios.api import write_report
 
             typer.echo(f"report: {write_report(result.run_dir)}")
-        if result.status in ("failed",):
-            raise typer.Exit(1)
-        if result.status == "interrupted":
-            raise typer.Exit(130)
+        code = EXIT_CODES.get(result.status, 0)
+        if code:
+            raise typer.Exit(code)

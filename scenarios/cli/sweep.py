@@ -56,9 +56,10 @@ def register(app: typer.Typer) -> None:
         Each run gets DIR/runs/<run_id>/; DIR/results.parquet, results.csv
         and sweep.html hold one row per run. Failed or diverged runs are
         recorded and the others go on; running the same sweep again reuses
-        finished runs; Ctrl-C keeps what finished. Exit status: 0; 1 if a run
-        failed or is unfinished; 130 if interrupted; 2 for bad input (then
-        nothing is written).
+        finished runs; Ctrl-C (or SIGTERM, SIGHUP) keeps what finished. Exit
+        status: 0; 3 if a run failed or diverged; 1 if a run is unfinished or
+        the tables could not be written; 130 if interrupted; 2 for bad input
+        (then nothing is written).
         """
         from robotarena.scenarios.sweep.driver import SweepConfig, run_sweep
 
@@ -86,7 +87,11 @@ def register(app: typer.Typer) -> None:
         if unfinished:
             typer.echo(f"{'interrupted: ' if result.interrupted else ''}{unfinished} run(s) "
                        "not finished; run the same command again to finish the sweep", err=True)
+        if result.problem:
+            typer.echo(f"error: {result.problem}", err=True)
         if result.interrupted:
             raise typer.Exit(130)
-        if unfinished or result.counts.get("failed"):
+        if bad:
+            raise typer.Exit(3)
+        if unfinished or result.problem:
             raise typer.Exit(1)

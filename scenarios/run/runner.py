@@ -1,25 +1,24 @@
 """Run a scenario into a run directory: trajectory, events, summary, resolved scenario.
 
 The directory is written under a temporary name beside the target and renamed
-when complete. An interruption (Ctrl-C, SIGTERM), a diverging simulation or a
-crash still closes the recorders, writes ``summary.json`` with what happened,
-and renames the directory, so nothing recorded is lost.
+when complete. An interruption (Ctrl-C, SIGTERM, SIGHUP), a diverging simulation, a
+crash or a failed write (a full disk) still closes the recorders, writes
+``summary.json`` with what happened, and renames the directory, so nothing recorded
+is lost; robots still under way when a run is interrupted or fails get that status.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import platform
 import shutil
-import signal
 import sys
 import time
-from collections.abc import Callable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 import numpy as np
@@ -34,6 +33,7 @@ from robotarena.scenarios.run.outdir import (
     stale_partials,
 )
 from robotarena.scenarios.run.progress import draw_progress
+from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.world import partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
@@ -41,6 +41,10 @@ from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
                 Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
+"""A robot's status from its path follower's, for a run that ended by its duration."""
+
+CUT_SHORT = ("interrupted", "failed")
+"""Run endings that also end the robots still under way (they did not time out)."""
 
 
 @dataclass
@@ -68,36 +72,6 @@ def versions() -> dict[str, str]:
     return out
 
 
-class StopFlag:
-    """Set by SIGINT/SIGTERM; the run loop checks it each step."""
-
-    def __init__(self) -> None:
-        self.reason = ""
-
-    def __bool__(self) -> bool:
-        return bool(self.reason)
-
-
-@contextmanager
-def stop_on_signals(flag: StopFlag) -> Iterator[None]:
-    """Turn SIGINT and SIGTERM into ``flag`` while the block runs (main thread only)."""
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum: int, _frame: FrameType | None) -> None:
-        flag.reason = signal.Signals(signum).name
-
-    old = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for sig, previous in old.items():
-            signal.signal(sig, previous)
-
-
 class Progress:
     """A one-line progress report on stderr: simulated time and real-time factor."""
 
@@ -121,10 +95,45 @@ class Progress:
                       f"real-time x{t / wall:7.2f}  done {done}/{n}", end=force)
 
 
-def _record(rec: TrajectoryRecorder, sim: Simulation) -> None:
+def _record(rec: TrajectoryRecorder, events: EventRecorder, sim: Simulation) -> None:
     w = sim.world
+    parts = rec.parts
     rec.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
                        sim.bank.target_x, sim.bank.target_y))
+    if rec.parts != parts:
+        events.flush()  # events reach the disk with the trajectory part they belong to
+
+
+def _write_problem(exc: OSError, name: str, when: str) -> str:
+    reason = (os.strerror(exc.errno) if exc.errno else "") or exc.strerror or str(exc)
+    return f"writing {name} failed ({reason}) {when}; the data written before is kept"
+
+
+def _failure(exc: Exception, t: float, traj: TrajectoryRecorder, events: EventRecorder) -> str:
+    """What made a run fail, in a sentence."""
+    for recorder, name in ((traj, "trajectory.parquet"), (events, "events.csv")):
+        if exc is recorder.failed:
+            return _write_problem(recorder.failed, name,
+                                  f"at t = {t:.3f} s, and the run stopped there")
+    return f"{type(exc).__name__}: {exc}"
+
+
+def _close_recorders(traj: TrajectoryRecorder, events: EventRecorder, t: float
+                     ) -> tuple[str, str]:
+    """Close both files whatever happened: the first problem closing them (or ""), and a
+    note if the trajectory stayed a directory of parts (or "")."""
+    problem = ""
+    for recorder, name in ((traj, "trajectory.parquet"), (events, "events.csv")):
+        try:
+            recorder.close()
+        except OSError as exc:
+            problem = problem or _write_problem(exc, name,
+                                                f"while closing the run at t = {t:.3f} s")
+    note = ""
+    if traj.segmented:
+        note = (f"trajectory.parquet is a directory of {traj.parts} Parquet parts "
+                "(pyarrow.parquet.read_table and pandas.read_parquet read it as one table)")
+    return problem, note
 
 
 def _events(ev: EventRecorder, sim: Simulation, change: Any) -> None:
@@ -166,6 +175,16 @@ def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
            "seed": sim.scenario.seed, "model": sim.model, "dt": sim.dt,
            "control_dt": sim.control_dt, "robots": sim.n, "versions": versions()}
     return {"scenario": sim.scenario.name, "run": run, "robots": robots}
+
+
+def robot_statuses(statuses: Any, stopped: str) -> list[str]:
+    """Each robot's status from its path follower's (``statuses``, Path2D codes) and why the
+    run stopped: a robot still under way in an interrupted or failed run has that status."""
+    names = [STATUS_NAMES[int(s)] for s in statuses]
+    if stopped in CUT_SHORT:
+        names = [stopped if int(s) == Path2D.ACTIVE else name
+                 for s, name in zip(statuses, names, strict=True)]
+    return names
 
 
 def run_status(robot_status: list[str], stopped: str) -> str:
@@ -227,9 +246,9 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     wall0 = time.perf_counter()
     recorded_step = -1
     recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
-    try:
-        with stop_on_signals(flag):
-            _record(traj, sim)
+    with stop_on_signals(flag):  # until the directory is in place: a second Ctrl-C waits
+        try:
+            _record(traj, events, sim)
             recorded_step = 0
             while sim.steps < total_steps:
                 change = sim.step()
@@ -242,7 +261,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                     break
                 tick = record_tick(sim.steps, ticks_per_step)
                 if tick > recorded_tick:
-                    _record(traj, sim)
+                    _record(traj, events, sim)
                     recorded_step, recorded_tick = sim.steps, tick
                 if on_step is not None:
                     on_step(sim)
@@ -254,29 +273,31 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                 if bar.enabled:
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
             if recorded_step != sim.steps:
-                _record(traj, sim)  # the final state, whatever ended the run
-    except KeyboardInterrupt:
-        stopped, message = "interrupted", "stopped by SIGINT"
-    except ControllerError as exc:  # the message names the controller and its robots
-        stopped, message = "failed", str(exc)
-    except Exception as exc:  # keep what was recorded and say what happened
-        stopped, message = "failed", f"{type(exc).__name__}: {exc}"
-    finally:
+                _record(traj, events, sim)  # the final state, whatever ended the run
+        except KeyboardInterrupt:
+            stopped, message = "interrupted", "stopped by SIGINT"
+        except ControllerError as exc:  # the message names the controller and its robots
+            stopped, message = "failed", str(exc)
+        except Exception as exc:  # keep what was recorded and say what happened
+            stopped, message = "failed", _failure(exc, sim.t, traj, events)
         statuses = sim.status.copy()
-        traj.close()
-        events.close()
-    bar.update(sim.t, int((statuses != Path2D.ACTIVE).sum()), sim.n, force=True)
-    robot_status = [STATUS_NAMES[int(s)] for s in statuses]
-    if stopped == "diverged":
-        robot_status[sim.diverged_index] = "diverged"
-    status = run_status(robot_status, stopped)
-    wall = time.perf_counter() - wall0
-    summary = _summary(sim, status, wall, robot_status, message)
-    try:
-        (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
-                                          encoding="utf-8")
-        finish_out_dir(tmp, out, force)
-    except OSError as exc:
-        raise UserError(f"run {status}, but finishing {out} failed ({exc.strerror or exc}); "
-                        f"the data recorded so far is in {tmp}") from None
+        closing, note = _close_recorders(traj, events, sim.t)
+        if closing and stopped != "failed":
+            stopped, message = "failed", closing
+        message = "; ".join(m for m in (message, note) if m)
+        bar.update(sim.t, int((statuses != Path2D.ACTIVE).sum()), sim.n, force=True)
+        robot_status = robot_statuses(statuses, stopped)
+        if stopped == "diverged":
+            robot_status[sim.diverged_index] = "diverged"
+        status = run_status(robot_status, stopped)
+        wall = time.perf_counter() - wall0
+        summary = _summary(sim, status, wall, robot_status, message)
+        try:
+            (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                              encoding="utf-8")
+            finish_out_dir(tmp, out, force)
+        except OSError as exc:
+            raise UserError(f"run {status}, but finishing {out} failed "
+                            f"({exc.strerror or exc}); the data recorded so far is in "
+                            f"{tmp}") from None
     return RunResult(out, status, summary, message, stale_partials(out.parent))

@@ -32,6 +32,7 @@ from typing import Any
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import read_raw
 from robotarena.scenarios.run.outdir import output_kind, read_marker, stale_partials, write_marker
+from robotarena.scenarios.run.signals import StopFlag, interrupt_on_signals, stop_on_signals
 from robotarena.scenarios.sweep.executors import (
     SweepProgress,
     connect_scheduler,
@@ -87,6 +88,8 @@ class SweepResult:
     skipped: int
     interrupted: bool
     files: list[Path] = field(default_factory=list)
+    problem: str = ""
+    """Why the tables could not be written (then ``files`` is empty), or ""."""
 
     @property
     def counts(self) -> Counter[str]:
@@ -168,8 +171,10 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
 
 
 def write_results(out: Path, config: SweepConfig, plan: SweepPlan,
-                  outcomes: dict[str, RunOutcome]) -> tuple[list[dict[str, Any]], list[Path]]:
-    """Write the tables and sweep.html for every run with an outcome (grid order)."""
+                  outcomes: dict[str, RunOutcome]
+                  ) -> tuple[list[dict[str, Any]], list[Path], str]:
+    """Write the tables and sweep.html for every run with an outcome (grid order): the rows,
+    the files written and, if writing failed (a full disk), why."""
     runs_dir = out / "runs"
     for spec in plan.specs:  # runs finished but not reported (e.g. around a Ctrl-C)
         if spec.run_id not in outcomes:
@@ -178,14 +183,20 @@ def write_results(out: Path, config: SweepConfig, plan: SweepPlan,
                 outcomes[spec.run_id] = found
     keys = [axis.key for axis in plan.axes]
     table = to_table(build_rows(plan.specs, outcomes), keys)
-    parquet, csv_path = write_tables(table, out)
+    rows = table.to_pylist()
     info = {"scenario": plan.label, "grid": "  ".join(f"--grid {g}" for g in config.grid),
             "repeat": str(config.repeat),
             "fixed overrides": ", ".join(config.overrides) or "none",
             "model": config.model, "written": time.strftime("%Y-%m-%d %H:%M:%S")}
-    rows = table.to_pylist()
-    page = write_sweep_html(out, rows, table.column_names, keys, f"Sweep of {plan.name}", info)
-    return rows, [parquet, csv_path, page]
+    try:
+        parquet, csv_path = write_tables(table, out)
+        page = write_sweep_html(out, rows, table.column_names, keys, f"Sweep of {plan.name}",
+                                info)
+    except OSError as exc:
+        return rows, [], (f"cannot write the sweep's tables in {out} ({exc.strerror or exc}); "
+                          f"the runs are kept in {out / 'runs'}: run the same command again "
+                          "to write them")
+    return rows, [parquet, csv_path, page], ""
 
 
 def run_sweep(config: SweepConfig) -> SweepResult:
@@ -210,11 +221,14 @@ def run_sweep(config: SweepConfig) -> SweepResult:
                   "start when workers join", file=sys.stderr)
         out = target.resolve()
         runs_dir = out / "runs"
-        runs_dir.mkdir(parents=True, exist_ok=True)
-        if read_marker(out) is None:
-            write_marker(out, "sweep")
-        manifest = json.dumps(_manifest(config, plan), indent=2) + "\n"
-        (out / MANIFEST).write_text(manifest, encoding="utf-8")
+        try:
+            runs_dir.mkdir(parents=True, exist_ok=True)
+            if read_marker(out) is None:
+                write_marker(out, "sweep")
+            manifest = json.dumps(_manifest(config, plan), indent=2) + "\n"
+            (out / MANIFEST).write_text(manifest, encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
         for stale in stale_partials(runs_dir):  # runs of this sweep killed mid-way: redone
             shutil.rmtree(stale, ignore_errors=True)
         outcomes: dict[str, RunOutcome] = {}
@@ -228,18 +242,20 @@ def run_sweep(config: SweepConfig) -> SweepResult:
 
         interrupted = False
         try:
-            if tasks and client is not None:
-                interrupted = run_dask(client, tasks, on_outcome)
-            elif tasks:
-                interrupted = run_local(tasks, min(workers, len(tasks)), on_outcome)
+            with interrupt_on_signals():  # SIGTERM and SIGHUP stop it like Ctrl-C
+                if tasks and client is not None:
+                    interrupted = run_dask(client, tasks, on_outcome)
+                elif tasks:
+                    interrupted = run_local(tasks, min(workers, len(tasks)), on_outcome)
         except KeyboardInterrupt:
             interrupted = True
-        bar.draw(end=True)
-        for stale in stale_partials(runs_dir):  # left by workers stopped mid-run
-            shutil.rmtree(stale, ignore_errors=True)
-        ran = len(outcomes) - skipped
-        rows, files = write_results(out, config, plan, outcomes)
+        with stop_on_signals(StopFlag()):  # a further Ctrl-C waits for the tables
+            bar.draw(end=True)
+            for stale in stale_partials(runs_dir):  # left by workers stopped mid-run
+                shutil.rmtree(stale, ignore_errors=True)
+            ran = len(outcomes) - skipped
+            rows, files, problem = write_results(out, config, plan, outcomes)
     finally:
         if client is not None:
             client.close()
-    return SweepResult(out, rows, len(plan.specs), ran, skipped, interrupted, files)
+    return SweepResult(out, rows, len(plan.specs), ran, skipped, interrupted, files, problem)

@@ -22,11 +22,20 @@ from typing import Any
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.progress import draw_progress
-from robotarena.scenarios.sweep.worker import RunOutcome, RunTask, execute_run, ignore_sigint
+from robotarena.scenarios.sweep.worker import (
+    RunOutcome,
+    RunTask,
+    execute_local_run,
+    execute_run,
+    init_local_worker,
+)
 
 OnOutcome = Callable[[RunOutcome], None]
 
 INSTALL_HINT = "pip install 'robotarena[cluster]'"
+
+STOP_WAIT = 4.0
+"""Seconds an interrupted sweep waits for its running runs to write their directories."""
 
 
 class SweepProgress:
@@ -104,7 +113,7 @@ def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> 
     before = {p.pid for p in multiprocessing.active_children()}
     queue = list(reversed(tasks))
     running: dict[Future[RunOutcome], RunTask] = {}
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=ignore_sigint)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=init_local_worker)
     hard_stop = False
 
     def children() -> list[int]:
@@ -115,7 +124,7 @@ def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> 
         while queue or running:
             while queue and len(running) < workers:
                 task = queue.pop()
-                running[pool.submit(execute_run, task)] = task
+                running[pool.submit(execute_local_run, task)] = task
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
             if broken:
@@ -124,21 +133,33 @@ def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> 
                 on_outcome(_outcome(fut, running.pop(fut)))
             if broken:
                 pool.shutdown(wait=True, cancel_futures=True)
-                pool = ProcessPoolExecutor(max_workers=workers, initializer=ignore_sigint)
+                pool = ProcessPoolExecutor(max_workers=workers, initializer=init_local_worker)
         return False
     except KeyboardInterrupt:
         # A terminal's Ctrl-C reached the workers too; a signal sent to this process
-        # alone did not, so pass it on. Running runs stop and write their directories.
-        _signal_children(children(), signal.SIGINT)
+        # alone did not, so pass one on (SIGTERM: it also ends a worker still starting,
+        # which ignores SIGINT). Running runs stop and write their directories; a worker
+        # still busy after STOP_WAIT s, or a second Ctrl-C, is killed. Runs that did not
+        # finish are not reported: a re-run of the sweep does them.
+        _signal_children(children(), signal.SIGTERM)
         try:
-            for fut in wait(running).done:
-                on_outcome(_outcome(fut, running.pop(fut)))
+            finished, _ = wait(running, timeout=STOP_WAIT)
+            for fut in finished:
+                task = running.pop(fut)
+                if not isinstance(fut.exception(), BrokenProcessPool | KeyboardInterrupt):
+                    on_outcome(_outcome(fut, task))
         except KeyboardInterrupt:
+            pass
+        if running:
             hard_stop = True
             _signal_children(children(), signal.SIGKILL)
         return True
     finally:
         pool.shutdown(wait=not hard_stop, cancel_futures=True)
+        if hard_stop:
+            for child in multiprocessing.active_children():  # reap the killed workers
+                if child.pid in children():
+                    child.join(timeout=STOP_WAIT)
 
 
 def connect_scheduler(address: str, timeout: float) -> Any:

@@ -19,6 +19,7 @@ Columns, in order:
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -193,13 +194,19 @@ def write_tables(table: pa.Table, out_dir: Path) -> tuple[Path, Path]:
     parquet = out_dir / "results.parquet"
     csv_path = out_dir / "results.csv"
     tmp = out_dir / ".results.parquet.partial"
-    pq.write_table(table, tmp)
-    tmp.replace(parquet)
     tmp_csv = out_dir / ".results.csv.partial"
-    with tmp_csv.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(table.column_names)
-        for row in table.to_pylist():
-            writer.writerow([_csv_cell(v) for v in row.values()])
-    tmp_csv.replace(csv_path)
+    try:
+        pq.write_table(table, tmp)
+        tmp.replace(parquet)
+        with tmp_csv.open("w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(table.column_names)
+            for row in table.to_pylist():
+                writer.writerow([_csv_cell(v) for v in row.values()])
+        tmp_csv.replace(csv_path)
+    except OSError:
+        for partial in (tmp, tmp_csv):  # a full disk: leave no half-written table behind
+            with contextlib.suppress(OSError):
+                partial.unlink()
+        raise
     return parquet, csv_path

@@ -7,9 +7,13 @@ crash, a failing video encoder) comes back as a :class:`RunOutcome` with status
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
+import multiprocessing
+import os
 import signal
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,13 +58,42 @@ class RunOutcome:
     skipped: bool = False
 
 
-def ignore_sigint() -> None:
-    """Process-pool initializer: an idle worker ignores Ctrl-C (the parent handles it).
+def init_local_worker() -> None:
+    """Process-pool initializer: an idle worker ignores Ctrl-C (the parent handles it), and
+    the worker gets SIGTERM when its parent dies, even by SIGKILL (Linux), so no worker
+    outlives the sweep.
 
-    While a run is in progress the runner installs its own handler, so Ctrl-C still ends
-    that run as ``interrupted`` with its directory written.
+    While a run is in progress the runner installs its own handler, so Ctrl-C or that
+    SIGTERM still ends the run as ``interrupted`` with its directory written;
+    :func:`execute_local_run` then exits the orphaned worker.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for name in ("SIGTERM", "SIGHUP"):  # not the sweep's handlers, inherited by fork
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        pr_set_pdeathsig = 1
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, int(signal.SIGTERM))
+    if not _parent_alive():  # it died before prctl took effect
+        os._exit(1)
+
+
+def _parent_alive() -> bool:
+    """False once the process that started this one is gone (this one was re-parented)."""
+    parent = multiprocessing.parent_process()
+    return parent is None or parent.pid is None or os.getppid() == parent.pid
+
+
+def execute_local_run(task: RunTask) -> RunOutcome:
+    """:func:`execute_run` in a local pool worker; a worker whose sweep is gone exits
+    after writing its run directory (nobody would read the outcome)."""
+    outcome = execute_run(task)
+    if not _parent_alive():
+        os._exit(0)
+    return outcome
 
 
 def _error_text(exc: BaseException) -> str:
