@@ -9,7 +9,10 @@ Units are SI everywhere (m, kg, s, N, N m, rad); world frame: x right, y up, ori
 arena's lower-left corner, theta counter-clockwise from +x.
 
 - :func:`load_scenario` (built-in name, YAML path or mapping) and :func:`with_overrides`;
-- :func:`run_scenario`: run into a run directory; :class:`Simulation`: step by hand;
+- :func:`run_scenario`: run into a run directory; :class:`Simulation`: step by hand; both
+  take ``controllers={"name": obj}`` for robots whose ``control.controller`` is ``name``
+  (an object with ``reset`` and ``compute``, or a class built with ``control.params``;
+  see :mod:`robotarena.control.contract` and docs/CONTROLLERS.md);
 - :func:`read_run`: a run directory back as numpy arrays (:class:`RunRecording`);
 - :func:`render_run` (frames, MP4 or GIF files) and :func:`render_frame` (one RGB array);
 - :func:`write_report`: ``report.html`` for a run (or a ``compare`` output directory).

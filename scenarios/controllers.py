@@ -271,6 +271,18 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
     return problems
 
 
+def python_names(scenario: Any) -> list[str]:
+    """The controllers that ``scenario``'s robots name by a bare name (only Python's
+    ``controllers=`` can give them), in order of first use."""
+    names: list[str] = []
+    for robot in scenario.robots_resolved():
+        spec = robot.control.controller
+        named = robot.control.mode == "custom" and spec and controller_kind(spec) == "name"
+        if named and spec not in names:
+            names.append(spec)
+    return names
+
+
 def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, Any]:
     """``raw`` with every ``control.controller`` that names a relative ``.py`` file made
     absolute against ``base_dir`` (the scenario file's folder); ``raw`` itself is not

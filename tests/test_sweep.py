@@ -396,3 +396,76 @@ def test_bad_input_exits_2_and_writes_nothing(
     assert code == 2
     assert expected in err
     assert not out.exists()
+
+
+# ------------------------------------------------------------------ custom controllers
+
+DRIVE = '''
+import numpy as np
+from robotarena.control import BaseController, SpeedTargets
+
+
+class Drive(BaseController):
+    def __init__(self, v: float = 0.3) -> None:
+        self.v = v
+
+    def compute(self, obs):
+        return SpeedTargets(np.full(obs.n, self.v), np.zeros(obs.n))
+'''
+
+
+def _drive_plan(tmp_path: Path) -> Any:
+    """A sweep over a file controller's params, planned; then its file is deleted."""
+    from robotarena.scenarios.sweep.driver import plan_sweep
+
+    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab" / "drive.py").write_text(DRIVE, encoding="utf-8")
+    data = dict(TINY, duration=1.0, defaults={"control": {
+        "mode": "custom", "controller": "lab/drive.py:Drive"}})
+    path = tmp_path / "drive.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    plan = plan_sweep(SweepConfig(str(path), ["defaults.control.params.v=0.2,0.4"],
+                                  tmp_path / "out", progress=False))
+    (tmp_path / "lab" / "drive.py").unlink()  # a worker elsewhere does not have it
+    return plan
+
+
+def _max_speeds(outcomes: dict[str, Any], plan: Any) -> list[float]:
+    return [outcomes[s.run_id].summary["robots"]["r1"]["max_speed"] for s in plan.specs]
+
+
+def test_a_sweep_over_controller_params_carries_the_file_to_each_task(tmp_path: Path) -> None:
+    from robotarena.scenarios.sweep.driver import _tasks
+
+    plan = _drive_plan(tmp_path)
+    (tmp_path / "out" / "runs").mkdir(parents=True)
+    outcomes: dict[str, Any] = {}
+    tasks = _tasks(SweepConfig("x", [], progress=False), plan, tmp_path / "out" / "runs",
+                   outcomes)
+    assert [s.params for s in plan.specs] == [(("defaults.control.params.v", 0.2),),
+                                              (("defaults.control.params.v", 0.4),)]
+    for task in tasks:
+        outcome = execute_run(task)
+        assert outcome.status in ("completed", "timed_out"), outcome.message
+        outcomes[task.run_id] = outcome
+    slow, fast = _max_speeds(outcomes, plan)
+    assert slow == pytest.approx(0.2, abs=0.02) and fast > 0.3
+
+
+def test_dask_worker_processes_run_a_controller_file_they_cannot_see(
+        tmp_path: Path, dask_processes: str) -> None:
+    from distributed import Client
+
+    from robotarena.scenarios.sweep.driver import _tasks
+    from robotarena.scenarios.sweep.executors import run_dask
+
+    plan = _drive_plan(tmp_path)
+    (tmp_path / "out" / "runs").mkdir(parents=True)
+    outcomes: dict[str, Any] = {}
+    tasks = _tasks(SweepConfig("x", [], progress=False), plan, tmp_path / "out" / "runs",
+                   outcomes)
+    with Client(dask_processes) as client:
+        run_dask(client, tasks, lambda o: outcomes.__setitem__(o.run_id, o))
+    assert all(outcomes[s.run_id].status in ("completed", "timed_out") for s in plan.specs)
+    slow, fast = _max_speeds(outcomes, plan)
+    assert slow < fast

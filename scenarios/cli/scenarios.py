@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from robotarena.scenarios.controllers import python_names
 from robotarena.scenarios.errors import UserError
 
 if TYPE_CHECKING:
@@ -67,6 +68,11 @@ def register(app: typer.Typer) -> None:
 
         loaded = load_scenario(scenario, list(set_ or []))
         typer.echo(f"ok: {summary_line(loaded)}")
+        for name in python_names(loaded):
+            typer.echo(f"note: controller {name!r} is a name: only Python can give it "
+                       f"(run_scenario(..., controllers={{{name!r}: ...}})); "
+                       "`robotarena run` needs 'package.module:ClassName' or "
+                       "'path/to/file.py:ClassName'", err=True)
 
     @app.command("schema")
     def schema(

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.errors import ScenarioError, UserError
-from robotarena.scenarios.loader import read_raw
+from robotarena.scenarios.loader import base_dir_of, read_raw
 from robotarena.scenarios.run.outdir import output_kind, read_marker, stale_partials, write_marker
 from robotarena.scenarios.run.signals import StopFlag, interrupt_on_signals, stop_on_signals
 from robotarena.scenarios.sweep.executors import (
@@ -99,13 +99,17 @@ class SweepResult:
 
 @dataclass
 class SweepPlan:
-    """The validated runs of a sweep and the scenario data they start from."""
+    """The validated runs of a sweep and the scenario data they start from; ``base_dir``
+    (absolute) is what relative controller files are relative to and ``sources`` the text
+    of those files, which every task carries to its worker."""
 
     raw: dict[str, Any]
     label: str
     name: str
     axes: list[GridAxis]
     specs: list[RunSpec]
+    base_dir: str = ""
+    sources: dict[str, str] = field(default_factory=dict)
 
 
 def plan_sweep(config: SweepConfig) -> SweepPlan:
@@ -116,9 +120,10 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
         raise UserError(f"--model {config.model!r} is not one of {', '.join(MODELS)}")
     axes = parse_grids(config.grid)
     raw, label = read_raw(config.scenario)
-    specs = plan_runs(raw, label, axes, config.repeat, config.overrides)
+    sources: dict[str, str] = {}
+    specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources)
     name = str(raw.get("name", Path(label).stem))
-    return SweepPlan(raw, label, name, axes, specs)
+    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources)
 
 
 def available_cores() -> int:
@@ -166,7 +171,8 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
             outcomes[spec.run_id] = done
             continue
         tasks.append(RunTask(spec.run_id, str(run_dir), plan.raw, plan.label, spec.overrides,
-                             config.model, config.video, render_only=done is not None))
+                             config.model, config.video, render_only=done is not None,
+                             base_dir=plan.base_dir, sources=plan.sources))
     return tasks
 
 

@@ -193,11 +193,13 @@ def _indented(exc: ScenarioError) -> str:
 
 
 def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat: int,
-              fixed: Sequence[str] = ()) -> list[RunSpec]:
+              fixed: Sequence[str] = (), sources: dict[str, str] | None = None
+              ) -> list[RunSpec]:
     """Validate every run of the sweep and return them in grid order (last axis fastest).
 
     ``raw`` is the scenario file's data, ``fixed`` the overrides every run gets
-    (``--set``, ``--duration``). Raises UserError before anything runs: a bad fixed
+    (``--set``, ``--duration``); ``sources``, when given, collects the text of every
+    controller file a run uses (path -> text). Raises UserError before anything runs: a bad fixed
     override, an unknown grid key, a key set both ways, ``seed`` swept with repeats,
     or any run whose scenario fails validation (each named with its parameters).
     """
@@ -205,7 +207,7 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
         raise UserError(f"--repeat must be >= 1, got {repeat}")
     try:
         base = apply_overrides(raw, fixed, label=label)
-        scenario_from_dict(base, label, fixed)
+        keep = scenario_from_dict(base, label, fixed).controller_sources
     except ScenarioError as exc:
         raise UserError(f"before the grid is applied: {exc}") from None
     check_grid_keys(base, axes, label)
@@ -230,6 +232,7 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
         except ScenarioError as exc:
             problems.append(f"run {where}:\n{_indented(exc)}")
             continue
+        keep.update(scenario.controller_sources)
         for r in range(repeat):
             seed = int(scenario.seed) + r
             run_overrides = [*overrides, f"seed={seed}"] if r else overrides
@@ -245,6 +248,8 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
             sha = hashlib.sha256(resolved.to_yaml().encode()).hexdigest()
             specs.append(RunSpec(run_id(names, axes, choice, r), params, r, seed,
                                  tuple(run_overrides), sha))
+    if sources is not None:
+        sources.update(keep)
     if problems:
         more = len(problems) - MAX_LISTED_PROBLEMS
         listed = problems[:MAX_LISTED_PROBLEMS] + ([f"... and {more} more"] if more > 0 else [])

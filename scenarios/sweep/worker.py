@@ -15,7 +15,7 @@ import os
 import signal
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -32,8 +32,10 @@ class RunTask:
     """Everything a worker needs, with no file access but the run directory.
 
     ``raw`` is the scenario file's data and ``overrides`` this run's ``key=value`` list,
-    so workers on other machines need not see the scenario file; ``run_dir`` is an
-    absolute path that every worker must reach (a shared file system).
+    so workers on other machines need not see the scenario file; ``sources`` holds the
+    text of its controller files (absolute path -> text, paths relative to ``base_dir``),
+    so they need not see those either; ``run_dir`` is an absolute path that every worker
+    must reach (a shared file system).
     """
 
     run_id: str
@@ -44,6 +46,8 @@ class RunTask:
     model: str = "engine"
     video: bool = False
     render_only: bool = False
+    base_dir: str = ""
+    sources: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass
@@ -129,7 +133,9 @@ def execute_run(task: RunTask) -> RunOutcome:
             message = str(summary["run"].get("message", ""))
         else:
             raw = apply_overrides(task.raw, task.overrides, label=task.label)
-            scenario = scenario_from_dict(raw, task.label, task.overrides)
+            base_dir = Path(task.base_dir) if task.base_dir else None
+            scenario = scenario_from_dict(raw, task.label, task.overrides, base_dir=base_dir,
+                                          sources=task.sources)
             result = run_scenario(scenario, run_dir, model=task.model, force=True)
             summary, status, message = result.summary, result.status, result.message
         if task.video and status != "interrupted":
