@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import signal
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +20,7 @@ from robotarena.scenarios.compare.crosscheck import (
     COMPARISONS,
     Poses,
     check_dts,
+    compare_scenario,
     convergence_order,
     errors,
     metrics,
@@ -203,3 +207,53 @@ def test_non_empty_out_needs_force_and_a_user_directory_is_never_replaced(
     assert _cli(monkeypatch, *args, "--force") == 0
     assert sorted(p.name for p in out.iterdir()) == sorted([".robotarena", "compare.json",
                                                             *PNGS])
+
+
+def test_worker_processes_give_the_serial_result() -> None:
+    scenario = load_scenario("crossing", ["duration=0.3"])  # four robots that meet
+    dts = [2e-3, 5e-4, 1e-3]
+    serial = compare_scenario(scenario, dts, workers=1)
+    seen: list[float] = []
+    parallel = compare_scenario(scenario, dts, on_dt=lambda run: seen.append(run.dt),
+                                workers=2)
+    assert parallel.report == serial.report
+    assert sorted(seen) == sorted(dts)
+    for a, b in zip(serial.runs, parallel.runs, strict=True):
+        assert a.dt == b.dt and a.steps == b.steps
+        for name in ("analytic", "engine", "replay", "continuous"):
+            for field in ("x", "y", "theta"):
+                assert np.array_equal(getattr(getattr(a, name), field),
+                                      getattr(getattr(b, name), field)), (a.dt, name, field)
+        assert np.array_equal(a.force, b.force) and np.array_equal(a.torque, b.torque)
+
+
+def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path: Path) -> None:
+    out = tmp_path / "interrupted-compare"
+    entry = "from robotarena.scenarios.cli.main import main; main()"
+    proc = subprocess.Popen([sys.executable, "-c", entry, "compare", "seed_path",
+                             "--workers", "2", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # imported and computing in both workers
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert time.perf_counter() - sent < 10.0, "the workers went on after Ctrl-C"
+    assert proc.returncode not in (0, 2), err
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+    time.sleep(0.5)
+    left = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if str(out).encode() in cmdline.read_bytes():
+                left.append(cmdline.parent.name)
+        except OSError:
+            pass  # the process ended while we looked
+    assert left == [], "worker processes outlived the interrupted compare"
+
+
+def test_workers_must_be_at_least_one(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                      capsys: pytest.CaptureFixture[str]) -> None:
+    assert _cli(monkeypatch, "compare", "seed_path", "--workers", "0", "--out",
+                str(tmp_path / "cmp")) == 2
+    assert "--workers" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

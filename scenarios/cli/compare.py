@@ -32,6 +32,9 @@ def register(app: typer.Typer) -> None:
             help="Override the scenario's duration, s.")] = None,
         force: Annotated[bool, typer.Option(
             "--force", help="Replace --out if it is a robotarena output directory.")] = False,
+        workers: Annotated[int | None, typer.Option(
+            help="Processes for the dt values (default: one per available core); the "
+                 "results are those of one process.")] = None,
     ) -> None:
         """Cross-check SCENARIO: analytic and engine closed loops, the engine replaying the
         analytic inputs open loop, and the continuous-time model, at every --dt.
@@ -51,8 +54,11 @@ def register(app: typer.Typer) -> None:
             prepare_out_dir,
             source_files,
         )
+        from robotarena.scenarios.run.pool import available_cores
 
         dts = parse_dts(dt)
+        if workers is not None and workers < 1:
+            raise UserError(f"--workers must be >= 1, got {workers}")
         if duration is not None and not duration > 0:
             raise UserError(f"--duration must be > 0 s, got {duration!r}")
         overrides = [] if duration is None else [f"duration={duration!r}"]
@@ -65,7 +71,8 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"dt = {run.dt:g} s: {run.steps} steps done", err=True)
 
         start = time.perf_counter()
-        result = compare_scenario(loaded, dts, on_dt=progress)
+        result = compare_scenario(loaded, dts, on_dt=progress,
+                                  workers=workers if workers is not None else available_cores())
         from robotarena.scenarios.compare.plots import write_plots
 
         tmp = prepare_out_dir(target, force, "compare", protect)

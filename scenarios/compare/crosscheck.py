@@ -28,7 +28,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from concurrent.futures import Future
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
+from functools import partial
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
@@ -39,6 +42,7 @@ from robotarena.control import normalize_angle
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.compare.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.pool import run_tasks
 from robotarena.scenarios.run.runner import versions as run_versions
 from robotarena.scenarios.run.simulation import Simulation, build_world
 
@@ -255,22 +259,54 @@ def versions() -> dict[str, str]:
     return out
 
 
+def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
+            workers: int = 1) -> list[DtRun]:
+    """:func:`run_dt` at every ``dt`` (s), in the order given.
+
+    With ``workers`` > 1 the dt values run in that many worker processes (the finest
+    first: it takes longest), each the same computation as here, so the runs are
+    bitwise those of the serial loop; ``on_dt`` is called as each finishes. Ctrl-C kills
+    the workers and raises KeyboardInterrupt, as it would stop the serial loop.
+    """
+    values = [float(dt) for dt in dts]
+    if workers <= 1 or len(values) <= 1:
+        runs = []
+        for dt in values:
+            runs.append(run_dt(scenario, dt))
+            if on_dt is not None:
+                on_dt(runs[-1])
+        return runs
+    finished: dict[float, DtRun] = {}
+
+    def done(dt: float, fut: Future[DtRun]) -> None:
+        try:
+            run = fut.result()
+        except BrokenProcessPool:
+            raise RuntimeError(f"the worker process computing dt = {dt:g} s died (a crash "
+                               "or out of memory); --workers 1 runs in this process") from None
+        finished[dt] = run
+        if on_dt is not None:
+            on_dt(run)
+
+    if run_tasks(partial(run_dt, scenario), sorted(values), min(workers, len(values)), done):
+        raise KeyboardInterrupt
+    return [finished[dt] for dt in values]
+
+
 def compare_scenario(scenario: Any, dts: Sequence[float],
-                     on_dt: Callable[[DtRun], None] | None = None) -> CompareResult:
-    """Run the cross-check of a validated scenario at every ``dt`` (s).
+                     on_dt: Callable[[DtRun], None] | None = None,
+                     workers: int = 1) -> CompareResult:
+    """Run the cross-check of a validated scenario at every ``dt`` (s), the dt values in
+    ``workers`` processes (see :func:`run_dts`; the result is the serial one).
 
     Raises UserError for an unstable or too large ``dt`` before running anything.
     """
     robots = scenario.robots_resolved()
     names = [r.name for r in robots]
     check_dts(dts, [r.spec() for r in robots], float(scenario.duration))
-    runs: list[DtRun] = []
+    runs = run_dts(scenario, dts, on_dt, workers)
     results: list[dict[str, Any]] = []
-    for dt in dts:
-        run = run_dt(scenario, float(dt))
-        runs.append(run)
-        if on_dt is not None:
-            on_dt(run)
+    for dt, run in zip(dts, runs, strict=True):
         for i, name in enumerate(names):
             entry: dict[str, Any] = {"dt": float(dt), "robot": name, "steps": run.steps,
                                      "t_end": run.steps * float(dt)}

@@ -32,6 +32,7 @@ from typing import Any
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import base_dir_of, read_raw
 from robotarena.scenarios.run.outdir import output_kind, read_marker, stale_partials, write_marker
+from robotarena.scenarios.run.pool import available_cores
 from robotarena.scenarios.run.signals import StopFlag, interrupt_on_signals, stop_on_signals
 from robotarena.scenarios.sweep.executors import (
     SweepProgress,
@@ -124,13 +125,6 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
     specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources)
     name = str(raw.get("name", Path(label).stem))
     return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources)
-
-
-def available_cores() -> int:
-    """Cores this process may use (its CPU affinity, e.g. a Slurm allocation), at least 1."""
-    if hasattr(os, "sched_getaffinity"):
-        return max(1, len(os.sched_getaffinity(0)))
-    return os.cpu_count() or 1
 
 
 def check_out_dir(out: Path) -> None:
