@@ -28,10 +28,36 @@ ERROR_FLOOR = 1e-18
 
 MAX_ROBOTS_DRAWN = 20
 
+ENVELOPE_BINS = 1000
+"""error_vs_time.png draws each line through its lowest and highest point in each of this
+many runs of samples (twice the panels' width in pixels), so the picture shows the same
+band while the renderer draws thousands, not tens of thousands, of segments."""
+
 _TITLES = {"closed_loop": "engine vs analytic, closed loop",
            "open_loop": "engine replay vs analytic, open loop",
            "analytic_vs_continuous": "analytic vs continuous",
            "engine_vs_continuous": "engine replay vs continuous"}
+
+
+def envelope(t: np.ndarray, y: np.ndarray, bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """The samples of ``y(t)`` that are the lowest or highest of each of ``bins`` equal runs
+    (and every sample after the last whole run), in time order; all samples when there are
+    fewer than four per run.
+
+    >>> t = np.arange(8.0)
+    >>> envelope(t, np.array([0, 5, 1, 1, 2, 2, 9, 3.0]), 2)[1].tolist()
+    [0.0, 5.0, 2.0, 9.0]
+    """
+    per_bin = y.size // max(1, bins)
+    if per_bin < 4:
+        return t, y
+    whole = per_bin * bins
+    runs = y[:whole].reshape(bins, per_bin)
+    start = np.arange(bins) * per_bin
+    keep = np.concatenate([start + runs.argmin(axis=1), start + runs.argmax(axis=1),
+                           np.arange(whole, y.size)])
+    keep = np.unique(keep)
+    return t[keep], y[keep]
 
 
 def _finest(result: CompareResult) -> DtRun:
@@ -79,7 +105,8 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
         for run in sorted(result.runs, key=lambda r: -r.dt):
             err = run.position_error[key]
             worst = err.max(axis=1) if err.size else np.zeros(0)
-            ax.semilogy(run.t, np.maximum(worst, ERROR_FLOOR), lw=1, label=f"dt = {run.dt:g} s")
+            t, drawn = envelope(run.t, np.maximum(worst, ERROR_FLOOR), ENVELOPE_BINS)
+            ax.semilogy(t, drawn, lw=1, label=f"dt = {run.dt:g} s")
         ax.set_title(_TITLES[key], fontsize=10)
         ax.set_ylabel("position error (m)")
         ax.grid(True, which="both", alpha=0.3)
