@@ -150,3 +150,32 @@ def test_bench_stages_option_prints_and_writes_the_breakdown(
     cells = lines[head + 2].split()
     assert cells[0] == "3"
     assert float(cells[-1]) == pytest.approx(sum(row["stages_us"].values()), abs=0.1)
+
+
+def test_bench_commands_times_whole_commands_in_fresh_processes(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from robotarena.scenarios.bench import commands
+
+    cheap = {"list": ("list",), "run seed_path": ("run", "seed_path", "--duration", "0.05",
+                                                  "--no-progress", "--out", "{out}")}
+    monkeypatch.setattr(commands, "COMMANDS", cheap)
+    out_file = tmp_path / "bench.json"
+    code, out, err = run_cli(["bench", "--commands", "--repeats", "2", "--json", str(out_file)],
+                             monkeypatch, capsys)
+    assert code == 0, err
+    rows = json.loads(out_file.read_text(encoding="utf-8"))
+    assert [row["command"] for row in rows] == ["list", "run seed_path"]  # no robot rows
+    for row in rows:
+        assert len(row["seconds"]) == 2 and all(0 < s < 60 for s in row["seconds"])
+        assert row["median"] == pytest.approx(sum(row["seconds"]) / 2)
+    printed = {line.split()[0]: line.split() for line in out.splitlines()[2:]}
+    assert float(printed["list"][1]) == pytest.approx(rows[0]["median"], abs=0.006)
+    assert list(tmp_path.iterdir()) == [out_file]  # the runs wrote into a temporary folder
+
+
+def test_a_failing_command_is_reported_with_its_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    from robotarena.scenarios.bench import commands
+
+    with pytest.raises(RuntimeError, match="no-such-scenario"):
+        commands.time_command(("validate", "no-such-scenario"), 1, Path.cwd())

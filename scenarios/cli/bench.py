@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -33,8 +33,9 @@ def register(app: typer.Typer) -> None:
 
     @app.command("bench")
     def bench(
-        robots: Annotated[str, typer.Option(
-            help="Robot counts to measure, comma separated.")] = "1,10,100,1000,10000",
+        robots: Annotated[str | None, typer.Option(
+            help="Robot counts to measure, comma separated [default: 1,10,100,1000,10000; "
+                 "none with --commands].")] = None,
         seconds: Annotated[float, typer.Option(
             help="Wall time of each measurement, s (at least one step is run).")] = 0.4,
         repeats: Annotated[int, typer.Option(
@@ -45,27 +46,44 @@ def register(app: typer.Typer) -> None:
             help="Measure the renderer (N <= 1000).")] = True,
         stages: Annotated[bool, typer.Option(
             help="Also show where an arena step's time goes, stage by stage.")] = False,
+        commands: Annotated[bool, typer.Option(
+            "--commands", help="Time whole commands (list, validate, run, compare), each a "
+                               "fresh process, median of --repeats.")] = False,
     ) -> None:
-        """Measure arena, engine_only, seed_style (robot-steps/s) and render (frames/s)."""
+        """Measure arena, engine_only, seed_style (robot-steps/s) and render (frames/s);
+        with --commands, whole commands as a user runs them (s)."""
         from robotarena.scenarios.bench.stages import format_stages
-        from robotarena.scenarios.bench.suite import format_table, run_bench
+        from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
-        counts = parse_robots(robots)
+        if robots is None:
+            counts = [] if commands else list(DEFAULT_ROBOTS)
+        else:
+            counts = parse_robots(robots)
         if not seconds > 0:
             raise UserError(f"--seconds must be > 0, got {seconds!r}")
         if repeats < 1:
             raise UserError(f"--repeats must be >= 1, got {repeats!r}")
         if json_out is not None and json_out.parent != Path() and not json_out.parent.is_dir():
             raise UserError(f"--json {json_out}: directory {json_out.parent} does not exist")
-        rows = run_bench(counts, seconds, repeats, render,
-                         log=lambda text: typer.echo(text, err=True), stages=stages)
-        typer.echo(format_table(rows, seconds, repeats))
-        if stages:
-            typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
+        def say(text: str) -> None:
+            typer.echo(text, err=True)
+
+        entries: list[dict[str, Any]] = []
+        if counts:
+            rows = run_bench(counts, seconds, repeats, render, log=say, stages=stages)
+            typer.echo(format_table(rows, seconds, repeats))
+            if stages:
+                typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
+            entries += [r.as_json() for r in rows]
+        if commands:
+            from robotarena.scenarios.bench.commands import format_commands, run_commands
+
+            timed = run_commands(repeats, log=say)
+            typer.echo(format_commands(timed, repeats))
+            entries += [r.as_json() for r in timed]
         if json_out is not None:
             try:
-                json_out.write_text(json.dumps([r.as_json() for r in rows], indent=2) + "\n",
-                                    encoding="utf-8")
+                json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
             except OSError as exc:
                 raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
             typer.echo(f"wrote {json_out}", err=True)
