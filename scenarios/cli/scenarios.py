@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from robotarena.scenarios.controllers import python_names
 from robotarena.scenarios.errors import UserError
 
 if TYPE_CHECKING:
@@ -64,6 +63,7 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Check SCENARIO (schema and physical checks); print a one-line summary."""
+        from robotarena.scenarios.controllers import python_names
         from robotarena.scenarios.loader import load_scenario
 
         loaded = load_scenario(scenario, list(set_ or []))
