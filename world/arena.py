@@ -32,7 +32,7 @@ from robotarena.world.contacts import (
     group_pairs,
     pair_key,
 )
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
+from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment, border_walls
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -40,7 +40,6 @@ IntArray = NDArray[np.int64]
 WALL = -1
 """Contact partner code of the border walls; obstacle i has code ``-2 - i``."""
 
-_WALL_THICKNESS = 0.05  # m, half-thickness of the border segments (placed outside)
 _ARBITER_FIELDS = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID
                    | batch.ArbiterFields.TOTAL_IMPULSE)
 
@@ -137,11 +136,9 @@ class Arena:
         return body
 
     def _add_walls(self) -> None:
-        w, h = self.size
-        t = _WALL_THICKNESS
         body = self._static_body(WALL)
-        corners = [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)]
-        shapes = [pymunk.Segment(body, corners[i], corners[(i + 1) % 4], t) for i in range(4)]
+        shapes = [pymunk.Segment(body, wall.a, wall.b, wall.radius)
+                  for wall in border_walls(self.size)]
         for shape in shapes:
             shape.friction = 0.3
         self.space.add(body, *shapes)

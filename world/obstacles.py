@@ -64,6 +64,18 @@ class Segment:
 
 Obstacle = Box | Circle | Polygon | Segment
 
+WALL_THICKNESS = 0.05
+"""Half-thickness of the border wall segments, m (they lie just outside the border)."""
+
+
+def border_walls(size: Point) -> list[Segment]:
+    """The four border walls of a ``size`` (width, height) arena, m: thick segments whose
+    inner faces lie on the border, counter-clockwise from the lower-left corner."""
+    w, h = size
+    t = WALL_THICKNESS
+    corners = [(-t, -t), (w + t, -t), (w + t, h + t), (-t, h + t)]
+    return [Segment(corners[i], corners[(i + 1) % 4], t) for i in range(4)]
+
 
 def _pt(value: Sequence[float]) -> Point:
     return (float(value[0]), float(value[1]))
