@@ -1,0 +1,207 @@
+"""All rays of many sensors at once: culling, the rays each shape can meet, the engine's tests.
+
+:func:`cast_rays` answers, for M sensors with R rays each, where each ray first meets a wall,
+an obstacle or another robot, as pymunk's ``Space.segment_query_first`` does along the same
+segment (:mod:`robotarena.world.raycast` has the per-shape arithmetic). The work is numpy over
+flat candidate lists, never a Python loop over rays or robots:
+
+1. the static primitives near each sensor come from the scene's grid
+   (:meth:`StaticScene.near`), the robots near it from a ``cKDTree`` over robot centres;
+2. a sensor inside or on any shape reads 0 on every ray (the engine's rule);
+3. each (sensor, shape) pair keeps only the rays whose direction lies within the angle the
+   shape subtends (widened by :data:`ARC_MARGIN`), and of those only the rays with no hit
+   found yet nearer than the shape's nearest point: polygons go first (mostly the near
+   shelves), then circles and robots, then the thick segments (mostly the far walls);
+4. the engine's test runs on those (ray, shape) candidates, and each ray keeps the smallest
+   alpha (``np.minimum.at``).
+
+So the cost grows with the number of nearby pairs plus the number of candidate rays, not with
+rays x shapes or robots squared. World frame, metres, radians.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from robotarena.world import raycast
+from robotarena.world.lidar_rays import TWO_PI, RayHits, Rays
+from robotarena.world.lidar_scene import StaticScene
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+ARC_MARGIN = 1e-6
+"""rad added on each side of a shape's angular extent: far wider than the engine's rounding
+near a tangent, far narrower than any ray spacing."""
+_REACH = 1.0 + 1e-9  # a shape counts as in range up to range * _REACH (rounding at t = 1)
+_FULL = TWO_PI + 1.0  # an arc width that selects every ray
+
+
+def _circle_arc(dx: FloatArray, dy: FloatArray, dist: FloatArray, r: FloatArray
+                ) -> tuple[FloatArray, FloatArray]:
+    """Directions (lo, width) from a sensor to a circle at offset (dx, dy), dist > r."""
+    half = np.arcsin(np.minimum(r / dist, 1.0)) + ARC_MARGIN
+    return np.arctan2(dy, dx) - half, 2.0 * half
+
+
+def _segment_arc(ax: FloatArray, ay: FloatArray, p0x: FloatArray, p0y: FloatArray,
+                 p1x: FloatArray, p1y: FloatArray, widen: FloatArray | float
+                 ) -> tuple[FloatArray, FloatArray]:
+    """Directions (lo, width) from a to the segment p0-p1 (which does not contain a), widened
+    by ``widen`` + ARC_MARGIN on each side; every direction when the segment is seen edge-on
+    through a (its extent is then too close to pi to tell the side)."""
+    a0 = np.arctan2(p0y - ay, p0x - ax)
+    diff = np.arctan2(p1y - ay, p1x - ax) - a0
+    diff -= TWO_PI * np.round(diff / TWO_PI)  # in [-pi, pi] up to rounding
+    pad = widen + ARC_MARGIN
+    width = np.abs(diff)
+    lo = a0 + np.minimum(diff, 0.0) - pad
+    return lo, np.where(width > math.pi - ARC_MARGIN, _FULL, width + 2.0 * pad)
+
+
+def _clip_to_reach(ax: FloatArray, ay: FloatArray, p0x: FloatArray, p0y: FloatArray,
+                   p1x: FloatArray, p1y: FloatArray, reach: FloatArray
+                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The part of each segment p0-p1 within ``reach`` of a (callers drop the pairs with no
+    part in reach)."""
+    ux, uy = p1x - p0x, p1y - p0y
+    wx, wy = p0x - ax, p0y - ay
+    uu = ux * ux + uy * uy
+    mid = -(ux * wx + uy * wy) / uu
+    ex, ey = wx + mid * ux, wy + mid * uy
+    half = np.sqrt(np.maximum(reach * reach - (ex * ex + ey * ey), 0.0) / uu)
+    t0 = np.minimum(np.maximum(mid - half, 0.0), 1.0)
+    t1 = np.minimum(np.maximum(mid + half, 0.0), 1.0)
+    return p0x + t0 * ux, p0y + t0 * uy, p0x + t1 * ux, p0y + t1 * uy
+
+
+def _polygon_containment(scene: StaticScene, hits: RayHits) -> None:
+    """Sensors inside or on a polygon read 0 (the engine's point query at the ray start)."""
+    rays = hits.rays
+    point, polygon = scene.polygons_containing(rays.ox, rays.oy)
+    if point.size == 0:
+        return
+    f = scene.faces
+    counts = f.count[polygon]
+    group = counts.cumsum() - counts
+    face = np.arange(int(counts.sum())) + (f.start[polygon] - group).repeat(counts)
+    p = point.repeat(counts)
+    outside, on = raycast.polygon_outside(rays.ox[p], rays.oy[p], f.nx[face], f.ny[face],
+                                          f.x[face], f.y[face], f.prev_x[face], f.prev_y[face])
+    clear = np.logical_or.reduceat(outside, group) & ~np.logical_or.reduceat(on, group)
+    hits.zero[point[~clear]] = True
+
+
+def _faces(scene: StaticScene, hits: RayHits, sensor: IntArray, face: IntArray) -> None:
+    """Polygon edges; only those seen from their outer side can be hit."""
+    f, rays = scene.faces, hits.rays
+    ax, ay = rays.ox[sensor], rays.oy[sensor]
+    terms = raycast.FaceTerms.build(ax, ay, f.nx[face], f.ny[face], f.v_dot_n[face],
+                                    f.cross_min[face], f.cross_max[face])
+    front = (terms.d >= 0.0).nonzero()[0]
+    sensor, face, ax, ay = sensor[front], face[front], ax[front], ay[front]
+    terms = terms.take(front)
+    px, py, qx, qy = f.prev_x[face], f.prev_y[face], f.x[face], f.y[face]
+    cx, cy = raycast.closest_on_segment(ax, ay, px, py, qx, qy)
+    nearest = np.sqrt((ax - cx) ** 2 + (ay - cy) ** 2) / rays.max_range[sensor]
+    pair, ray = hits.candidates(sensor, *_segment_arc(ax, ay, px, py, qx, qy, 0.0), nearest)
+    hits.add(ray, terms.take(pair).alpha(hits.bx[ray], hits.by[ray]))
+
+
+def _circles(hits: RayHits, sensor: IntArray, cx: FloatArray, cy: FloatArray,
+             r: FloatArray) -> None:
+    """Circles (obstacles and robots) seen from the sensors of the pairs (sensor, circle)."""
+    rays = hits.rays
+    ax, ay = rays.ox[sensor], rays.oy[sensor]
+    terms = raycast.CircleTerms.build(ax, ay, cx, cy, r)
+    dist = np.sqrt(terms.dada)
+    hits.zero[sensor[dist - r <= 0.0]] = True  # the engine's point query at the ray start
+    lo, width = _circle_arc(-terms.dax, -terms.day, dist, r)
+    pair, ray = hits.candidates(sensor, lo, width, (dist - r) / rays.max_range[sensor])
+    hits.add(ray, terms.take(pair).alpha(hits.bx[ray], hits.by[ray]))
+
+
+def _capsules(scene: StaticScene, hits: RayHits, sensor: IntArray, index: IntArray) -> None:
+    """Thick segments (walls, segment obstacles): the face on the ray's side, else the caps."""
+    rays = hits.rays
+    ax, ay = rays.ox[sensor], rays.oy[sensor]
+    sax, say = scene.seg_ax[index], scene.seg_ay[index]
+    sbx, sby = scene.seg_bx[index], scene.seg_by[index]
+    qx, qy = raycast.closest_on_segment(ax, ay, sax, say, sbx, sby)
+    dist = np.sqrt((ax - qx) ** 2 + (ay - qy) ** 2)
+    r = scene.seg_r[index]
+    hits.zero[sensor[dist - r <= 0.0]] = True
+    keep = (dist - r <= rays.max_range[sensor] * _REACH).nonzero()[0]
+    sensor, index, dist, r = sensor[keep], index[keep], dist[keep], r[keep]
+    ax, ay, sax, say = ax[keep], ay[keep], sax[keep], say[keep]
+    sbx, sby = sbx[keep], sby[keep]
+    ends = _clip_to_reach(ax, ay, sax, say, sbx, sby, rays.max_range[sensor] * _REACH + r)
+    lo, width = _segment_arc(ax, ay, *ends, np.arcsin(np.minimum(r / dist, 1.0)))
+    pair, ray = hits.candidates(sensor, lo, width, (dist - r) / rays.max_range[sensor])
+    terms = raycast.CapsuleTerms.build(ax, ay, sax, say, sbx, sby, scene.seg_nx[index],
+                                       scene.seg_ny[index], r).take(pair)
+    alpha, caps = terms.face_alpha(hits.dx[ray], hits.dy[ray])
+    on_caps = caps.nonzero()[0]
+    if on_caps.size:
+        p, bx, by = pair[on_caps], hits.bx[ray[on_caps]], hits.by[ray[on_caps]]
+        cap_a = raycast.CircleTerms.build(ax[p], ay[p], sax[p], say[p], r[p]).alpha(bx, by)
+        cap_b = raycast.CircleTerms.build(ax[p], ay[p], sbx[p], sby[p], r[p]).alpha(bx, by)
+        alpha[on_caps] = np.minimum(cap_a, cap_b)
+    hits.add(ray, alpha)
+
+
+def _robot_pairs(rays: Rays, x: FloatArray, y: FloatArray, radius: FloatArray,
+                 own: IntArray) -> tuple[IntArray, IntArray]:
+    """(sensor, robot) pairs within range of each other, a sensor's own robot left out."""
+    if x.size == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    reach = float(rays.max_range.max(initial=0.0)) * _REACH + float(radius.max())
+    robots = cKDTree(np.column_stack([x, y]))
+    if own.size == x.size and bool((own == np.arange(x.size)).all()):
+        # every robot senses, in order: one tree, each pair found once and used both ways
+        pairs = robots.query_pairs(reach, output_type="ndarray")
+        return (np.concatenate([pairs[:, 0], pairs[:, 1]]).astype(np.int64),
+                np.concatenate([pairs[:, 1], pairs[:, 0]]).astype(np.int64))
+    sensors = cKDTree(np.column_stack([rays.ox, rays.oy]))
+    near = sensors.sparse_distance_matrix(robots, reach, output_type="ndarray")
+    sensor, robot = near["i"].astype(np.int64), near["j"].astype(np.int64)
+    other = (robot != own[sensor]).nonzero()[0]
+    return sensor[other], robot[other]
+
+
+def cast_rays(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray,
+              radius: FloatArray, own: IntArray) -> FloatArray:
+    """Distance (m) along every ray to the first wall, obstacle or other robot, (M, R): the
+    ray's ``max_range`` where it meets nothing before its end, 0 on every ray of a sensor that
+    starts inside or on a shape. The robots are circles of ``radius`` at (x, y), (N,) each;
+    ``own`` (M,) the index of each sensor's own robot (never seen), -1 for none."""
+    with np.errstate(all="ignore"):  # sensors on a shape divide by zero; they read 0 anyway
+        return _cast(scene, rays, x, y, radius, own)
+
+
+def _cast(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray, radius: FloatArray,
+          own: IntArray) -> FloatArray:
+    hits = RayHits(rays)
+    _polygon_containment(scene, hits)
+    sensor, item = scene.near(rays.ox, rays.oy, rays.max_range)
+    circles, capsules, _ = scene.counts
+    face = item - (circles + capsules)
+    is_face = (face >= 0).nonzero()[0]
+    _faces(scene, hits, sensor[is_face], face[is_face])
+    is_circle = (item < circles).nonzero()[0]
+    c = item[is_circle]
+    by, robot = _robot_pairs(rays, x, y, radius, own)
+    _circles(hits, np.concatenate([sensor[is_circle], by]),
+             np.concatenate([scene.circle_x[c], x[robot]]),
+             np.concatenate([scene.circle_y[c], y[robot]]),
+             np.concatenate([scene.circle_r[c], radius[robot]]))
+    is_capsule = ((item >= circles) & (face < 0)).nonzero()[0]
+    _capsules(scene, hits, sensor[is_capsule], item[is_capsule] - circles)
+    alpha = hits.best.reshape(rays.bx.shape)
+    alpha[hits.zero] = 0.0
+    reach = rays.max_range[:, None]
+    return np.where(alpha < raycast.MISS, alpha * reach, reach)
