@@ -43,8 +43,8 @@ def random_world(seed: int, robots: int = 16) -> tuple[Arena, np.random.Generato
 @pytest.mark.parametrize("fov, rays", [(2 * math.pi, 72), (2.0, 41), (0.3, 7)])
 def test_random_scenes_match_the_engine(fov: float, rays: int) -> None:
     kinds: Counter[str] = Counter()
-    for seed in range(6):
-        world, rng = random_world(seed)
+    for seed in range(10):
+        world, rng = random_world(seed, robots=20)
         # moved by the engine for a few steps: the lidar reads the state the engine left
         for _ in range(3):
             world.step(0.01, rng.uniform(-20, 20, world.n), rng.uniform(-2, 2, world.n))

@@ -55,5 +55,6 @@ def test_candidates_skip_rays_with_a_nearer_hit() -> None:
     hits.add(np.array([1, 2]), np.array([0.3, 0.6]))
     pair, ray = hits.candidates(np.zeros(2, np.int64), np.array([-4.0, -4.0]),
                                 np.array([7.0, 7.0]), np.array([0.5, 0.2]))
-    assert sorted(zip(pair.tolist(), ray.tolist(), strict=True)) == [(0, 0), (0, 2), (0, 3), (1, 0),
-                                                         (1, 1), (1, 2), (1, 3)]
+    rays = ray.tolist()
+    assert sorted(zip(pair.tolist(), rays, strict=True)) == [(0, 0), (0, 2), (0, 3), (1, 0),
+                                                             (1, 1), (1, 2), (1, 3)]

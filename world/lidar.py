@@ -14,8 +14,9 @@ robot, equal to pymunk's ``Space.segment_query_first`` along the same segment, s
   "something at or nearer than min_range" (the blind zone), a noisy reading pushed past
   ``max_range`` reads as nothing hit;
 - rays start at the robot's centre, inside its own circle, which they never see; a robot
-  whose centre is inside another shape reads ``min_range`` on every ray (the engine reports
-  a ray starting inside a shape as hitting it at distance 0).
+  whose centre is inside another shape (or on its edge) sees it at distance 0 on every ray,
+  as the engine reports a ray that starts inside a shape, so it reads ``min_range`` plus
+  any noise above it.
 
 Ray k of carrier m points at ``theta[m] + angles[k]`` (rad, counter-clockwise from the
 heading; see :func:`robotarena.world.lidar_rays.ray_angles`). Units: m, rad.
@@ -29,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robotarena.world.lidar_cast import cast_rays
-from robotarena.world.lidar_rays import TWO_PI, Rays, ray_angles
+from robotarena.world.lidar_rays import TWO_PI, Rays, angle_step, ray_angles
 from robotarena.world.lidar_scene import StaticScene
 from robotarena.world.obstacles import Obstacle
 
@@ -67,6 +68,8 @@ class Lidar:
         self.carriers = np.asarray(carriers, dtype=np.int64).reshape(-1)
         count = self.carriers.size
         self.angles = ray_angles(rays, float(fov))
+        self._step = angle_step(self.angles)
+        self._cos_sin = (np.cos(self.angles), np.sin(self.angles))
         self.max_range = _per_robot("max_range", max_range, count)
         self.min_range = _per_robot("min_range", min_range, count)
         self.noise_std = _per_robot("noise_std", noise_std, count)
@@ -83,7 +86,8 @@ class Lidar:
     def rays(self, x: FloatArray, y: FloatArray, theta: FloatArray) -> Rays:
         """The carriers' rays for the robot poses (x, y, theta), (N,) each."""
         c = self.carriers
-        return Rays.build(x[c], y[c], theta[c], self.angles, self.max_range)
+        return Rays.build(x[c], y[c], theta[c], self.angles, self.max_range, self._step,
+                          self._cos_sin)
 
     def distances(self, x: FloatArray, y: FloatArray, theta: FloatArray,
                   radius: FloatArray) -> FloatArray:

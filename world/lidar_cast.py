@@ -11,9 +11,11 @@ flat candidate lists, never a Python loop over rays or robots:
 3. each (sensor, shape) pair keeps only the rays whose direction lies within the angle the
    shape subtends (widened by :data:`ARC_MARGIN`), and of those only the rays with no hit
    found yet nearer than the shape's nearest point: polygons go first (mostly the near
-   shelves), then circles and robots, then the thick segments (mostly the far walls);
+   shelves), then circles and robots, then the thick segments (walls and segment
+   obstacles); the border walls seen from inside the arena take one closed form over all
+   rays (:func:`_walls_from_inside`);
 4. the engine's test runs on those (ray, shape) candidates, and each ray keeps the smallest
-   alpha (``np.minimum.at``).
+   alpha (``np.minimum.at``); pairs go through in chunks of :data:`CHUNK`.
 
 So the cost grows with the number of nearby pairs plus the number of candidate rays, not with
 rays x shapes or robots squared. World frame, metres, radians.
@@ -22,6 +24,8 @@ rays x shapes or robots squared. World frame, metres, radians.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,15 +41,10 @@ IntArray = NDArray[np.int64]
 ARC_MARGIN = 1e-6
 """rad added on each side of a shape's angular extent: far wider than the engine's rounding
 near a tangent, far narrower than any ray spacing."""
+CHUNK = 8192
+"""(sensor, shape) pairs handled at a time."""
 _REACH = 1.0 + 1e-9  # a shape counts as in range up to range * _REACH (rounding at t = 1)
 _FULL = TWO_PI + 1.0  # an arc width that selects every ray
-
-
-def _circle_arc(dx: FloatArray, dy: FloatArray, dist: FloatArray, r: FloatArray
-                ) -> tuple[FloatArray, FloatArray]:
-    """Directions (lo, width) from a sensor to a circle at offset (dx, dy), dist > r."""
-    half = np.arcsin(np.minimum(r / dist, 1.0)) + ARC_MARGIN
-    return np.arctan2(dy, dx) - half, 2.0 * half
 
 
 def _segment_arc(ax: FloatArray, ay: FloatArray, p0x: FloatArray, p0y: FloatArray,
@@ -97,32 +96,73 @@ def _polygon_containment(scene: StaticScene, hits: RayHits) -> None:
 
 
 def _faces(scene: StaticScene, hits: RayHits, sensor: IntArray, face: IntArray) -> None:
-    """Polygon edges; only those seen from their outer side can be hit."""
+    """Polygon edges in range, seen from their outer side (the engine skips the others)."""
     f, rays = scene.faces, hits.rays
     ax, ay = rays.ox[sensor], rays.oy[sensor]
-    terms = raycast.FaceTerms.build(ax, ay, f.nx[face], f.ny[face], f.v_dot_n[face],
-                                    f.cross_min[face], f.cross_max[face])
-    front = (terms.d >= 0.0).nonzero()[0]
-    sensor, face, ax, ay = sensor[front], face[front], ax[front], ay[front]
-    terms = terms.take(front)
+    nx, ny = f.nx[face], f.ny[face]
+    an = ax * nx + ay * ny
+    front = (an - f.v_dot_n[face] >= 0.0).nonzero()[0]
+    sensor, face, ax, ay, nx, ny, an = (sensor[front], face[front], ax[front], ay[front],
+                                        nx[front], ny[front], an[front])
     px, py, qx, qy = f.prev_x[face], f.prev_y[face], f.x[face], f.y[face]
     cx, cy = raycast.closest_on_segment(ax, ay, px, py, qx, qy)
-    nearest = np.sqrt((ax - cx) ** 2 + (ay - cy) ** 2) / rays.max_range[sensor]
-    pair, ray = hits.candidates(sensor, *_segment_arc(ax, ay, px, py, qx, qy, 0.0), nearest)
+    dist = np.sqrt((ax - cx) ** 2 + (ay - cy) ** 2)
+    reach = rays.max_range[sensor] * _REACH
+    near = (dist <= reach).nonzero()[0]
+    sensor, face, ax, ay, dist, reach = (sensor[near], face[near], ax[near], ay[near],
+                                         dist[near], reach[near])
+    ends = _clip_to_reach(ax, ay, px[near], py[near], qx[near], qy[near], reach)
+    lo, width = _segment_arc(ax, ay, *ends, 0.0)
+    pair, ray = hits.candidates(sensor, lo, width, dist / rays.max_range[sensor])
+    terms = raycast.FaceTerms(ax, ay, nx[near], ny[near], an[near],
+                              an[near] - f.v_dot_n[face], f.cross_min[face], f.cross_max[face])
     hits.add(ray, terms.take(pair).alpha(hits.bx[ray], hits.by[ray]))
 
 
-def _circles(hits: RayHits, sensor: IntArray, cx: FloatArray, cy: FloatArray,
-             r: FloatArray) -> None:
-    """Circles (obstacles and robots) seen from the sensors of the pairs (sensor, circle)."""
-    rays = hits.rays
-    ax, ay = rays.ox[sensor], rays.oy[sensor]
-    terms = raycast.CircleTerms.build(ax, ay, cx, cy, r)
-    dist = np.sqrt(terms.dada)
+def _circles(hits: RayHits, sensor: IntArray, terms: raycast.CircleTerms, r: FloatArray,
+             dist: FloatArray, bearing: FloatArray) -> None:
+    """Circles of radius r seen from the sensors of the pairs (sensor, circle): ``terms`` of
+    the pairs, ``dist`` from sensor to centre and ``bearing`` of the centre (world, rad)."""
     hits.zero[sensor[dist - r <= 0.0]] = True  # the engine's point query at the ray start
-    lo, width = _circle_arc(-terms.dax, -terms.day, dist, r)
-    pair, ray = hits.candidates(sensor, lo, width, (dist - r) / rays.max_range[sensor])
+    half = np.arcsin(np.minimum(r / dist, 1.0)) + ARC_MARGIN
+    pair, ray = hits.candidates(sensor, bearing - half, 2.0 * half,
+                                (dist - r) / hits.rays.max_range[sensor])
     hits.add(ray, terms.take(pair).alpha(hits.bx[ray], hits.by[ray]))
+
+
+def _static_circles(scene: StaticScene, hits: RayHits, sensor: IntArray, index: IntArray
+                    ) -> None:
+    rays = hits.rays
+    cx, cy, r = scene.circle_x[index], scene.circle_y[index], scene.circle_r[index]
+    terms = raycast.CircleTerms.build(rays.ox[sensor], rays.oy[sensor], cx, cy, r)
+    _circles(hits, sensor, terms, r, np.sqrt(terms.dada), np.arctan2(-terms.day, -terms.dax))
+
+
+def _robot_pairs_both_ways(hits: RayHits, first: IntArray, second: IntArray, x: FloatArray,
+                           y: FloatArray, radius: FloatArray) -> None:
+    """Robots ``first`` and ``second`` (each its own sensor) seeing each other: the terms of
+    both directions from one difference (a - c one way is c - a the other, exactly)."""
+    dx, dy = x[first] - x[second], y[first] - y[second]
+    dada = dx * dx + dy * dy
+    dist = np.sqrt(dada)
+    towards = np.arctan2(-dy, -dx)  # from first to second
+    r1, r2 = radius[first], radius[second]
+    terms = raycast.CircleTerms(np.concatenate([x[second], x[first]]),
+                                np.concatenate([y[second], y[first]]),
+                                np.concatenate([dx, -dx]), np.concatenate([dy, -dy]),
+                                np.concatenate([dada, dada]),
+                                np.concatenate([dada - r2 * r2, dada - r1 * r1]))
+    back = towards + math.pi
+    _circles(hits, np.concatenate([first, second]), terms, np.concatenate([r2, r1]),
+             np.concatenate([dist, dist]), np.concatenate([towards, back]))
+
+
+def _robots_one_way(hits: RayHits, sensor: IntArray, robot: IntArray, x: FloatArray,
+                    y: FloatArray, radius: FloatArray) -> None:
+    rays = hits.rays
+    r = radius[robot]
+    terms = raycast.CircleTerms.build(rays.ox[sensor], rays.oy[sensor], x[robot], y[robot], r)
+    _circles(hits, sensor, terms, r, np.sqrt(terms.dada), np.arctan2(-terms.day, -terms.dax))
 
 
 def _capsules(scene: StaticScene, hits: RayHits, sensor: IntArray, index: IntArray) -> None:
@@ -154,23 +194,54 @@ def _capsules(scene: StaticScene, hits: RayHits, sensor: IntArray, index: IntArr
     hits.add(ray, alpha)
 
 
-def _robot_pairs(rays: Rays, x: FloatArray, y: FloatArray, radius: FloatArray,
-                 own: IntArray) -> tuple[IntArray, IntArray]:
-    """(sensor, robot) pairs within range of each other, a sensor's own robot left out."""
+def _walls_from_inside(scene: StaticScene, hits: RayHits, inside: IntArray) -> None:
+    """The border walls seen by sensors strictly inside the arena, every ray at once.
+
+    From inside, a ray leaves the arena through the inner face of a wall (on the border), so
+    the engine's capsule test reduces to where the ray crosses the border: the caps and the
+    outer faces lie behind another wall's inner face, and no such sensor starts inside a
+    wall. This closed form differs from the engine's arithmetic by rounding only (about
+    1e-16 relative), so the two agree far within the oracle's 1e-9 m."""
+    if inside.size == 0:
+        return
+    w, h = scene.size
+    rays, count = hits.rays, hits.count
+    best = hits.best.reshape(-1, count)
+    dx, dy = hits.dx.reshape(-1, count), hits.dy.reshape(-1, count)
+    ax, ay = rays.ox[:, None], rays.oy[:, None]
+    if inside.size < rays.ox.size:  # only some sensors are inside
+        best, dx, dy, ax, ay = best[inside], dx[inside], dy[inside], ax[inside], ay[inside]
+    with np.errstate(all="ignore"):  # rays along a wall divide by zero: inf, never nearer
+        across_x = np.where(dx > 0.0, w - ax, ax) / np.abs(dx)
+        across_y = np.where(dy > 0.0, h - ay, ay) / np.abs(dy)
+    nearest = np.minimum(best, np.minimum(across_x, across_y))
+    if inside.size < rays.ox.size:
+        hits.best.reshape(-1, count)[inside] = nearest
+    else:
+        hits.best[:] = nearest.ravel()
+
+
+def _robots(hits: RayHits, x: FloatArray, y: FloatArray, radius: FloatArray,
+            own: IntArray) -> None:
+    """Other robots (circles of ``radius`` at (x, y)) within each sensor's range; ``own`` is
+    each sensor's robot, which it never sees."""
     if x.size == 0:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+        return
+    rays = hits.rays
     reach = float(rays.max_range.max(initial=0.0)) * _REACH + float(radius.max())
     robots = cKDTree(np.column_stack([x, y]))
     if own.size == x.size and bool((own == np.arange(x.size)).all()):
-        # every robot senses, in order: one tree, each pair found once and used both ways
-        pairs = robots.query_pairs(reach, output_type="ndarray")
-        return (np.concatenate([pairs[:, 0], pairs[:, 1]]).astype(np.int64),
-                np.concatenate([pairs[:, 1], pairs[:, 0]]).astype(np.int64))
+        # every robot senses, in order: each pair is found once and used both ways
+        pairs = robots.query_pairs(reach, output_type="ndarray").astype(np.int64)
+        _chunked(lambda a, b: _robot_pairs_both_ways(hits, a, b, x, y, radius), pairs[:, 0],
+                 pairs[:, 1], chunk=CHUNK // 2)
+        return
     sensors = cKDTree(np.column_stack([rays.ox, rays.oy]))
     near = sensors.sparse_distance_matrix(robots, reach, output_type="ndarray")
     sensor, robot = near["i"].astype(np.int64), near["j"].astype(np.int64)
     other = (robot != own[sensor]).nonzero()[0]
-    return sensor[other], robot[other]
+    _chunked(lambda s, r: _robots_one_way(hits, s, r, x, y, radius), sensor[other],
+             robot[other])
 
 
 def cast_rays(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray,
@@ -183,6 +254,16 @@ def cast_rays(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray,
         return _cast(scene, rays, x, y, radius, own)
 
 
+def _chunked(work: Callable[..., None], *arrays: NDArray[Any], chunk: int = 0) -> None:
+    """``work`` on consecutive slices of at most ``chunk`` (default :data:`CHUNK`) pairs of
+    ``arrays``: the temporaries of a slice stay in the processor's cache (measured: robots'
+    pairs of the 1000-robot bench scene take 40 % less time in chunks of 8192 than all at
+    once)."""
+    size = chunk or CHUNK
+    for start in range(0, max(arrays[0].size, 1), size):
+        work(*(a[start:start + size] for a in arrays))
+
+
 def _cast(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray, radius: FloatArray,
           own: IntArray) -> FloatArray:
     hits = RayHits(rays)
@@ -191,17 +272,19 @@ def _cast(scene: StaticScene, rays: Rays, x: FloatArray, y: FloatArray, radius: 
     circles, capsules, _ = scene.counts
     face = item - (circles + capsules)
     is_face = (face >= 0).nonzero()[0]
-    _faces(scene, hits, sensor[is_face], face[is_face])
+    _chunked(lambda s, f: _faces(scene, hits, s, f), sensor[is_face], face[is_face])
     is_circle = (item < circles).nonzero()[0]
-    c = item[is_circle]
-    by, robot = _robot_pairs(rays, x, y, radius, own)
-    _circles(hits, np.concatenate([sensor[is_circle], by]),
-             np.concatenate([scene.circle_x[c], x[robot]]),
-             np.concatenate([scene.circle_y[c], y[robot]]),
-             np.concatenate([scene.circle_r[c], radius[robot]]))
-    is_capsule = ((item >= circles) & (face < 0)).nonzero()[0]
-    _capsules(scene, hits, sensor[is_capsule], item[is_capsule] - circles)
-    alpha = hits.best.reshape(rays.bx.shape)
+    _chunked(lambda s, c: _static_circles(scene, hits, s, c), sensor[is_circle],
+             item[is_circle])
+    _robots(hits, x, y, radius, own)
+    w, h = scene.size
+    inside = (rays.ox > 0.0) & (rays.ox < w) & (rays.oy > 0.0) & (rays.oy < h)
+    _walls_from_inside(scene, hits, inside.nonzero()[0])
+    capsule = item - circles
+    general = (item >= circles) & (face < 0) & ~(inside[sensor] & (capsule < scene.walls))
+    is_capsule = general.nonzero()[0]
+    _chunked(lambda s, i: _capsules(scene, hits, s, i), sensor[is_capsule], capsule[is_capsule])
+    alpha = hits.alphas()
     alpha[hits.zero] = 0.0
     reach = rays.max_range[:, None]
     return np.where(alpha < raycast.MISS, alpha * reach, reach)

@@ -44,6 +44,14 @@ def ray_angles(rays: int, fov: float) -> FloatArray:
     return np.linspace(-0.5 * fov, 0.5 * fov, count)
 
 
+def angle_step(angles: FloatArray) -> float:
+    """The spacing of evenly spaced ascending ray directions (rad); ValueError otherwise."""
+    step = float(angles[-1] - angles[0]) / max(angles.size - 1, 1)
+    if angles.size > 1 and float(np.abs(np.diff(angles) - step).max()) > 1e-12:
+        raise ValueError("angles must be evenly spaced and ascending (see ray_angles)")
+    return step
+
+
 @dataclass(frozen=True)
 class Rays:
     """M sensors' rays: origins ``ox``, ``oy`` (M,), headings ``theta`` (M,), ray directions
@@ -62,15 +70,15 @@ class Rays:
 
     @staticmethod
     def build(ox: FloatArray, oy: FloatArray, theta: FloatArray, angles: FloatArray,
-              max_range: FloatArray) -> Rays:
+              max_range: FloatArray, step: float | None = None,
+              cos_sin: tuple[FloatArray, FloatArray] | None = None) -> Rays:
         """Rays from (ox, oy) at headings ``theta`` + ``angles`` (as :func:`ray_angles` makes
-        them), ``max_range`` long."""
+        them; ``step`` is their spacing, checked with :func:`angle_step` when not given, and
+        ``cos_sin`` their cosines and sines, computed when not given), ``max_range`` long."""
         angles = np.asarray(angles, dtype=np.float64)
-        step = float(angles[-1] - angles[0]) / max(angles.size - 1, 1)
-        if angles.size > 1 and float(np.abs(np.diff(angles) - step).max()) > 1e-12:
-            raise ValueError("angles must be evenly spaced and ascending (see ray_angles)")
+        step = angle_step(angles) if step is None else step
         c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
-        ca, sa = np.cos(angles), np.sin(angles)
+        ca, sa = (np.cos(angles), np.sin(angles)) if cos_sin is None else cos_sin
         reach = max_range[:, None]
         bx = ox[:, None] + reach * (c * ca - s * sa)
         by = oy[:, None] + reach * (s * ca + c * sa)
@@ -78,45 +86,57 @@ class Rays:
 
 
 class RayHits:
-    """The rays of one cast, flat (M * R): end points, directions b - a, the smallest alpha
-    found so far (``best``), and which sensors start inside a shape (``zero``)."""
+    """The rays of one cast as flat arrays (ray k of sensor m at index ``m * R + k``): end
+    points, directions b - a, the smallest alpha found so far (``best``), and which sensors
+    start inside a shape (``zero``)."""
 
     def __init__(self, rays: Rays) -> None:
         self.rays = rays
-        self.count = rays.angles.size
+        self.count = count = rays.angles.size
         self.step = rays.step
-        self.full_turn = self.count > 1 and abs(rays.step * self.count - TWO_PI) < FOV_TOLERANCE
+        self.full_turn = count > 1 and abs(rays.step * count - TWO_PI) < FOV_TOLERANCE
         self.bx, self.by = rays.bx.ravel(), rays.by.ravel()
         self.dx = (rays.bx - rays.ox[:, None]).ravel()
         self.dy = (rays.by - rays.oy[:, None]).ravel()
         self.best = np.full(self.bx.size, MISS)
         self.zero = np.zeros(rays.ox.size, dtype=np.bool_)
         self._first = rays.theta + rays.angles[0]  # world direction of each sensor's ray 0
+        self._per_step = 1.0 / self.step if self.step > 0 else 0.0
+        self._turn = TWO_PI * self._per_step  # a full turn in ray steps
+
+    def alphas(self) -> FloatArray:
+        """The smallest alpha on every ray, (M, R)."""
+        return self.best.reshape(-1, self.count)
 
     def candidates(self, sensor: IntArray, lo: FloatArray, width: FloatArray,
                    nearest: FloatArray) -> tuple[IntArray, IntArray]:
         """For pairs (``sensor``, shape) with the shape's directions [lo, lo + width] (world,
         rad) and the smallest alpha at which it could be hit (``nearest``): the pair index
         and flat ray index of each ray in the arc that no hit found so far hides."""
-        rel = lo - self._first[sensor]
-        rel -= TWO_PI * np.floor(rel / TWO_PI)  # in [0, 2 pi] up to rounding (np.mod is slow)
-        hi = rel + width
-        count, step = self.count, self.step
-        if step == 0.0:  # every ray points one way (one ray, or no field of view)
-            pair = ((rel == 0.0) | (hi >= TWO_PI)).nonzero()[0]
+        count = self.count
+        if self.step == 0.0:  # every ray points one way (one ray, or no field of view)
+            rel = lo - self._first[sensor]
+            rel -= TWO_PI * np.floor(rel / TWO_PI)
+            pair = ((rel == 0.0) | (rel + width >= TWO_PI)).nonzero()[0]
             pair, ray = self._runs(sensor, pair, np.zeros_like(pair), np.full(pair.size, count))
         else:
-            k0 = np.ceil(rel / step).astype(np.int64)
-            k1 = np.floor(hi / step).astype(np.int64) + 1
+            u = (lo - self._first[sensor]) * self._per_step  # arc start, in ray steps
+            u -= self._turn * np.floor(u / self._turn)  # in [0, turn] up to rounding
+            k0 = np.ceil(u)
+            hi = u + width * self._per_step  # arc end, in ray steps
+            last = np.floor(hi)  # the last ray in the arc, unwrapped
             every = np.arange(sensor.size)
+            start = k0.astype(np.int64)
             if self.full_turn:  # ray count + k is ray k
-                pair, ray = self._runs(sensor, every, k0, np.minimum(k1 - k0, count), wrap=True)
+                n = np.minimum(last - k0 + 1.0, count).astype(np.int64)
+                pair, ray = self._runs(sensor, every, start, n, wrap=True)
             else:
-                pair, ray = self._runs(sensor, every, k0, np.minimum(k1, count) - k0)
-                wraps = (hi > TWO_PI).nonzero()[0]  # the arc passes 2 pi: rays from 0 on too
+                n = (np.minimum(last, count - 1.0) - k0 + 1.0).astype(np.int64)
+                pair, ray = self._runs(sensor, every, start, n)
+                wraps = (hi >= self._turn).nonzero()[0]  # the arc passes 2 pi: rays 0.. too
                 if wraps.size:
-                    k2 = np.floor((hi[wraps] - TWO_PI) / step).astype(np.int64) + 1
-                    k2 = np.minimum(np.minimum(k2, k0[wraps]), count)  # never past the first part
+                    k2 = np.floor(hi[wraps] - self._turn).astype(np.int64) + 1
+                    k2 = np.minimum(np.minimum(k2, start[wraps]), count)  # not past the first run
                     more = self._runs(sensor, wraps, np.zeros_like(k2), k2)
                     pair, ray = np.concatenate([pair, more[0]]), np.concatenate([ray, more[1]])
         seen = (self.best[ray] > nearest[pair] * (1.0 - HIDDEN_MARGIN)).nonzero()[0]
@@ -125,13 +145,15 @@ class RayHits:
     def _runs(self, sensor: IntArray, pair: IntArray, start: IntArray, counts: IntArray,
               wrap: bool = False) -> tuple[IntArray, IntArray]:
         """(pair, flat ray) for rays ``start`` .. ``start + counts - 1`` of each pair's
-        sensor; with ``wrap``, indices past the last ray continue from the first."""
+        sensor (none where counts <= 0); with ``wrap``, ray count + k is ray k."""
         n = np.maximum(counts, 0)
-        base = sensor[pair] * self.count
-        ray = np.arange(int(n.sum())) + (base + start - (n.cumsum() - n)).repeat(n)
+        ends = n.cumsum()
+        total = int(ends[-1]) if ends.size else 0
+        owner = pair.repeat(n)
+        k = np.arange(total) + (start - (ends - n)).repeat(n)
         if wrap:
-            ray -= self.count * (ray >= (base + self.count).repeat(n))
-        return pair.repeat(n), ray
+            k -= self.count * (k >= self.count)
+        return owner, sensor[owner] * self.count + k
 
     def add(self, ray: IntArray, alpha: FloatArray) -> None:
         """Keep the smaller alpha on each ray."""

@@ -76,6 +76,7 @@ class _Grid:
     def __init__(self, origin: tuple[float, float], shape: tuple[int, int], cell: float,
                  x0: FloatArray, y0: FloatArray, x1: FloatArray, y1: FloatArray) -> None:
         self.origin, self.cell = origin, cell
+        self._per_cell = 1.0 / cell
         self.nx, self.ny = shape
         cx0, cy0 = self.cell_of(x0, y0)
         cx1, cy1 = self.cell_of(x1, y1)
@@ -94,9 +95,11 @@ class _Grid:
 
     def cell_of(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, IntArray]:
         """Grid cell (column, row) of points, clipped to the grid."""
-        cx = np.floor((x - self.origin[0]) / self.cell).astype(np.int64)
-        cy = np.floor((y - self.origin[1]) / self.cell).astype(np.int64)
-        return np.clip(cx, 0, self.nx - 1), np.clip(cy, 0, self.ny - 1)
+        cx = np.floor((x - self.origin[0]) * self._per_cell).astype(np.int64)
+        cy = np.floor((y - self.origin[1]) * self._per_cell).astype(np.int64)
+        # np.minimum / np.maximum: np.clip costs more than the whole rest on small arrays
+        return (np.minimum(np.maximum(cx, 0), self.nx - 1),
+                np.minimum(np.maximum(cy, 0), self.ny - 1))
 
     def near(self, x: FloatArray, y: FloatArray, reach: FloatArray) -> tuple[IntArray, IntArray]:
         """(point, item) pairs whose box overlaps the square of half-side ``reach`` round the
@@ -152,8 +155,13 @@ class StaticScene:
                  cell: float) -> None:
         if not cell > 0:
             raise ValueError(f"cell must be > 0 m, got {cell!r}")
+        self.size = (float(size[0]), float(size[1]))
         circles = [o for o in obstacles if isinstance(o, Circle)]
-        segments = border_walls(size) + [o for o in obstacles if isinstance(o, Segment)]
+        walls = border_walls(size)
+        self.walls = len(walls)
+        """The first ``walls`` capsules are the border walls, in
+        :func:`~robotarena.world.obstacles.border_walls` order."""
+        segments = walls + [o for o in obstacles if isinstance(o, Segment)]
         hulls = [[(float(v.x), float(v.y)) for v in pymunk.Poly(None, o.vertices()).get_vertices()]
                  for o in obstacles if isinstance(o, Box | Polygon)]
         self.circle_x = _array([c.center[0] for c in circles])
