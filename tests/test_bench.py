@@ -37,14 +37,16 @@ def test_bench_command_prints_the_table_and_writes_json(
     rows = json.loads(out_file.read_text(encoding="utf-8"))
     assert [row["n"] for row in rows] == [1, 4]
     for row in rows:
-        assert set(row) == KEYS
+        assert set(row) == KEYS | {"lidar"}
+        assert row["lidar"]["n"] == row["n"] and set(row["lidar"]["cpu_ms"]) == {"32", "64"}
         for key in ("arena", "engine_only", "seed_style", "render_fps"):
             assert isinstance(row[key], float) and math.isfinite(row[key]) and row[key] > 0
         assert row["contacts_per_robot"] >= 0
     lines = out.splitlines()
     assert "arena/engine" in lines[1] and "arena/seed" in lines[1]
-    table = {int(line.split()[0]): line.split() for line in lines[2:]}
+    table = {int(line.split()[0]): line.split() for line in lines[2:4]}
     assert sorted(table) == [1, 4]
+    assert lines[4].startswith("lidar:") and [line.split()[0] for line in lines[6:]] == ["1", "4"]
     # the ratio columns are the ratios of the printed rates of the same run
     four = rows[1]
     assert float(table[4][5]) == pytest.approx(four["arena"] / four["engine_only"], abs=0.006)
@@ -139,7 +141,8 @@ def test_bench_stages_option_prints_and_writes_the_breakdown(
         capsys: pytest.CaptureFixture[str]) -> None:
     out_file = tmp_path / "bench.json"
     code, out, err = run_cli(["bench", "--robots", "3", "--seconds", "0.02", "--repeats", "1",
-                              "--no-render", "--stages", "--json", str(out_file)],
+                              "--no-render", "--no-lidar", "--stages", "--json",
+                              str(out_file)],
                              monkeypatch, capsys)
     assert code == 0, err
     row = json.loads(out_file.read_text(encoding="utf-8"))[0]

@@ -49,9 +49,13 @@ def register(app: typer.Typer) -> None:
         commands: Annotated[bool, typer.Option(
             "--commands", help="Time whole commands (list, validate, run, compare), each a "
                                "fresh process, median of --repeats.")] = False,
+        lidar: Annotated[bool, typer.Option(
+            help="Also time a lidar scan of every robot (32 and 64 rays).")] = True,
     ) -> None:
-        """Measure arena, engine_only, seed_style (robot-steps/s) and render (frames/s);
-        with --commands, whole commands as a user runs them (s)."""
+        """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
+        lidar scan of every robot (ms); with --commands, whole commands as a user runs them
+        (s)."""
+        from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
         from robotarena.scenarios.bench.stages import format_stages
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
@@ -71,10 +75,16 @@ def register(app: typer.Typer) -> None:
         entries: list[dict[str, Any]] = []
         if counts:
             rows = run_bench(counts, seconds, repeats, render, log=say, stages=stages)
+            scans = run_lidar_bench(counts, seconds, repeats, log=say) if lidar else []
             typer.echo(format_table(rows, seconds, repeats))
             if stages:
                 typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
-            entries += [r.as_json() for r in rows]
+            if scans:
+                typer.echo(format_lidar(scans, repeats))
+            found = [r.as_json() for r in rows]
+            for entry, scan in zip(found, scans, strict=False):
+                entry["lidar"] = scan.as_json()
+            entries += found
         if commands:
             from robotarena.scenarios.bench.commands import format_commands, run_commands
 
