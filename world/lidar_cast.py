@@ -212,8 +212,10 @@ def _walls_from_inside(scene: StaticScene, hits: RayHits, inside: IntArray) -> N
     if inside.size < rays.ox.size:  # only some sensors are inside
         best, dx, dy, ax, ay = best[inside], dx[inside], dy[inside], ax[inside], ay[inside]
     with np.errstate(all="ignore"):  # rays along a wall divide by zero: inf, never nearer
-        across_x = np.where(dx > 0.0, w - ax, ax) / np.abs(dx)
-        across_y = np.where(dy > 0.0, h - ay, ay) / np.abs(dy)
+        # the crossing ahead is the positive one (+inf along the wall); no np.where, whose
+        # branch on a sign that changes from ray to ray costs more than the divisions
+        across_x = np.maximum((w - ax) / dx, -ax / dx)
+        across_y = np.maximum((h - ay) / dy, -ay / dy)
     nearest = np.minimum(best, np.minimum(across_x, across_y))
     if inside.size < rays.ox.size:
         hits.best.reshape(-1, count)[inside] = nearest
@@ -260,7 +262,7 @@ def _chunked(work: Callable[..., None], *arrays: NDArray[Any], chunk: int = 0) -
     pairs of the 1000-robot bench scene take 40 % less time in chunks of 8192 than all at
     once)."""
     size = chunk or CHUNK
-    for start in range(0, max(arrays[0].size, 1), size):
+    for start in range(0, arrays[0].size, size):
         work(*(a[start:start + size] for a in arrays))
 
 
