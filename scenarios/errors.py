@@ -13,3 +13,7 @@ class UserError(Exception):
 
 class ScenarioError(UserError):
     """A scenario file or override that fails to load or validate."""
+
+
+class StoppedError(UserError):
+    """Work stopped by Ctrl-C (or SIGTERM, SIGHUP) with what was kept named; exit status 130."""

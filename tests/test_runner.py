@@ -299,3 +299,19 @@ def test_a_run_times_out_when_any_robot_did_else_stalls(robots: list[str], statu
 
     assert run_status(robots, "") == status
     assert run_status(robots, "interrupted") == "interrupted"
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_a_bad_duration_is_blamed_on_duration_not_set(
+        command: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    grid = ["--grid", "defaults.mass=1"] if command == "sweep" else []
+    for value in ("nan", "-1"):
+        code, _, err = run_cli([command, "seed_trajectory", *grid, "--duration", value,
+                                "--out", str(tmp_path / "out")], monkeypatch, capsys)
+        assert code == 2
+        assert err.startswith(f"error: --duration {float(value)!r} is not allowed")
+        assert "--set" not in err
+    assert list(tmp_path.iterdir()) == []

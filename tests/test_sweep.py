@@ -264,6 +264,24 @@ def test_a_diverged_run_makes_the_sweep_exit_3_and_a_full_disk_exit_1(
     assert "sweep: 1/1 runs recorded" in out and "1 already finished, reused" in out
 
 
+def test_a_seed_beyond_64_bits_is_kept_as_text_in_the_tables(tmp_path: Path) -> None:
+    from robotarena.scenarios.sweep.results import to_table, write_tables
+
+    rows = [{"run_id": f"r{k}", "big": 2**64 + k, "repeat": k, "seed": 2**63 + k,
+             "status": "completed", "run_dir": f"runs/r{k}", "message": "",
+             **dict.fromkeys(("robots", "robots_completed", "completion_time_mean",
+                              "completion_time_max", "collisions", "tracking_error_rms_mean",
+                              "path_length_mean", "sim_time", "wall_time")), }
+            for k in range(2)]
+    table = to_table(rows, ["big"])
+    parquet, csv_path = write_tables(table, tmp_path)
+    back = pq.read_table(parquet).to_pylist()
+    assert [r["seed"] for r in back] == ["9223372036854775808", "9223372036854775809"]
+    assert [r["big"] for r in back] == [str(2**64), str(2**64 + 1)]
+    assert "9223372036854775809" in csv_path.read_text()
+    assert str(table.schema.field("repeat").type) == "int64"
+
+
 # ------------------------------------------------------------------ Dask
 
 

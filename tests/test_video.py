@@ -257,3 +257,50 @@ def test_run_frames_equal_render_frames(tmp_path: Path, monkeypatch: pytest.Monk
     for a, b in zip(first, second, strict=True):
         assert np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
         assert a.read_bytes() == b.read_bytes()
+
+
+@pytest.mark.parametrize(("argv", "said"), [
+    (["--fps", "1e9"], "--fps 1000000000.0 is not allowed; use a number of frames per second "
+                       "from 0.1 to 1000"),
+    (["--fps", "1e-300"], "--fps 1e-300 is not allowed"),
+    (["--size", "100000x100000"], "whole numbers from 1 to 8192 px"),
+])
+def test_absurd_render_options_exit_2_naming_the_option_and_the_range(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+        argv: list[str], said: str) -> None:
+    pair = moving_pair(tmp_path / "run")
+    before = sorted(p.name for p in pair.iterdir())
+    assert cli(["render", str(pair), *argv], monkeypatch) == 2
+    assert said in capsys.readouterr().err
+    assert sorted(p.name for p in pair.iterdir()) == before
+
+
+def test_too_many_frames_are_refused_before_any_is_drawn(tmp_path: Path) -> None:
+    pair = moving_pair(tmp_path / "run", duration=1100.0, rate=0.1)
+    with pytest.raises(UserError, match="1,100,000 frames at 1000 fps is too many"):
+        run(pair, fps=1000.0)
+    assert not (pair / "frames").exists()
+
+
+def test_ctrl_c_while_rendering_leaves_no_partial_video_and_says_so(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from robotarena.scenarios.errors import StoppedError
+    from robotarena.world.render import Renderer
+
+    pair = moving_pair(tmp_path / "run")
+    real_draw = Renderer.draw
+    drawn = []
+
+    def draw_until_ctrl_c(self: Renderer, state: object) -> None:
+        if len(drawn) == 5:
+            raise KeyboardInterrupt
+        drawn.append(state)
+        real_draw(self, state)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(Renderer, "draw", draw_until_ctrl_c)
+    with pytest.raises(StoppedError, match="stopped after 5 of 10 frames") as info:
+        run(pair, fmt="mp4", fps=10, frames=True)
+    assert "animation.mp4 (incomplete) was removed" in str(info.value)
+    assert not (pair / "animation.mp4").exists()
+    assert sorted(p.name for p in (pair / "frames").iterdir()) == [
+        f"frame_{k:06d}.png" for k in range(5)]

@@ -59,10 +59,11 @@ def register(app: typer.Typer) -> None:
         dts = parse_dts(dt)
         if workers is not None and workers < 1:
             raise UserError(f"--workers must be >= 1, got {workers}")
-        if duration is not None and not duration > 0:
-            raise UserError(f"--duration must be > 0 s, got {duration!r}")
-        overrides = [] if duration is None else [f"duration={duration!r}"]
-        loaded = load_scenario(scenario, overrides)
+        from robotarena.scenarios.cli.options import blame_duration, with_duration
+
+        overrides = with_duration([], duration)
+        with blame_duration(duration):
+            loaded = load_scenario(scenario, overrides)
         target = out if out is not None else default_compare_dir(loaded.name)
         protect = source_files(loaded)
         check_target(target, force=force, protect=protect)

@@ -12,7 +12,7 @@ import sys
 
 import typer
 
-from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.errors import StoppedError, UserError
 
 app = typer.Typer(
     name="robotarena",
@@ -37,12 +37,16 @@ for _name in COMMAND_MODULES:
 
 
 def main() -> None:
-    """Console entry point; a :class:`UserError` becomes a message and exit status 2.
+    """Console entry point; a :class:`UserError` becomes a message and exit status 2
+    (:class:`StoppedError`, work stopped by Ctrl-C, exit status 130).
 
     Usage errors (unknown option, bad value type) exit 2 through typer itself.
     """
     try:
         app()
+    except StoppedError as exc:
+        typer.echo(f"interrupted: {exc}", err=True)
+        sys.exit(130)
     except UserError as exc:
         typer.echo(f"error: {exc}", err=True)
         sys.exit(2)

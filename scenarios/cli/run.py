@@ -43,15 +43,17 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Run SCENARIO and write trajectory, events, summary and the resolved scenario."""
         from robotarena.scenarios.api import load_scenario, run_scenario
+        from robotarena.scenarios.cli.options import blame_duration, with_duration
 
-        overrides = list(set_ or [])
-        if duration is not None:
-            overrides.append(f"duration={duration!r}")
+        overrides = with_duration(set_ or [], duration)
         if video and video_format not in ("mp4", "gif"):
             raise UserError(f"--video-format {video_format!r} is not one of mp4, gif")
-        if fps is not None and not fps > 0:
-            raise UserError(f"--fps must be > 0, got {fps!r}")
-        loaded = load_scenario(scenario, overrides)
+        if fps is not None:
+            from robotarena.scenarios.report.frames import check_fps
+
+            check_fps(fps)
+        with blame_duration(duration):
+            loaded = load_scenario(scenario, overrides)
         target = out if out is not None else default_run_dir(loaded.name)
         result = run_scenario(loaded, target, model=model, force=force, progress=progress)
         run_info = result.summary["run"]

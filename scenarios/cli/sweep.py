@@ -61,16 +61,16 @@ def register(app: typer.Typer) -> None:
         the tables could not be written; 130 if interrupted; 2 for bad input
         (then nothing is written).
         """
+        from robotarena.scenarios.cli.options import blame_duration, with_duration
         from robotarena.scenarios.sweep.driver import SweepConfig, run_sweep
 
-        overrides = list(set_ or [])
-        if duration is not None:
-            overrides.append(f"duration={duration!r}")
+        overrides = with_duration(set_ or [], duration)
         config = SweepConfig(
             scenario=scenario, grid=list(grid or []), out=out, repeat=repeat, workers=workers,
             scheduler=scheduler, scheduler_timeout=scheduler_timeout, overrides=overrides,
             model=model, video=video, force=force, progress=progress)
-        result = run_sweep(config)
+        with blame_duration(duration):
+            result = run_sweep(config)
         counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"
         reused = f"; {result.skipped} already finished, reused" if result.skipped else ""
         typer.echo(f"sweep: {len(result.rows)}/{result.total} runs recorded ({counts}){reused}"

@@ -21,8 +21,14 @@ from typing import Any
 import numpy as np
 import typer
 
-from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.report.options import check_format, check_fps
+from robotarena.scenarios.errors import StoppedError, UserError
+from robotarena.scenarios.report.options import (
+    MAX_FPS,
+    MIN_FPS,
+    check_format,
+    check_fps,
+    check_frame_count,
+)
 from robotarena.scenarios.report.writers import (
     FrameWriter,
     GifWriter,
@@ -30,7 +36,7 @@ from robotarena.scenarios.report.writers import (
     PngFrameWriter,
     RGBFrame,
 )
-from robotarena.scenarios.run.recording import RunRecording
+from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
@@ -84,17 +90,20 @@ def write_frames(
 
     bar: Any = typer.progressbar(length=count, label=label, file=sys.stderr,
                             item_show_func=lambda _: rate())  # fmt: skip
-    with bar if progress else _NoBar() as shown:
-        for k in range(count):
-            frame = draw(k)
-            for writer in writers:
-                try:
-                    writer.write(frame)
-                except Exception as exc:
-                    _fail(writer, writers, k, count, exc)
-            done = k + 1
-            if progress:
-                shown.update(1)
+    try:
+        with bar if progress else _NoBar() as shown:
+            for k in range(count):
+                frame = draw(k)
+                for writer in writers:
+                    try:
+                        writer.write(frame)
+                    except Exception as exc:
+                        _fail(writer, writers, k, count, exc)
+                done = k + 1
+                if progress:
+                    shown.update(1)
+    except KeyboardInterrupt:
+        _interrupted(writers, done, count)
     for writer in writers:
         try:
             writer.close()
@@ -113,6 +122,27 @@ class _NoBar:
 
     def update(self, n: int, current_item: object = None) -> None:
         return None
+
+
+def _interrupted(writers: Sequence[FrameWriter], done: int, count: int) -> None:
+    """Ctrl-C while rendering: no partial video is left (it would look complete); the PNG
+    frames written so far stay. Raises :class:`StoppedError` saying so."""
+    kept, removed = [], []
+    for writer in writers:
+        with contextlib.suppress(Exception):
+            writer.close()
+        if writer.label == "PNG":
+            cut = writer.target / f"frame_{writer.count:06d}.png"  # the one being written
+            with contextlib.suppress(OSError):
+                cut.unlink()
+            if writer.count:
+                kept.append(f"{writer.count} PNG frames in {writer.target}")
+        elif writer.target.exists():
+            with contextlib.suppress(OSError):
+                writer.target.unlink()
+            removed.append(f"{writer.target} (incomplete) was removed")
+    said = "; ".join(removed + [f"kept {k}" for k in kept]) or "nothing was written"
+    raise StoppedError(f"rendering stopped after {done} of {count} frames: {said}")
 
 
 def _fail(failed: FrameWriter, writers: Sequence[FrameWriter], k: int, count: int,
@@ -153,6 +183,13 @@ def render_run(
         raise UserError(f"--size {size!r} is not allowed; use WxH with positive integers")
     recording = RunRecording(run_dir)
     style = recording.style(fps, size)
+    if fps is None and not MIN_FPS <= style.fps <= MAX_FPS:
+        raise UserError(f"{Path(run_dir) / 'scenario.yaml'} render.fps: {style.fps:g} is not "
+                        f"allowed; give --fps from {MIN_FPS:g} to {MAX_FPS:g}")
+    start = recording.t_start if t_from is None else float(t_from)
+    end = recording.t_end if t_to is None else min(float(t_to), recording.t_end)
+    if math.isfinite(end - start) and end > start:  # before the frame times are built
+        check_frame_count(frame_count(end - start, style.fps), style.fps)
     times = recording.frame_times(style.fps, t_from, t_to)
     try:
         renderer = Renderer(recording.scene(), style)

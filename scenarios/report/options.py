@@ -15,6 +15,18 @@ FORMATS = ("mp4", "gif", "png")
 """Output formats of a rendered run: a video (mp4, gif) or frames (png)."""
 _SIZE_RE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
 
+MIN_FPS = 0.1
+"""Fewest frames per simulated second (one frame per 10 s)."""
+
+MAX_FPS = 1000.0
+"""Most frames per simulated second."""
+
+MAX_FRAMES = 1_000_000
+"""Most frames one rendering writes (600 s at 1000 fps; about 10 hours at 30 fps)."""
+
+MAX_SIDE = 8192
+"""Largest frame width or height, px (an 8192 x 8192 frame is 256 MiB of pixels)."""
+
 
 def parse_size(text: str) -> tuple[int, int]:
     """``"800x600"`` -> ``(800, 600)`` pixels; anything else is a UserError saying what is
@@ -24,18 +36,27 @@ def parse_size(text: str) -> tuple[int, int]:
     (640, 480)
     """
     match = _SIZE_RE.match(text)
-    if not match or int(match.group(1)) <= 0 or int(match.group(2)) <= 0:
-        raise UserError(f"--size {text!r} is not allowed; use WxH with positive integers, "
-                        "e.g. 800x600")  # fmt: skip
+    if not match or not all(1 <= int(side) <= MAX_SIDE for side in match.groups()):
+        raise UserError(f"--size {text!r} is not allowed; use WxH with whole numbers from 1 "
+                        f"to {MAX_SIDE} px, e.g. 800x600")  # fmt: skip
     return (int(match.group(1)), int(match.group(2)))
 
 
 def check_fps(fps: float) -> float:
-    """``fps`` (frames per second of simulated time) if it is a finite number > 0, else a
-    UserError."""
-    if not (isinstance(fps, int | float) and math.isfinite(fps) and fps > 0):
-        raise UserError(f"--fps {fps!r} is not allowed; use a number of frames per second > 0")
+    """``fps`` (frames per second of simulated time) if it is a number in
+    [:data:`MIN_FPS`, :data:`MAX_FPS`], else a UserError naming the allowed range."""
+    if not (isinstance(fps, int | float) and math.isfinite(fps) and MIN_FPS <= fps <= MAX_FPS):
+        raise UserError(f"--fps {fps!r} is not allowed; use a number of frames per second "
+                        f"from {MIN_FPS:g} to {MAX_FPS:g}")
     return float(fps)
+
+
+def check_frame_count(count: int, fps: float) -> int:
+    """``count`` frames if at most :data:`MAX_FRAMES`, else a UserError saying what to narrow."""
+    if count > MAX_FRAMES:
+        raise UserError(f"{count:,} frames at {fps:g} fps is too many; allowed: at most "
+                        f"{MAX_FRAMES:,} frames (lower --fps or narrow --from/--to)")
+    return count
 
 
 def check_format(fmt: str) -> str:

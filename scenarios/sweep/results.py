@@ -3,7 +3,8 @@
 Columns, in order:
 
 - ``run_id``; one column per ``--grid`` key (named by the key, e.g. ``defaults.mass``;
-  list or mapping values are stored as JSON text); ``repeat`` (0-based) and ``seed``;
+  list or mapping values are stored as JSON text); ``repeat`` (0-based) and ``seed``
+  (integer columns hold decimal text when a value does not fit in 64 bits);
 - ``status`` (completed, timed_out, stalled, diverged, interrupted, failed);
 - ``robots``, ``robots_completed``;
 - ``completion_time_mean`` (s, over the robots that completed), ``completion_time_max``
@@ -143,13 +144,24 @@ def _param_column(values: list[Any]) -> tuple[Any, list[Any]]:
     if present and all(isinstance(v, bool) for v in present):
         return pa.bool_(), values
     if present and all(isinstance(v, int) and not isinstance(v, bool) for v in present):
-        return pa.int64(), values
+        return _int_column(values)
     if present and all(isinstance(v, int | float) and not isinstance(v, bool) for v in present):
         return pa.float64(), [None if v is None else float(v) for v in values]
     if all(isinstance(v, str) for v in present):
         return pa.string(), values
     return pa.string(), [None if v is None else json.dumps(v, sort_keys=True, default=str)
                          for v in values]
+
+
+INT64_RANGE = (-(2**63), 2**63 - 1)
+
+
+def _int_column(values: list[Any]) -> tuple[Any, list[Any]]:
+    """int64, or decimal text when a value does not fit (a seed of 2**63, say)."""
+    low, high = INT64_RANGE
+    if all(v is None or low <= v <= high for v in values):
+        return pa.int64(), values
+    return pa.string(), [None if v is None else str(v) for v in values]
 
 
 def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Table:
@@ -169,7 +181,7 @@ def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Ta
         kind, values = _param_column([r[key] for r in rows])
         add(key, kind, values)
     add("repeat", pa.int64(), [r["repeat"] for r in rows])
-    add("seed", pa.int64(), [r["seed"] for r in rows])
+    add("seed", *_int_column([r["seed"] for r in rows]))
     add("status", pa.string(), [r["status"] for r in rows])
     for name, kind in METRIC_COLUMNS:
         add(name, kind, [r[name] for r in rows])

@@ -1,0 +1,34 @@
+"""Options several commands share: ``--duration`` as an override blamed on itself."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+
+from robotarena.scenarios.errors import UserError
+
+
+def with_duration(overrides: Sequence[str], duration: float | None) -> list[str]:
+    """``overrides`` plus ``duration=...`` for ``--duration`` (s); UserError unless it is a
+    finite number > 0."""
+    texts = list(overrides)
+    if duration is None:
+        return texts
+    if not (math.isfinite(duration) and duration > 0):
+        raise UserError(f"--duration {duration!r} is not allowed; use a number of seconds > 0")
+    return [*texts, f"duration={duration!r}"]
+
+
+@contextmanager
+def blame_duration(duration: float | None) -> Iterator[None]:
+    """Inside, a scenario error caused by ``--duration`` says ``(from --duration D)``
+    rather than ``(from --set duration=D)``."""
+    try:
+        yield
+    except UserError as exc:
+        if duration is None:
+            raise
+        text = str(exc).replace(f"(from --set duration={duration!r})",
+                                f"(from --duration {duration!r})")
+        raise type(exc)(text) from None
