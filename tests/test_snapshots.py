@@ -39,7 +39,9 @@ def test_first_contact_and_each_stall_get_a_frame(tmp_path: Path) -> None:
     rec = RunRecording(moving_pair(tmp_path / "run", events=events))
     assert report_moments(rec) == [("start", 0.0), ("first contact: blue - red", 0.33),
                                    ("stalled: red, blue", 0.61), ("end", 1.0)]
-    many = [(0.1 * (i + 1), "stalled", f"r{i}", "", 0.0) for i in range(MAX_STALL_FRAMES + 2)]
+    # (events name only the run's robots: render and report refuse others since the
+    # events would come from another run)
+    many = [(0.1 * (i + 1), "stalled", "r", "", 0.0) for i in range(MAX_STALL_FRAMES + 2)]
     assert len(report_moments(lap(tmp_path / "lap", []))) == 3
     moments = report_moments(lap(tmp_path / "stalls", many))
     assert sum(c.startswith("stalled") for c, _ in moments) <= MAX_STALL_FRAMES

@@ -107,7 +107,8 @@ SUMMARY_RUN_FIELDS = _fields(
 
 SUMMARY_ROBOT_FIELDS = _fields(
     FieldDoc("status", "", "completed (last waypoint reached, or no path), stalled, timed_out "
-             "(still driving at the end) or diverged"),
+             "(still driving at the end), diverged, or interrupted / failed (still driving "
+             "when the run was)"),
     FieldDoc("completion_time", "s", "when the last waypoint was reached; null unless "
              "completed (0 for a robot without a path)"),
     FieldDoc("path_length", "m", "distance driven (sum of the per-step displacements)"),

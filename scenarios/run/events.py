@@ -11,6 +11,8 @@ comes from :func:`contact_sides`, which adds the mirrored row of each robot-robo
 from __future__ import annotations
 
 import csv
+import io
+import re
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -20,6 +22,7 @@ from robotarena.scenarios.errors import UserError
 from robotarena.world.recorder import EVENT_COLUMNS
 
 CONTACT_KINDS = frozenset({"contact_begin", "contact_end"})
+OBSTACLE_RE = re.compile(r"obstacle\[\d+\]")
 
 
 @dataclass(frozen=True)
@@ -37,25 +40,50 @@ class Event:
     mirrored: bool = False
 
 
-def load_events(path: Path) -> list[Event]:
-    """The rows of ``events.csv`` at ``path`` in time order (UserError naming a bad line)."""
+def _known_party(name: str, robots: Collection[str]) -> bool:
+    return name in robots or name in ("", "wall") or OBSTACLE_RE.fullmatch(name) is not None
+
+
+def load_events(path: Path, robots: Collection[str] | None = None) -> list[Event]:
+    """The rows of ``events.csv`` at ``path`` in time order.
+
+    A UserError names the file (and line) when it is not UTF-8 text, its last line is cut
+    (a file ends with a line end), a row does not read, or, given the run's ``robots``, an
+    event names a robot (or partner) that is none of them, ``wall`` or ``obstacle[i]``.
+    """
     events: list[Event] = []
     try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            reader = csv.DictReader(handle)
-            missing = {"t", "kind", "robot"} - set(reader.fieldnames or ())
-            if missing:
-                raise UserError(f"{path}: header lacks {', '.join(sorted(missing))}; "
-                                f"expected {','.join(EVENT_COLUMNS)}")  # fmt: skip
-            for line, row in enumerate(reader, start=2):
-                try:
-                    impulse = float(row.get("impulse") or 0.0)
-                    events.append(Event(float(row["t"]), row["kind"], row["robot"] or "",
-                                        row.get("other") or "", impulse))  # fmt: skip
-                except (TypeError, ValueError):
-                    raise UserError(f"{path}:{line}: cannot read the event {row!r}") from None
+        data = path.read_bytes()
+        text = data.decode("utf-8")
     except OSError as exc:
         raise UserError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise UserError(f"{path}:{line}: not UTF-8 text (byte {exc.start}); robotarena writes "
+                        "events.csv as UTF-8, so the file was changed or is not one") from None
+    if text and not text.endswith("\n"):
+        line = text.count("\n") + 1
+        raise UserError(f"{path}:{line}: the last line is cut (no line end): the file is "
+                        "incomplete")
+    reader = csv.DictReader(io.StringIO(text, newline=""))
+    missing = {"t", "kind", "robot"} - set(reader.fieldnames or ())
+    if missing:
+        raise UserError(f"{path}: header lacks {', '.join(sorted(missing))}; "
+                        f"expected {','.join(EVENT_COLUMNS)}")  # fmt: skip
+    for line, row in enumerate(reader, start=2):
+        try:
+            impulse = float(row.get("impulse") or 0.0)
+            event = Event(float(row["t"]), row["kind"], row["robot"] or "",
+                          row.get("other") or "", impulse)  # fmt: skip
+        except (TypeError, ValueError):
+            raise UserError(f"{path}:{line}: cannot read the event {row!r}") from None
+        if robots is not None:
+            for name in (event.robot, event.other):
+                if not _known_party(name, robots):
+                    raise UserError(f"{path}:{line}: {name!r} is not a robot of this run "
+                                    "(nor wall or obstacle[i]): the events come from "
+                                    "another run")
+        events.append(event)
     events.sort(key=lambda e: e.t)
     return events
 

@@ -29,6 +29,7 @@ import yaml
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.contact_points import contact_point
+from robotarena.scenarios.run.digests import verify_digests
 from robotarena.scenarios.run.events import Event, contact_sides, events_dataframe, load_events
 from robotarena.scenarios.yamlio import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
@@ -71,18 +72,24 @@ class RunRecording:
         if not self.run_dir.is_dir():
             raise UserError(f"not a run directory: {self.run_dir} does not exist or is not a "
                             "directory")  # fmt: skip
+        if (self.run_dir / "trajectory.parquet").is_dir():
+            raise UserError(f"{self.run_dir / 'trajectory.parquet'} is a folder of Parquet "
+                            "parts: the run could not write its final file (see summary.json "
+                            "'message'); pyarrow.parquet.read_table reads the parts")
         for name in RUN_FILES:
             if not (self.run_dir / name).is_file():
                 hint = ""
                 if (self.run_dir / "compare.json").is_file():
                     hint = " (this is a compare output directory; `robotarena report` reads it)"
                 raise UserError(f"not a run directory: missing {name} in {self.run_dir}{hint}")
-        self.scenario = self._load_mapping("scenario.yaml")
         self.summary = self._load_mapping("summary.json")
-        self.events = load_events(self.run_dir / "events.csv")
+        self._check_summary()
+        verify_digests(self.run_dir, self.summary)
+        self.scenario = self._load_mapping("scenario.yaml")
         self._trajectory_path = self.run_dir / "trajectory.parquet"
         self._columns: dict[str, FloatArray] = {}
         self._load_index()
+        self.events = load_events(self.run_dir / "events.csv", self.robot_names)
         self._scene: RenderScene | None = None
         self._flashes: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._stall_times: FloatArray | None = None
@@ -98,6 +105,14 @@ class RunRecording:
         if not isinstance(data, dict):
             raise UserError(f"{path}: expected a mapping at the top, got {type(data).__name__}")
         return data
+
+    def _check_summary(self) -> None:
+        path = self.run_dir / "summary.json"
+        for key in ("run", "robots"):
+            value = self.summary.get(key)
+            if not isinstance(value, dict):
+                raise UserError(f"{path}: {key!r} is {value!r}, expected a mapping (as "
+                                "robotarena run writes it)")
 
     def _load_index(self) -> None:
         path = self._trajectory_path

@@ -26,6 +26,7 @@ import numpy as np
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.bank import ControllerError
+from robotarena.scenarios.run.digests import file_digests
 from robotarena.scenarios.run.outdir import (
     finish_out_dir,
     prepare_out_dir,
@@ -292,6 +293,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         status = run_status(robot_status, stopped)
         wall = time.perf_counter() - wall0
         summary = _summary(sim, status, wall, robot_status, message)
+        summary["files"] = file_digests(tmp)  # render and report check what they read
         try:
             (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                               encoding="utf-8")

@@ -1,0 +1,66 @@
+"""SHA-256 digests that tie a run directory's files to its ``summary.json``.
+
+A run records, under ``summary.json``'s ``files``, the SHA-256 and size of
+``scenario.yaml``, ``trajectory.parquet`` and ``events.csv`` as written. ``render`` and
+``report`` check them before reading, so a file changed afterwards (a flipped bit, an
+edit) or copied in from another run is refused with the file named, instead of being
+drawn as if it were this run's. A summary without ``files`` (written before digests
+existed) is not checked.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from robotarena.scenarios.errors import UserError
+
+DIGESTED = ("scenario.yaml", "trajectory.parquet", "events.csv")
+"""The files of a run directory whose digests ``summary.json`` records."""
+
+CHUNK = 1 << 20
+
+
+def sha256_file(path: Path) -> str:
+    """Hex SHA-256 of the file at ``path``."""
+    digest = hashlib.sha256()
+    with path.open("rb") as handle:
+        while block := handle.read(CHUNK):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def file_digests(run_dir: Path) -> dict[str, dict[str, Any]]:
+    """``{name: {"sha256": hex, "bytes": size}}`` for each of :data:`DIGESTED` that is a
+    regular file in ``run_dir`` (a trajectory left as a folder of parts is not)."""
+    found: dict[str, dict[str, Any]] = {}
+    for name in DIGESTED:
+        path = run_dir / name
+        if path.is_file():
+            found[name] = {"sha256": sha256_file(path), "bytes": path.stat().st_size}
+    return found
+
+
+def verify_digests(run_dir: Path, summary: Mapping[str, Any]) -> None:
+    """Raise a UserError naming the first file of ``run_dir`` whose digest differs from the
+    one ``summary`` (its ``summary.json``) records; nothing if it records none."""
+    files = summary.get("files")
+    if files is None:
+        return
+    if not isinstance(files, Mapping):
+        raise UserError(f"{run_dir / 'summary.json'}: 'files' is {files!r}, expected a "
+                        "mapping of file names to their sha256")
+    for name, recorded in files.items():
+        expected = recorded.get("sha256") if isinstance(recorded, Mapping) else None
+        path = run_dir / str(name)
+        if not isinstance(expected, str):
+            raise UserError(f"{run_dir / 'summary.json'}: files.{name} has no sha256")
+        if not path.is_file():
+            raise UserError(f"{path}: missing, but summary.json records it")
+        actual = sha256_file(path)
+        if actual != expected:
+            raise UserError(f"{path}: its SHA-256 ({actual[:12]}...) is not the one "
+                            f"summary.json records ({expected[:12]}...): the file was "
+                            "changed after the run, or comes from another run")
