@@ -27,6 +27,7 @@ from robotarena.scenarios.compare.crosscheck import (
     parse_dts,
     run_dt,
 )
+from robotarena.scenarios.compare.table import COMPARISON_MEANINGS
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.simulation import Simulation
@@ -126,6 +127,11 @@ def test_compare_end_to_end_from_the_command_line(tmp_path: Path,
     captured = capsys.readouterr()
     assert code == 0, captured.err
     assert "convergence order" in captured.out and "closed_loop" in captured.out
+    assert f"closed_loop  {COMPARISON_MEANINGS['closed_loop']}" in captured.out  # the key
+    assert "robot name" in captured.out and "1 robot ('robot')" in captured.out
+    listed = captured.out.split(f"wrote {out} in ")[1].splitlines()[1:]
+    assert [line.split()[0] for line in listed] == ["compare.json", *PNGS, "report.html"]
+    assert "Analytic vs engine cross-check: seed_trajectory" in (out / "report.html").read_text()
     report = json.loads((out / "compare.json").read_text())
     assert report["scenario"] == "seed_trajectory"
     assert report["dts"] == [2e-3, 1e-3]
@@ -201,12 +207,12 @@ def test_non_empty_out_needs_force_and_a_user_directory_is_never_replaced(
     (out / "keep.txt").unlink()
     assert _cli(monkeypatch, *args) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted([".robotarena", "compare.json",
-                                                            *PNGS])
+                                                            "report.html", *PNGS])
     assert _cli(monkeypatch, *args) == 2
     assert "--force" in capsys.readouterr().err
     assert _cli(monkeypatch, *args, "--force") == 0
     assert sorted(p.name for p in out.iterdir()) == sorted([".robotarena", "compare.json",
-                                                            *PNGS])
+                                                            "report.html", *PNGS])
 
 
 def test_worker_processes_give_the_serial_result() -> None:
@@ -257,3 +263,23 @@ def test_workers_must_be_at_least_one(tmp_path: Path, monkeypatch: pytest.Monkey
                 str(tmp_path / "cmp")) == 2
     assert "--workers" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_convergence_plot_has_a_first_order_reference_through_the_finest_dt() -> None:
+    from robotarena.scenarios.compare.plots import _first_order_reference
+
+    class Axes:
+        lines: list[tuple[np.ndarray, np.ndarray]] = []
+
+        def loglog(self, x: np.ndarray, y: np.ndarray, *_: object, **__: object) -> None:
+            self.lines.append((np.asarray(x), np.asarray(y)))
+
+    runs = [run_dt(load_scenario("seed_trajectory", ["duration=0.3"]), dt) for dt in (2e-3, 1e-3)]
+    dts = np.array([1e-3, 2e-3])
+    ax = Axes()
+    _first_order_reference(ax, sorted(runs, key=lambda r: r.dt), dts)
+    [(x, y)] = ax.lines
+    assert x[0] == pytest.approx(1e-3) and x[-1] == pytest.approx(2e-3)
+    assert np.allclose(y / x, y[0] / x[0])  # slope 1 on log-log axes: error proportional to dt
+    finest = float(min(runs, key=lambda r: r.dt).position_error["analytic_vs_continuous"].max())
+    assert y[0] == pytest.approx(0.5 * finest)

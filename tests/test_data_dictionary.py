@@ -12,6 +12,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import robotarena.world.data_dictionary as dictionary
+from robotarena.scenarios.compare.table import COMPARISON_MEANINGS
 from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
 from robotarena.scenarios.sweep.results import RESULT_FIELDS, to_table
@@ -114,6 +115,8 @@ def test_data_md_tables_match_the_dictionary() -> None:
     text = DATA_MD.read_text(encoding="utf-8")
     for kind, meaning in EVENT_KINDS.items():
         assert f"| `{kind}` | {meaning} |" in text
+    for comparison, meaning in COMPARISON_MEANINGS.items():
+        assert f"| `{comparison}` | {meaning} |" in text
 
 
 def test_results_table_carries_units() -> None:

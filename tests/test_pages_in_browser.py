@@ -70,3 +70,21 @@ def test_a_broken_page_is_caught(tmp_path: Path, crossing: Path) -> None:
     seen = inspect_page(copy / "report.html")
     assert any("ERR_FILE_NOT_FOUND" in e for e in seen.errors)
     assert seen.page["videos"][0]["error"] is not None
+
+
+def test_compare_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    from robotarena.scenarios.cli.main import main
+
+    out = tmp_path / "cmp"
+    monkeypatch.setattr(sys, "argv", ["robotarena", "compare", "seed_trajectory", "--duration",
+                                      "0.2", "--dt", "2e-3,1e-3", "--out", str(out)])
+    with pytest.raises(SystemExit) as stop:
+        main()
+    assert stop.value.code in (0, None)
+    seen = inspect_page(out / "report.html")
+    check_clean(seen.page, seen.errors)
+    assert [img["alt"].split(",")[0] for img in seen.page["images"]] == [
+        "x-y paths of both models (and the continuous-time reference)",
+        "position error against time", "log-log max position error against dt"]

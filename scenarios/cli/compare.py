@@ -39,14 +39,11 @@ def register(app: typer.Typer) -> None:
         """Cross-check SCENARIO: analytic and engine closed loops, the engine replaying the
         analytic inputs open loop, and the continuous-time model, at every --dt.
 
-        Writes compare.json, paths.png, error_vs_time.png and convergence.png.
+        Prints the errors with a key to the columns; writes compare.json, paths.png,
+        error_vs_time.png, convergence.png and report.html.
         """
-        from robotarena.scenarios.compare.crosscheck import (
-            DtRun,
-            compare_scenario,
-            format_table,
-            parse_dts,
-        )
+        from robotarena.scenarios.compare.crosscheck import DtRun, compare_scenario, parse_dts
+        from robotarena.scenarios.compare.table import format_table, written_listing
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.run.outdir import (
             check_target,
@@ -75,12 +72,14 @@ def register(app: typer.Typer) -> None:
         result = compare_scenario(loaded, dts, on_dt=progress,
                                   workers=workers if workers is not None else available_cores())
         from robotarena.scenarios.compare.plots import write_plots
+        from robotarena.scenarios.compare.report import write_compare_report
 
         tmp = prepare_out_dir(target, force, "compare", protect)
         try:
             (tmp / "compare.json").write_text(json.dumps(result.report, indent=2) + "\n",
                                               encoding="utf-8")
-            write_plots(result, tmp)
+            written = [tmp / "compare.json", *write_plots(result, tmp)]
+            written.append(write_compare_report(tmp))
             finish_out_dir(tmp, target, force)
         except UserError:
             raise  # another process took --out meanwhile: tmp is kept and named
@@ -91,4 +90,5 @@ def register(app: typer.Typer) -> None:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
         typer.echo(format_table(result.report))
-        typer.echo(f"wrote {target} in {time.perf_counter() - start:.1f} s")
+        typer.echo(written_listing(target, [target / p.name for p in written],
+                                   time.perf_counter() - start))

@@ -324,31 +324,3 @@ def compare_scenario(scenario: Any, dts: Sequence[float],
               "convergence_order": order, "versions": versions()}
     paths = [[(float(p[0]), float(p[1])) for p in r.path] for r in robots]
     return CompareResult(report, runs, names, paths)
-
-
-def _sci(value: float | None) -> str:
-    return "diverged" if value is None else f"{value:.3e}"
-
-
-def format_table(report: dict[str, Any]) -> str:
-    """The printed table: max position error (m) per comparison, per dt and robot."""
-    head = (f"{'dt (s)':>9}  {'robot':<12} {'steps':>6}  {'closed_loop':>11}  "
-            f"{'open_loop':>11}  {'analytic-ct':>11}  {'engine-ct':>11}  {'head a-ct':>10}")
-    lines = ["max position error (m) per comparison; ct = continuous time; "
-             "head = max heading error (rad)", head, "-" * len(head)]
-    for r in report["results"]:
-        lines.append(
-            f"{r['dt']:9.3g}  {r['robot']:<12.12} {r['steps']:6d}  "
-            f"{_sci(r['closed_loop']['max_position_error']):>11}  "
-            f"{_sci(r['open_loop']['max_position_error']):>11}  "
-            f"{_sci(r['analytic_vs_continuous']['max_position_error']):>11}  "
-            f"{_sci(r['engine_vs_continuous']['max_position_error']):>11}  "
-            f"{_sci(r['analytic_vs_continuous']['max_heading_error']):>10}")
-    order = report["convergence_order"]
-
-    def fmt(v: float | None) -> str:
-        return "n/a (needs >= 2 dts and nonzero errors)" if v is None else f"{v:.3f}"
-
-    lines.append(f"convergence order vs continuous: analytic {fmt(order['analytic'])}, "
-                 f"engine {fmt(order['engine'])}")
-    return "\n".join(lines)

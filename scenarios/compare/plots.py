@@ -6,11 +6,13 @@
 - ``error_vs_time.png``: position error (m) against time (s) for each comparison,
   one line per dt (the worst robot at each instant);
 - ``convergence.png``: log-log max position error against dt for the analytic
-  model and the engine against the continuous model, with the fitted orders.
+  model and the engine against the continuous model, with the fitted orders and a
+  first-order reference slope (error proportional to dt).
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -120,6 +122,21 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
     plt.close(fig)
 
 
+def _first_order_reference(ax: Any, runs: list[DtRun], dts: np.ndarray) -> None:
+    """A slope-1 line (error proportional to dt) through the analytic model's error at the
+    finest dt, a little below it: what a first-order method's points run parallel to."""
+    worst = [float(r.position_error["analytic_vs_continuous"].max()) if r.steps else 0.0
+             for r in runs]  # fmt: skip
+    anchor = next(((dt, e) for dt, e in zip(dts, worst, strict=True)
+                   if math.isfinite(e) and e > 0), None)  # fmt: skip
+    if anchor is None:
+        return
+    low, high = (dts.min(), dts.max()) if dts.size > 1 else (dts[0] / 2, dts[0] * 2)
+    span = np.geomspace(low, high, 2)
+    ax.loglog(span, 0.5 * anchor[1] * span / anchor[0], "-", color="#2ca02c", lw=2, alpha=0.5,
+              label="first-order reference: error proportional to dt (slope 1)")
+
+
 def plot_convergence(result: CompareResult, path: Path) -> None:
     """``convergence.png``: log-log max position error against dt with the fitted orders."""
     runs = sorted(result.runs, key=lambda r: r.dt)
@@ -137,6 +154,7 @@ def plot_convergence(result: CompareResult, path: Path) -> None:
             intercept = np.mean(np.log(worst) - slope * np.log(dts))
             fine = np.geomspace(dts.min(), dts.max(), 20)
             ax.loglog(fine, np.exp(intercept) * fine**slope, ":", color="grey", lw=1)
+    _first_order_reference(ax, runs, dts)
     for key, marker in (("closed_loop", "^"), ("open_loop", "v")):
         worst = np.array([r.position_error[key].max() if r.steps else 0.0 for r in runs])
         label = f"engine vs analytic, {key.replace('_', ' ')}"

@@ -15,13 +15,15 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
+from robotarena.scenarios.compare.table import COMPARISON_MEANINGS, ORDER_MEANING
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.report.html import image, page, table, write_page
 
 PLOT_CAPTIONS = {
     "paths.png": "x-y paths of both models (and the continuous-time reference)",
     "error_vs_time.png": "position error against time",
-    "convergence.png": "log-log max position error against dt, with the fitted order",
+    "convergence.png": "log-log max position error against dt, with the fitted order and a "
+                       "first-order reference slope",
 }
 
 
@@ -82,13 +84,17 @@ def compare_report_html(directory: Path) -> str:
     order = data.get("convergence_order")
     if isinstance(order, dict) and order:
         parts.append("<h2>Convergence order against the continuous-time model</h2>")
+        parts.append(f'<p class="note">{escape(ORDER_MEANING[0].upper() + ORDER_MEANING[1:])}.</p>')
         parts.append(table(["model", "fitted order"],
                            [(str(k), v if v is not None else "n/a") for k, v in order.items()]))
     results = data.get("results")
     if isinstance(results, list) and results:
         headers, rows = result_table(results)
         parts.append("<h2>Errors per dt and robot</h2>")
-        parts.append('<p class="note">Position errors in m, heading errors in rad.</p>')
+        parts.append('<p class="note">Worst over the run: position errors in m, heading '
+                     "errors in rad. The comparisons:</p>")
+        parts.append("<dl>" + "".join(f"<dt>{escape(k)}</dt><dd>{escape(v)}</dd>"
+                                      for k, v in COMPARISON_MEANINGS.items()) + "</dl>")
         parts.append(table(headers, rows))
     known = list(PLOT_CAPTIONS)
     pngs = sorted(directory.glob("*.png"),
