@@ -51,6 +51,9 @@ def test_a_stall_says_where_which_rule_and_what_was_in_the_way(tmp_path: Path) -
 
 def test_a_stall_next_to_nobody_and_an_interrupted_run(tmp_path: Path) -> None:
     rec = stuck_pair(tmp_path / "run", {"status": "interrupted", "message": "stopped by SIGINT"})
+    summary = json.loads((rec.run_dir / "summary.json").read_text())
+    summary["robots"]["c"]["status"] = "interrupted"  # under way when the run was cut short
+    (rec.run_dir / "summary.json").write_text(json.dumps(summary))
     events = (rec.run_dir / "events.csv").read_text().replace("0.4,contact_begin,b,a,0.3\n", "")
     (rec.run_dir / "events.csv").write_text(events)
     reasons = robot_reasons(RunRecording(rec.run_dir))

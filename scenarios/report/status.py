@@ -3,8 +3,9 @@
 ``completed`` says when; ``stalled`` says where (which waypoint, how far short), the rule
 that fired (less than ``progress_distance`` m of progress in ``stall_timeout`` s) and what
 was in the way at that moment (robots or walls it touched, a robot standing on its
-waypoint, or the nearest robot); ``timed_out`` says how far along the path the robot was
-when the run ended and why it ended (the duration, a signal, another robot's divergence).
+waypoint, or the nearest robot); ``timed_out`` (and ``interrupted`` or ``failed``, a robot
+still under way when the run was cut short) says how far along the path the robot was
+when the run ended and why it ended (the duration, a signal, an error, a divergence).
 Times in s, distances in m.
 """
 
@@ -143,7 +144,7 @@ def robot_reasons(rec: RunRecording) -> dict[str, str]:
                              if isinstance(done, int | float) else "completed")  # fmt: skip
         elif status == "stalled" and math.isfinite(stalls[name]):
             reasons[name] = _stall_reason(scene, name, stalls[name])
-        elif status == "timed_out":
+        elif status in ("timed_out", "interrupted", "failed"):
             reasons[name] = _timeout_reason(scene, name, run)
         elif status == "diverged":
             reasons[name] = str(run.get("message") or "its state diverged")
