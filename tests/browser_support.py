@@ -45,6 +45,10 @@ PROBE = """
     legends: [...document.querySelectorAll('.legend')].map(l => l.innerText),
     links: [...document.querySelectorAll('a[href]')].map(a => a.getAttribute('href')),
     overflow: document.documentElement.scrollWidth - document.documentElement.clientWidth,
+    cells: [...document.querySelectorAll('td')].slice(0, 200).map(c => {
+      const style = getComputedStyle(c);
+      return {cls: c.className, px: parseFloat(style.fontSize), wrap: style.whiteSpace};
+    }),
   };
 })()
 """

@@ -88,3 +88,21 @@ def test_compare_report(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None
     assert [img["alt"].split(",")[0] for img in seen.page["images"]] == [
         "x-y paths of both models (and the continuous-time reference)",
         "position error against time", "log-log max position error against dt"]
+
+
+def test_sweep_page_and_the_run_reports_it_links(tmp_path: Path) -> None:
+    from robotarena.scenarios.sweep.driver import SweepConfig, run_sweep
+
+    out = tmp_path / "sweep"
+    run_sweep(SweepConfig("seed_trajectory", ["defaults.mass=0.5,1"], out, workers=1,
+                          overrides=["duration=0.2"], report=True, progress=False))
+    seen = inspect_page(out / "sweep.html")
+    check_clean(seen.page, seen.errors)  # the wide table scrolls in its own box
+    links = [link for link in seen.page["links"] if link.startswith("runs/")]
+    assert len(links) == 2 and all(link.endswith("/report.html") for link in links)
+    ids = [c for c in seen.page["cells"] if c["cls"] == "id"]
+    assert len(ids) == 2 and all(c["wrap"] == "nowrap" for c in ids)
+    assert min(c["px"] for c in seen.page["cells"]) >= 13  # readable, not 12 px
+    report = inspect_page(out / links[0])
+    check_clean(report.page, report.errors)
+    assert report.page["legends"] == ["robot"]

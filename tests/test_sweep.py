@@ -136,6 +136,29 @@ def test_2x2_grid_gives_four_run_dirs_and_a_matching_table(local_sweep: Path) ->
     assert all(r["run_id"] in page for r in rows)
 
 
+def test_report_adds_each_runs_page_and_the_table_links_to_it(local_sweep: Path,
+                                                               tiny: Path, tmp_path: Path) -> None:
+    import re
+    import shutil
+
+    page = (local_sweep / "sweep.html").read_text()
+    links = re.findall(r'<td class="id"><a href="([^"]+)">', page)
+    assert len(links) == 4 and all(link.endswith("/summary.json") for link in links)
+    assert all((local_sweep / link).is_file() for link in links)
+    out = tmp_path / "sweep"
+    shutil.copytree(local_sweep, out)
+    summaries = {p: p.stat().st_mtime_ns for p in out.glob("runs/*/summary.json")}
+    result = sweep(tiny, out, report=True)
+    assert (result.skipped, result.ran) == (0, 4)  # finished runs: only their pages are made
+    assert {p: p.stat().st_mtime_ns for p in out.glob("runs/*/summary.json")} == summaries
+    page = (out / "sweep.html").read_text()
+    links = re.findall(r'<td class="id"><a href="([^"]+)">', page)
+    assert len(links) == 4 and all(link.endswith("/report.html") for link in links)
+    assert all("robotarena report: tiny" in (out / link).read_text() for link in links)
+    again = sweep(tiny, out, report=True)
+    assert (again.skipped, again.ran) == (4, 0)
+
+
 def test_resume_skips_finished_runs_and_redoes_unfinished(tiny: Path, tmp_path: Path) -> None:
     out = tmp_path / "sweep"
     sweep(tiny, out)

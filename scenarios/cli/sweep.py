@@ -46,6 +46,9 @@ def register(app: typer.Typer) -> None:
             "engine"),
         video: Annotated[bool, typer.Option(
             "--video", help="Write animation.mp4 in each run directory.")] = False,
+        report: Annotated[bool, typer.Option(
+            "--report", help="Write report.html in each run directory (sweep.html links "
+                             "each run to it; with --video it plays the video).")] = False,
         force: Annotated[bool, typer.Option(
             "--force", help="Rerun runs that are already finished in --out.")] = False,
         progress: Annotated[bool, typer.Option(help="Show a progress bar (on a terminal).")]
@@ -53,8 +56,9 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Run SCENARIO for every combination of the --grid values (x --repeat).
 
-        Each run gets DIR/runs/<run_id>/; DIR/results.parquet, results.csv
-        and sweep.html hold one row per run. Failed or diverged runs are
+        Each run gets DIR/runs/<run_id>/ (with --report, its report.html,
+        which sweep.html links to); DIR/results.parquet, results.csv and
+        sweep.html hold one row per run. Failed or diverged runs are
         recorded and the others go on; running the same sweep again reuses
         finished runs; Ctrl-C (or SIGTERM, SIGHUP) keeps what finished. Exit
         status: 0; 3 if a run failed or diverged; 1 if a run is unfinished or
@@ -68,7 +72,7 @@ def register(app: typer.Typer) -> None:
         config = SweepConfig(
             scenario=scenario, grid=list(grid or []), out=out, repeat=repeat, workers=workers,
             scheduler=scheduler, scheduler_timeout=scheduler_timeout, overrides=overrides,
-            model=model, video=video, force=force, progress=progress)
+            model=model, video=video, report=report, force=force, progress=progress)
         with blame_duration(duration):
             result = run_sweep(config)
         counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"

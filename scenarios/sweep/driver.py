@@ -13,7 +13,8 @@ Layout of the sweep directory::
     DIR/results.parquet    one row per run (columns: see sweep_results)
     DIR/results.csv        the same table as CSV
     DIR/sweep.html         table and plots of each metric against each swept parameter
-    DIR/runs/<run_id>/     a full run directory per run (scenario.yaml, summary.json, ...)
+    DIR/runs/<run_id>/     a full run directory per run (scenario.yaml, summary.json, ...;
+                           report.html with --report, animation.mp4 with --video)
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ from robotarena.scenarios.sweep.grid import GridAxis, RunSpec, parse_grids, plan
 from robotarena.scenarios.sweep.page import write_sweep_html
 from robotarena.scenarios.sweep.results import build_rows, to_table, write_tables
 from robotarena.scenarios.sweep.worker import (
+    REPORT_NAME,
     VIDEO_NAME,
     RunOutcome,
     RunTask,
@@ -73,6 +75,7 @@ class SweepConfig:
     overrides: Sequence[str] = ()
     model: str = "engine"
     video: bool = False
+    report: bool = False
     force: bool = False
     progress: bool = True
 
@@ -161,12 +164,14 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
         done = None if config.force else finished_outcome(spec.run_id, run_dir,
                                                           spec.scenario_sha)
         needs_video = config.video and not (run_dir / VIDEO_NAME).exists()
-        if done is not None and not needs_video:
+        needs_report = config.report and (needs_video or not (run_dir / REPORT_NAME).exists())
+        if done is not None and not needs_video and not needs_report:
             outcomes[spec.run_id] = done
             continue
         tasks.append(RunTask(spec.run_id, str(run_dir), plan.raw, plan.label, spec.overrides,
-                             config.model, config.video, render_only=done is not None,
-                             base_dir=plan.base_dir, sources=plan.sources))
+                             config.model, config.video and (done is None or needs_video),
+                             render_only=done is not None, base_dir=plan.base_dir,
+                             sources=plan.sources, report=config.report))
     return tasks
 
 

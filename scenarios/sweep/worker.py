@@ -25,6 +25,7 @@ FINAL_STATUSES = frozenset({"completed", "timed_out", "stalled", "diverged", "fa
 """Run statuses a resumed sweep keeps; ``interrupted`` runs (and missing ones) are redone."""
 
 VIDEO_NAME = "animation.mp4"
+REPORT_NAME = "report.html"
 
 
 @dataclass(frozen=True)
@@ -48,6 +49,7 @@ class RunTask:
     render_only: bool = False
     base_dir: str = ""
     sources: dict[str, str] = field(default_factory=dict)
+    report: bool = False
 
 
 @dataclass
@@ -118,8 +120,21 @@ def _render(run_dir: Path) -> str:
     return ""
 
 
+def _report(run_dir: Path) -> str:
+    """Write the run's report.html (after its video, which it then plays); an empty string
+    or the reason it failed."""
+    try:
+        from robotarena.scenarios.report.page import write_report
+
+        write_report(run_dir)
+    except Exception as exc:  # the run itself is fine; report the page problem
+        return f"report failed: {_error_text(exc)}"
+    return ""
+
+
 def execute_run(task: RunTask) -> RunOutcome:
-    """Validate, run (unless ``render_only``) and optionally render one run; never raises."""
+    """Validate, run (unless ``render_only``) and optionally render and report one run;
+    never raises."""
     from robotarena.scenarios.loader import scenario_from_dict
     from robotarena.scenarios.overrides import apply_overrides
     from robotarena.scenarios.run.runner import run_scenario
@@ -140,6 +155,9 @@ def execute_run(task: RunTask) -> RunOutcome:
             summary, status, message = result.summary, result.status, result.message
         if task.video and status != "interrupted":
             problem = _render(run_dir)
+            message = "; ".join(m for m in (message, problem) if m)
+        if task.report and status != "interrupted":
+            problem = _report(run_dir)
             message = "; ".join(m for m in (message, problem) if m)
     except Exception as exc:
         return RunOutcome(task.run_id, "failed", _error_text(exc), None,
