@@ -27,7 +27,7 @@ def step_by_step(metrics: Metrics, states: list[tuple[np.ndarray, ...]],
         metrics.max_speed = np.maximum(metrics.max_speed, np.abs(v))
 
 
-@pytest.mark.parametrize("n", [1, 3, 40])
+@pytest.mark.parametrize("n", [1, 3, 40, 100])  # buffered, then step by step
 def test_chunked_tally_is_bitwise_the_step_by_step_sums(n: int,
                                                         monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(metrics_module, "CHUNK_STEPS", 7)

@@ -1,11 +1,11 @@
 """Per-robot run metrics (path length, tracking error, peak speed), accumulated in chunks.
 
 The metrics grow by a few numpy calls per step, which on a handful of robots cost far more
-than the arithmetic (about 1 us a call whatever the length). :class:`MetricsTally` copies
-each step's state into a buffer instead and does the arithmetic once per chunk of steps,
-vectorised over steps and robots: the same operations on the same numbers, and running
-sums taken in step order (``np.add.accumulate`` adds row after row), so the metrics are
-bitwise those of updating them after every step (tested).
+than the arithmetic (about 1 us a call whatever the length). For few robots
+:class:`MetricsTally` copies each step's state into a buffer instead and does the
+arithmetic once per chunk of steps, vectorised over steps and robots: the same operations
+on the same numbers, and running sums taken in step order (``np.add.accumulate`` adds row
+after row), so the metrics are bitwise those of updating them after every step (tested).
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 CHUNK_STEPS = 256
-"""Steps buffered before the metrics are brought up to date (fewer for large N)."""
-CHUNK_VALUES = 1 << 16
-"""Robot-steps buffered at most (5 floats each: 2.5 MB)."""
+"""Steps buffered before the metrics are brought up to date."""
+BUFFER_MAX_ROBOTS = 64
+"""Up to this many robots steps are buffered (at most 256 x 5 x 64 floats, 650 kB)."""
 
 
 @dataclass
@@ -38,7 +38,12 @@ class Metrics:
 
 
 class MetricsTally:
-    """Brings ``metrics`` up to date from the states given to :meth:`add`, a chunk at a time.
+    """Brings ``metrics`` up to date from the states given to :meth:`add`.
+
+    Up to :data:`BUFFER_MAX_ROBOTS` robots the states are buffered and folded in a chunk
+    of steps at a time; above, each step is folded as it comes (numpy's per-call cost is
+    small against the work there, and copying into a buffer would only add to it). Both
+    go through :func:`fold`.
 
     Args:
         metrics: the accumulators to update (path length, tracking, peak speed).
@@ -48,18 +53,28 @@ class MetricsTally:
     def __init__(self, metrics: Metrics, x: FloatArray, y: FloatArray) -> None:
         n = x.size
         self._metrics = metrics
-        self._chunk = max(1, min(CHUNK_STEPS, CHUNK_VALUES // max(1, n)))
+        self._buffered = n <= BUFFER_MAX_ROBOTS
+        self._chunk = CHUNK_STEPS if self._buffered else 1
         # row 0 holds the position before the chunk; rows 1..k the buffered steps:
         # x, y, target x, target y, heading speed
-        self._rows = np.empty((self._chunk + 1, 5, n))
-        self._rows[0, 0] = x
-        self._rows[0, 1] = y
+        self._rows = np.empty((self._chunk + 1, 5, n)) if self._buffered else np.empty(0)
+        self._prev = (x, y)
+        if self._buffered:
+            self._rows[0, 0] = x
+            self._rows[0, 1] = y
         self._count = 0
 
     def add(self, x: FloatArray, y: FloatArray, target_x: FloatArray, target_y: FloatArray,
             v: FloatArray) -> None:
         """Count one step: positions (m), the controllers' targets (m) and heading speeds
-        (m/s) after it, arrays (N,) (copied: the caller may reuse them)."""
+        (m/s) after it, arrays (N,). Up to :data:`BUFFER_MAX_ROBOTS` robots they are copied;
+        above, ``x`` and ``y`` are kept until the next step, so they must be fresh arrays
+        each step (the worlds' state arrays are)."""
+        if not self._buffered:
+            px, py = self._prev
+            fold(self._metrics, px, py, x, y, target_x, target_y, v)
+            self._prev = (x, y)
+            return
         k = self._count + 1
         row = self._rows[k]
         row[0] = x
@@ -82,19 +97,31 @@ class MetricsTally:
         k = self._count
         if k == 0:
             return
-        m, rows = self._metrics, self._rows[:k + 1]
-        x, y = rows[:, 0], rows[:, 1]
-        step = np.hypot(x[1:] - x[:-1], y[1:] - y[:-1])
-        ex = x[1:] - rows[1:, 2]
-        ey = y[1:] - rows[1:, 3]
-        m.path_length[:] = _running_sum(m.path_length, step)
-        m.tracking_sq[:] = _running_sum(m.tracking_sq, ex * ex + ey * ey)
-        m.tracking_steps += k
-        np.maximum(m.max_speed, np.abs(rows[1:, 4]).max(axis=0), out=m.max_speed)
+        rows = self._rows[:k + 1]
+        fold(self._metrics, rows[:-1, 0], rows[:-1, 1], rows[1:, 0], rows[1:, 1], rows[1:, 2],
+             rows[1:, 3], rows[1:, 4])
         self._rows[0, :2] = rows[k, :2]
         self._count = 0
 
 
-def _running_sum(start: FloatArray, terms: FloatArray) -> FloatArray:
-    """``start + terms[0] + terms[1] + ...`` per column, added in row order."""
-    return np.add.accumulate(np.concatenate([start[None], terms]), axis=0)[-1]
+def fold(m: Metrics, px: FloatArray, py: FloatArray, x: FloatArray, y: FloatArray,
+         target_x: FloatArray, target_y: FloatArray, v: FloatArray) -> None:
+    """Add steps to ``m``: positions before (``px``, ``py``) and after (``x``, ``y``) each
+    step, m, the targets (m) and heading speeds (m/s) after it; arrays (N,) for one step or
+    (k, N) for k steps in order (summed in that order)."""
+    step = np.hypot(x - px, y - py)
+    ex = x - target_x
+    ey = y - target_y
+    squared = ex * ex + ey * ey
+    if step.ndim == 1:
+        m.path_length += step
+        m.tracking_sq += squared
+        m.tracking_steps += 1
+        np.maximum(m.max_speed, np.abs(v), out=m.max_speed)
+        return
+    m.path_length[:] = np.add.accumulate(np.concatenate([m.path_length[None], step]),
+                                         axis=0)[-1]
+    m.tracking_sq[:] = np.add.accumulate(np.concatenate([m.tracking_sq[None], squared]),
+                                         axis=0)[-1]
+    m.tracking_steps += step.shape[0]
+    np.maximum(m.max_speed, np.abs(v).max(axis=0), out=m.max_speed)
