@@ -148,15 +148,60 @@ def walk(root: Any, loc: Sequence[PathPart]) -> tuple[list[PathPart], Any]:
 # ---------------------------------------------------------------- one error -> one line
 
 
-def short(value: Any) -> str:
-    """A compact repr of an offending value."""
+def short(value: Any, limit: int = 80) -> str:
+    """A compact repr of an offending value, at most ``limit`` characters.
+
+    Only as much of the value is looked at as can be shown, so a huge or deeply nested
+    value (a billion-laughs expansion, a 10^6-item list) costs no more than a small one.
+    """
     if isinstance(value, dict):
-        text = "a mapping {" + ", ".join(map(str, value)) + "}"
-    elif isinstance(value, str):
-        text = repr(value)
+        parts: list[str] = []
+        size = 0
+        for key in value:
+            parts.append(_bounded_repr(key, limit) if not isinstance(key, str) else key[:limit])
+            size += len(parts[-1]) + 2
+            if size > limit:
+                break
+        text = "a mapping {" + ", ".join(parts) + "}"
     else:
-        text = repr(value)
-    return text if len(text) <= 80 else text[:77] + "..."
+        text = _bounded_repr(value, limit)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_REPR_DEPTH = 8
+"""Levels of nested lists and mappings shown by :func:`short` before ``...``."""
+
+
+def _bounded_repr(value: Any, budget: int, depth: int = 0) -> str:
+    """repr(value), cut off once about ``budget`` characters are written."""
+    if isinstance(value, list | tuple | dict):
+        if depth >= _REPR_DEPTH:
+            return "..."
+        is_dict = isinstance(value, dict)
+        opening, closing = ("{", "}") if is_dict else (("[", "]") if isinstance(value, list)
+                                                       else ("(", ")"))
+        parts: list[str] = []
+        size = 1
+        items: Iterable[Any] = value.items() if isinstance(value, dict) else value
+        for item in items:
+            if size > budget:
+                parts.append("...")
+                break
+            if is_dict:
+                key, val = item
+                part = (f"{_bounded_repr(key, budget - size, depth + 1)}: "
+                        f"{_bounded_repr(val, budget - size, depth + 1)}")
+            else:
+                part = _bounded_repr(item, budget - size, depth + 1)
+            parts.append(part)
+            size += len(part) + 2
+        return opening + ", ".join(parts) + closing
+    if isinstance(value, str | bytes):
+        return repr(value[: budget + 1])
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 256:
+        return f"<an integer of {value.bit_length()} bits>"
+    text = repr(value)
+    return text[: budget + 1]
 
 
 def _quoted(text: str) -> list[str]:

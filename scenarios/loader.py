@@ -9,14 +9,14 @@ the file, the field path, the value and what is allowed.
 from __future__ import annotations
 
 import copy
+import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import yaml
-
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.yamlio import parse_yaml
+from robotarena.scenarios.limits import MAX_FILE_BYTES
+from robotarena.scenarios.yamlio import YamlError, parse_yaml
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
@@ -74,24 +74,21 @@ def resolve_source(source: str | Path) -> Path:
 
 
 def read_raw(source: str | Path) -> tuple[dict[str, Any], str]:
-    """The scenario file's top-level mapping and the label used in messages (its path)."""
+    """The scenario file's top-level mapping and the label used in messages (its path).
+
+    The file is read once, at most :data:`~robotarena.scenarios.limits.MAX_FILE_BYTES`
+    of it; a YAML error names the line and column and shows the line with a caret.
+    """
     path = resolve_source(source)
     label = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(f"{label}: no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(f"{label}: is a directory, not a scenario file") from None
-    except UnicodeDecodeError:
-        raise ScenarioError(f"{label}: not a text (UTF-8) file") from None
-    except OSError as exc:
-        raise ScenarioError(f"{label}: cannot read: {exc.strerror}") from None
+    text = _read_text(path, label)
     try:
         data = parse_yaml(text)
-    except yaml.YAMLError as exc:
-        detail = " ".join(str(exc).split())
-        raise ScenarioError(f"{label}: not valid YAML: {detail}") from None
+    except YamlError as exc:
+        where = f"line {exc.line}, column {exc.column}: " if exc.line is not None else ""
+        snippet = exc.snippet(text)
+        raise ScenarioError(f"{label}: {where}not valid YAML: {exc.problem}"
+                            + (f"\n{snippet}" if snippet else "")) from None
     if data is None:
         raise ScenarioError(f"{label}: file is empty; a scenario is a mapping with name, "
                             "arena and robots")
@@ -101,6 +98,35 @@ def read_raw(source: str | Path) -> tuple[dict[str, Any], str]:
             f"...), got {type(data).__name__}"
         )
     return data, label
+
+
+def _read_text(path: Path, label: str) -> str:
+    """The file's text; ScenarioError when it is missing, too large or not UTF-8."""
+    try:
+        with path.open("rb") as stream:
+            size = os.fstat(stream.fileno()).st_size
+            if size > MAX_FILE_BYTES:
+                raise ScenarioError(_too_large(label, size))
+            data = stream.read(MAX_FILE_BYTES + 1)  # a pipe or device has no size to check
+    except FileNotFoundError:
+        raise ScenarioError(f"{label}: no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"{label}: is a directory, not a scenario file") from None
+    except OSError as exc:
+        raise ScenarioError(f"{label}: cannot read: {exc.strerror or exc}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ScenarioError(_too_large(label, len(data)))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise ScenarioError(f"{label}: not a text (UTF-8) file: byte 0x{data[exc.start]:02x} "
+                            f"on line {line} is not UTF-8") from None
+
+
+def _too_large(label: str, size: int) -> str:
+    return (f"{label}: the file has {size:,} bytes; allowed: at most {MAX_FILE_BYTES:,} bytes "
+            f"({MAX_FILE_BYTES // 2**20} MiB)")
 
 
 def base_dir_of(label: str) -> Path:
