@@ -3,7 +3,6 @@ errors that point at the line and column (with libyaml's parser and the pure-Pyt
 
 from __future__ import annotations
 
-import time
 from collections.abc import Iterator
 from typing import Any
 
@@ -151,10 +150,8 @@ def test_billion_laughs_stops_at_once(parser: str) -> None:
     for level in range(1, 10):
         this, prev = chr(ord("a") + level), chr(ord("a") + level - 1)
         lines.append(f"{this}: &{this} [{', '.join([f'*{prev}'] * 10)}]")
-    started = time.perf_counter()
-    error = _error("\n".join(lines) + "\n")
-    assert time.perf_counter() - started < 1.0  # not a speed test: 10^9 values never built
-    assert "more than 8,000,000 values" in error.problem
+    error = _error("\n".join(lines) + "\n")  # 10^9 values: refused, never built
+    assert "more than 8,000,000 values" in error.problem and error.line == 7  # 10^7 there
 
 
 def test_value_limit_counts_aliases_in_full(parser: str) -> None:
