@@ -71,8 +71,13 @@ class RobotSpec:
         and ``beta dt / Iz < 1``.
         """
         problems = []
+        moment = self.moment
+        if not 0.0 < moment < math.inf:
+            return [f"robot {self.name!r}: the moment of inertia Iz = M r^2/2 = "
+                    f"{self.mass:g}*{self.radius:g}^2/2 is {moment:g} in floating point; "
+                    "allowed: mass and radius whose Iz is a positive finite number"]
         lin = self.linear_friction * dt / self.mass
-        ang = self.angular_friction * dt / self.moment
+        ang = self.angular_friction * dt / moment
         if lin >= 1.0:
             problems.append(
                 f"robot {self.name!r}: b*dt/M = {self.linear_friction:g}*{dt:g}/{self.mass:g} = "

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +19,7 @@ from robotarena.scenarios.geometry import (
     disks_overlap_obstacle,
     overlapping_pairs,
 )
+from robotarena.scenarios.limits import MAX_ROBOTS, steps_problem
 from robotarena.scenarios.resolve import Placed
 
 MAX_REPORTED = 25
@@ -47,6 +49,16 @@ def _fmt(values: Sequence[float]) -> str:
     return "(" + ", ".join(f"{v:.6g}" for v in values) + ")"
 
 
+def _allowed_centres(r: float, w: float, h: float) -> str:
+    """Where the centre of a disk of radius ``r`` may be in a w x h arena, or why nowhere."""
+    if 2.0 * r > min(w, h):
+        side = "width" if 2.0 * r > w else "height"
+        return (f"a robot of radius {r:g} m (diameter {2.0 * r:g} m) does not fit: the arena's "
+                f"{side} is {w if side == 'width' else h:g} m; allowed: radius <= "
+                f"{min(w, h) / 2.0:g} m in this arena")
+    return f"allowed: {r:g} <= x <= {w - r:g} and {r:g} <= y <= {h - r:g}"
+
+
 def _capped(problems: list[Problem], kind: str) -> list[Problem]:
     if len(problems) <= MAX_REPORTED:
         return problems
@@ -60,6 +72,24 @@ def _where(placed: Placed, field: str, entries: Sequence[RobotEntry | GroupEntry
     if isinstance(entries[index], GroupEntry):
         return placed.source
     return f"{placed.source}.{field}" if field else placed.source
+
+
+def robot_count_problem(entries: Any) -> Problem | None:
+    """A Problem when the raw ``robots`` list holds more than MAX_ROBOTS robots, else None.
+
+    Works on the unvalidated data (a group counts as its ``count``), so a group of 10^7
+    robots is refused before anything is expanded or validated one by one.
+    """
+    if not isinstance(entries, list):
+        return None
+    total = 0
+    for entry in entries:
+        count = entry.get("count", 1) if isinstance(entry, dict) and "group" in entry else 1
+        total += count if isinstance(count, int) and count > 1 else 1
+    if total <= MAX_ROBOTS:
+        return None
+    return Problem("robots", f"{total:,} robots (group members counted) is too many; allowed: "
+                             f"at most {MAX_ROBOTS:,} robots in one scenario")
 
 
 def check_timing(
@@ -81,6 +111,9 @@ def check_timing(
             )
     if duration < dt:
         problems.append(Problem("duration", f"{duration:g} s is shorter than dt = {dt:g} s"))
+    too_long = steps_problem(duration, dt)
+    if too_long is not None:
+        problems.append(Problem("duration", too_long))
     if record_rate * dt > 1.0 + 1e-9:
         problems.append(
             Problem(
@@ -152,8 +185,8 @@ def _check_starts(
             Problem(
                 _where(p, "start", entries),
                 f"robot {p.robot.name!r} at {_fmt(p.robot.start[:2])} with radius "
-                f"{p.robot.radius:g} is not fully inside the {w:g} x {h:g} m arena; allowed: "
-                f"{r[i]:g} <= x <= {w - r[i]:g} and {r[i]:g} <= y <= {h - r[i]:g}",
+                f"{p.robot.radius:g} is not fully inside the {w:g} x {h:g} m arena; "
+                f"{_allowed_centres(float(r[i]), w, h)}",
             )
         )
     blocked = []
@@ -168,7 +201,8 @@ def _check_starts(
                 )
             )
     crowded = []
-    for i, j, d in overlapping_pairs(x, y, r):
+    pairs, found, complete = overlapping_pairs(x, y, r, MAX_REPORTED)
+    for i, j, d in pairs:
         a, b = placed[i], placed[j]
         crowded.append(
             Problem(
@@ -178,10 +212,16 @@ def _check_starts(
                 f"sum of radii {r[i] + r[j]:.4g} m",
             )
         )
+    if not complete:
+        more = f"at least {found - len(pairs)}" if found > len(pairs) else "possibly"
+        crowded.append(Problem("...", f"and {more} more overlapping robots (the check stops "
+                                      f"once {MAX_REPORTED} overlapping pairs are found)"))
+    elif found > len(pairs):
+        crowded.append(Problem("...", f"and {found - len(pairs)} more overlapping robots"))
     return (
         _capped(outside, "robots outside the arena")
         + _capped(blocked, "robots on obstacles")
-        + _capped(crowded, "overlapping robots")
+        + crowded
     )
 
 
@@ -210,8 +250,7 @@ def _check_waypoints(
             Problem(
                 path,
                 f"{what} {_fmt(pts[i])} is outside the {w:g} x {h:g} m arena for a robot of "
-                f"radius {r[i]:g}; allowed: {r[i]:g} <= x <= {w - r[i]:g} and "
-                f"{r[i]:g} <= y <= {h - r[i]:g}",
+                f"radius {r[i]:g}; {_allowed_centres(float(r[i]), w, h)}",
             )
         )
     blocked = []

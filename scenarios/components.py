@@ -19,11 +19,14 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     Discriminator,
     Field,
+    Strict,
+    StringConstraints,
     Tag,
     field_validator,
     model_validator,
 )
 
+from robotarena.scenarios import limits
 from robotarena.scenarios.control_config import (
     AngularSpeedConfig,
     ControlConfig,
@@ -51,6 +54,7 @@ from robotarena.scenarios.fields import (
     Size,
     StrictModel,
 )
+from robotarena.scenarios.shapes import convex_polygon_problem
 from robotarena.world.render_style import RenderStyle
 
 # the imported names are part of this module's interface too (re-exported)
@@ -103,6 +107,11 @@ __all__ = [
     "entry_kind",
 ]
 
+GroupName = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN,
+                                                       max_length=limits.max_group_name_length(1))]
+"""A group's name: short enough that its members' names ``<group>_000`` are valid names."""
+FrameSide = Annotated[int, Strict(), Field(ge=1, le=limits.MAX_FRAME_SIDE)]
+
 PHYSICAL_FIELDS = (
     "mass",
     "radius",
@@ -148,30 +157,16 @@ class CircleObstacle(StrictModel):
 
 
 class PolygonObstacle(StrictModel):
-    """A convex polygon, vertices in world coordinates (m), either orientation."""
+    """A convex polygon, vertices in world coordinates (m), either orientation, each once."""
 
     type: Literal["polygon"]
-    points: Annotated[list[Point], Field(min_length=3)]
+    points: Annotated[list[Point], Field(min_length=3, max_length=limits.MAX_POLYGON_POINTS)]
 
     @model_validator(mode="after")
     def _convex(self) -> PolygonObstacle:
-        pts = self.points
-        n = len(pts)
-        signs = set()
-        area2 = 0.0
-        for i in range(n):
-            (ax, ay), (bx, by), (cx, cy) = pts[i], pts[(i + 1) % n], pts[(i + 2) % n]
-            cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
-            if cross != 0.0:
-                signs.add(cross > 0)
-            area2 += ax * by - bx * ay
-        if abs(area2) <= 1e-12:
-            raise ValueError("polygon points enclose no area; give at least 3 non-collinear points")
-        if len(signs) > 1:
-            raise ValueError(
-                "polygon must be convex (the engine uses the convex hull); "
-                "split a concave shape into several convex polygons"
-            )
+        problem = convex_polygon_problem(self.points)
+        if problem:
+            raise ValueError(problem)
         return self
 
 
@@ -199,7 +194,8 @@ class ArenaConfig(StrictModel):
     """The walled rectangle [0, w] x [0, h] (m) and its static obstacles."""
 
     size: Size
-    obstacles: list[Obstacle] = Field(default_factory=list)
+    obstacles: Annotated[list[Obstacle], Field(max_length=limits.MAX_OBSTACLES)] = Field(
+        default_factory=list)
 
 
 # ---------------------------------------------------------------- robots
@@ -256,7 +252,8 @@ class RobotEntry(RobotOverrides):
 
     name: Name
     start: Pose
-    path: list[Point] = Field(default_factory=list)
+    path: Annotated[list[Point], Field(max_length=limits.MAX_WAYPOINTS)] = Field(
+        default_factory=list)
     color: Color | None = None
 
 
@@ -338,11 +335,18 @@ class GroupEntry(RobotOverrides):
     next palette colour.
     """
 
-    group: Name
-    count: PositiveInt
+    group: GroupName
+    count: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_ROBOTS)]
     layout: Layout
     goals: Goals | None = None
     color: Color | None = None
+
+    @model_validator(mode="after")
+    def _member_names_fit(self) -> GroupEntry:
+        problem = limits.group_name_problem(self.group, self.count)
+        if problem:
+            raise ValueError(problem)
+        return self
 
 
 def entry_kind(value: Any) -> str:
@@ -374,8 +378,8 @@ class RenderConfig(StrictModel):
     whether planned ``paths`` and moving ``targets`` are drawn, and a ``legend`` of the
     marks. Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
-    fps: Positive = _STYLE.fps
-    size: tuple[PositiveInt, PositiveInt] = _STYLE.size
+    fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = _STYLE.fps
+    size: tuple[FrameSide, FrameSide] = _STYLE.size
     background: Color = _STYLE.background
     trail: NonNegative = _STYLE.trail
     flash: NonNegative = _STYLE.flash

@@ -19,6 +19,7 @@ from pydantic import BaseModel, Tag, ValidationError
 
 from robotarena.scenarios.checks import CrossCheckError
 from robotarena.scenarios.components import COLOR_PATTERN, NAME_PATTERN
+from robotarena.scenarios.limits import MAX_NAME_LENGTH
 
 PathPart = str | int
 
@@ -39,6 +40,8 @@ def format_path(parts: Sequence[PathPart]) -> str:
     """``('robots', 2, 'control')`` -> ``robots[2].control``."""
     text = ""
     for part in parts:
+        if not isinstance(part, int) and not (isinstance(part, str) and part.isprintable()):
+            part = repr(part)  # a key with a line break or a tab must not split the message
         text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else part)
     return text
 
@@ -158,7 +161,8 @@ def short(value: Any, limit: int = 80) -> str:
         parts: list[str] = []
         size = 0
         for key in value:
-            parts.append(_bounded_repr(key, limit) if not isinstance(key, str) else key[:limit])
+            plain = isinstance(key, str) and key.isprintable()
+            parts.append(key[:limit] if plain else _bounded_repr(key, limit))
             size += len(parts[-1]) + 2
             if size > limit:
                 break
@@ -261,7 +265,9 @@ def describe(err: dict[str, Any], parent: Any, tp: Any, key: PathPart | None) ->
         pattern = ctx.get("pattern", "")
         return PATTERN_TEXT.get(pattern, f"must match the pattern {pattern}") + got
     if kind == "string_too_long":
-        return f"must be at most {ctx.get('max_length')} characters" + got
+        why = (f" (its members are named '<group>_000', ..., and a name has at most "
+               f"{MAX_NAME_LENGTH} characters)") if key == "group" else ""
+        return f"must be at most {ctx.get('max_length')} characters{why}" + got
     if kind == "literal_error":
         options = _quoted(str(ctx.get("expected", "")))
         hint = did_you_mean(str(err.get("input")), options)

@@ -10,6 +10,8 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints
 
+from robotarena.scenarios import limits
+
 COLOR_PATTERN = r"^#[0-9a-fA-F]{6}$"
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
 
@@ -22,7 +24,8 @@ Pose = tuple[Number, Number, Number]
 Size = tuple[Positive, Positive]
 Region = tuple[Point, Point]
 Color = Annotated[str, Strict(), StringConstraints(pattern=COLOR_PATTERN)]
-Name = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN, max_length=64)]
+Name = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN,
+                                                  max_length=limits.MAX_NAME_LENGTH)]
 
 class StrictModel(BaseModel):
     """Base of every scenario model: unknown keys and NaN/inf are errors; instances are frozen."""

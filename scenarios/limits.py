@@ -87,13 +87,6 @@ def steps_problem(duration: float, dt: float) -> str | None:
             f"{MAX_STEPS:,} steps (duration <= {MAX_STEPS * dt:g} s at this dt)")
 
 
-def fps_problem(fps: float) -> str | None:
-    """Why ``fps`` (frames per simulated second) is out of bounds, or None."""
-    if MIN_FPS <= fps <= MAX_FPS:
-        return None
-    return f"{fps:g} frames per second is not allowed; allowed: {MIN_FPS:g} <= fps <= {MAX_FPS:g}"
-
-
 def frames_problem(duration: float, fps: float) -> str | None:
     """Why ``duration`` s at ``fps`` is too many frames, or None."""
     frames = duration * fps
@@ -109,3 +102,14 @@ def frame_size_problem(size: tuple[int, int]) -> str | None:
         return None
     return (f"a {size[0]} x {size[1]} px frame is not allowed; allowed: 1 to "
             f"{MAX_FRAME_SIDE} px per side")
+
+
+def limits_text() -> str:
+    """The limits that are not bounds of a single field, in one sentence (for the schema)."""
+    return (f"Limits beyond the field bounds: the file at most {MAX_FILE_BYTES // 2**20} MiB, "
+            f"YAML nested at most {MAX_YAML_DEPTH} levels and at most {MAX_YAML_NODES:,} values "
+            f"(each use of an alias counted in full); at most {MAX_ROBOTS:,} robots with group "
+            f"members counted; duration / dt at most {MAX_STEPS:,} steps; a video or frame "
+            f"sequence at most {MAX_FRAMES:,} frames (duration * fps); a group name short "
+            f"enough that '<group>_000' ... (more digits past 1000 members) has at most "
+            f"{MAX_NAME_LENGTH} characters.")

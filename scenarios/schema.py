@@ -18,7 +18,14 @@ from typing import Annotated, Any
 import yaml
 from pydantic import Field, PrivateAttr, Strict, model_validator
 
-from robotarena.scenarios.checks import CrossCheckError, Problem, check_robots, check_timing
+from robotarena.scenarios import limits
+from robotarena.scenarios.checks import (
+    CrossCheckError,
+    Problem,
+    check_robots,
+    check_timing,
+    robot_count_problem,
+)
 from robotarena.scenarios.components import (
     AngularSpeedConfig,
     ArenaConfig,
@@ -112,18 +119,27 @@ class Scenario(StrictModel):
 
     name: Name
     description: str = ""
-    dt: Positive = 0.001
+    dt: Annotated[float, Strict(), Field(ge=limits.MIN_DT, le=limits.MAX_DT)] = 0.001
     control_dt: Positive | None = None
     duration: Positive = 20.0
     seed: Annotated[int, Strict(), Field(ge=0)] = 0
     arena: ArenaConfig
     defaults: RobotDefaults = Field(default_factory=RobotDefaults)
-    robots: Annotated[list[RobotOrGroup], Field(min_length=1)]
+    robots: Annotated[list[RobotOrGroup], Field(min_length=1, max_length=limits.MAX_ROBOTS)]
     record: RecordConfig = Field(default_factory=RecordConfig)
     render: RenderConfig = Field(default_factory=RenderConfig)
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
     _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _count_robots_first(cls, data: Any) -> Any:
+        # before pydantic validates (and the groups expand) every one of 10^7 robots
+        problem = robot_count_problem(data.get("robots") if isinstance(data, dict) else None)
+        if problem is not None:
+            raise CrossCheckError([problem])
+        return data
 
     @model_validator(mode="after")
     def _cross_check(self) -> Scenario:

@@ -202,7 +202,7 @@ def test_cli_run_with_set_overrides(tmp_path: Path) -> None:
         (["--set", "defaults.mas=2"], "mass"),
         (["--set", "defaults.mass=-1"], "defaults.mass"),
         (["--model", "quantum"], "analytic"),
-        (["--set", "dt=0.5"], "unstable"),
+        (["--set", "dt=0.05"], "unstable"),
     ],
 )
 def test_cli_run_bad_input_exits_2_and_writes_nothing(

@@ -144,13 +144,13 @@ SCHEMA_ERRORS = [
     (["defaults"], {"linear_friction": -0.5}, ["defaults.linear_friction", "must be >= 0"]),
     (["defaults"], {"grip": float("nan")}, ["defaults.grip", "finite number", "nan"]),
     (["dt"], float("inf"), ["dt", "finite number"]),
-    (["dt"], 0.0, ["dt: must be > 0"]),
+    (["dt"], 0.0, ["dt: must be >= 1e-06", "got 0.0"]),
     (["duration"], "10", ["duration", "must be a number", "'10'"]),
     (["duration"], True, ["duration", "must be a number"]),
     (["seed"], 1.5, ["seed", "must be an integer"]),
     (["seed"], -1, ["seed", "must be >= 0"]),
     (["record"], {"rate": 0}, ["record.rate", "must be > 0"]),
-    (["render"], {"fps": -30}, ["render.fps", "must be > 0"]),
+    (["render"], {"fps": -30}, ["render.fps", "must be >= 0.1"]),
     (["render"], {"background": "white"}, ["render.background", "#rrggbb", "'white'"]),
     (["robots", 1, "start"], [1.0, 1.0], ["robots[1].start", "exactly 3 items", "got 2"]),
     (["robots", 1, "path"], [[1.0, 1.0, 1.0]], ["robots[1].path[0]", "exactly 2 items"]),
@@ -205,7 +205,7 @@ def test_several_problems_are_reported_at_once(write_scenario: Writer) -> None:
     data["robots"][0]["mass"] = -2.0
     message = errors_of(data, write_scenario)
     assert len(message.splitlines()) == 3
-    assert "dt: must be > 0" in message and "robots[0].mass" in message
+    assert "dt: must be >= 1e-06" in message and "robots[0].mass" in message
 
 
 # ---------------------------------------------------------------- physical checks
@@ -226,6 +226,10 @@ PHYSICAL_ERRORS = [
     (["robots", 1, "name"], "a", ["robots[1].name", "'a' is already used by robots[0].name"]),
     (["robots", 1, "name"], "wall", ["robots[1].name", "'wall' is reserved"]),
     (["record"], {"rate": 5000.0}, ["record.rate", "faster than the simulation step"]),
+    (["robots", 0, "radius"], 5.0,
+     ["robots[0].start", "radius 5 m (diameter 10 m) does not fit", "allowed: radius <= 2 m"]),
+    (["robots", 0, "radius"], 1e-200, ["robots[0]", "Iz = M r^2/2", "is 0 in floating point"]),
+    (["robots", 0, "mass"], 5e-324, ["robots[0]", "Iz = M r^2/2", "is 0 in floating point"]),
 ]
 
 

@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.limits import frames_problem
 
 EXIT_CODES = {"failed": 1, "diverged": 3, "interrupted": 130}
 """Exit status of ``run`` per run status (0 for completed, timed_out and stalled)."""
@@ -54,6 +55,10 @@ def register(app: typer.Typer) -> None:
             check_fps(fps)
         with blame_duration(duration):
             loaded = load_scenario(scenario, overrides)
+        if video or frames:  # refuse a video of millions of frames before running
+            too_many = frames_problem(loaded.duration, fps or loaded.render.fps)
+            if too_many:
+                raise UserError(f"--video/--frames (--fps or render.fps): {too_many}")
         target = out if out is not None else default_run_dir(loaded.name)
         result = run_scenario(loaded, target, model=model, force=force, progress=progress)
         run_info = result.summary["run"]

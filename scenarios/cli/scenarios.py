@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.limits import limits_text
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
@@ -26,7 +27,8 @@ def scenario_json_schema() -> dict[str, Any]:
         "$schema": JSON_SCHEMA_DIALECT,
         "title": "robotarena scenario",
         "description": "A robotarena scenario file (YAML). Units SI; world origin at the "
-        "arena's lower-left corner, x right, y up, theta counter-clockwise from +x.",
+        "arena's lower-left corner, x right, y up, theta counter-clockwise from +x. "
+        + limits_text(),
         **{k: v for k, v in schema.items() if k not in ("title", "description")},
     }
 

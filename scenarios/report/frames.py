@@ -22,6 +22,7 @@ import numpy as np
 import typer
 
 from robotarena.scenarios.errors import StoppedError, UserError
+from robotarena.scenarios.limits import frame_size_problem
 from robotarena.scenarios.report.options import (
     MAX_FPS,
     MIN_FPS,
@@ -181,6 +182,8 @@ def render_run(
         check_fps(fps)
     if size is not None and (len(size) != 2 or min(size) <= 0):
         raise UserError(f"--size {size!r} is not allowed; use WxH with positive integers")
+    if size is not None and frame_size_problem(size):
+        raise UserError(f"--size: {frame_size_problem(size)}")
     recording = RunRecording(run_dir)
     style = recording.style(fps, size)
     if fps is None and not MIN_FPS <= style.fps <= MAX_FPS:

@@ -9,23 +9,16 @@ from __future__ import annotations
 import math
 import re
 
+from robotarena.scenarios import limits
 from robotarena.scenarios.errors import UserError
 
 FORMATS = ("mp4", "gif", "png")
 """Output formats of a rendered run: a video (mp4, gif) or frames (png)."""
 _SIZE_RE = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
 
-MIN_FPS = 0.1
-"""Fewest frames per simulated second (one frame per 10 s)."""
-
-MAX_FPS = 1000.0
-"""Most frames per simulated second."""
-
-MAX_FRAMES = 1_000_000
-"""Most frames one rendering writes (600 s at 1000 fps; about 10 hours at 30 fps)."""
-
-MAX_SIDE = 8192
-"""Largest frame width or height, px (an 8192 x 8192 frame is 256 MiB of pixels)."""
+# the bounds are the scenario format's (one source for the schema and the command line)
+MIN_FPS, MAX_FPS, MAX_FRAMES, MAX_SIDE = limits.MIN_FPS, limits.MAX_FPS, limits.MAX_FRAMES, (
+    limits.MAX_FRAME_SIDE)
 
 
 def parse_size(text: str) -> tuple[int, int]:
