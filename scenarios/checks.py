@@ -161,11 +161,17 @@ def _check_names(placed: list[Placed], entries: Sequence[RobotEntry | GroupEntry
 def _check_stability(placed: list[Placed], dt: float) -> list[Problem]:
     problems = []
     checked: set[str] = set()
+    stable: set[tuple[float, ...]] = set()  # parameters already found stable at this dt
     for p in placed:
-        if p.source in checked:  # a group's members share their parameters
+        robot = p.robot
+        params = (robot.mass, robot.radius, robot.linear_friction, robot.angular_friction)
+        if p.source in checked or params in stable:  # a group's members share parameters
             continue
         checked.add(p.source)
-        problems += [Problem(p.source, text) for text in p.robot.spec().stability_problems(dt)]
+        found = robot.spec().stability_problems(dt)
+        if not found:
+            stable.add(params)
+        problems += [Problem(p.source, text) for text in found]
     return problems
 
 

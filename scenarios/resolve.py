@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -73,6 +74,19 @@ class ResolvedRobot:
             name=self.name,
             color=self.color,
         )
+
+    def entry_fields(self, fields: Iterable[str]) -> dict[str, Any] | None:
+        """The values of a complete ``RobotEntry`` with these field names (``control`` as
+        the model, unlimited ``max_*`` as None), or None if one has no value here."""
+        values: dict[str, Any] = {}
+        for name in fields:
+            if not hasattr(self, name):
+                return None
+            value = getattr(self, name)
+            if name in ("max_force", "max_torque") and math.isinf(value):
+                value = None
+            values[name] = value
+        return values
 
     def to_entry(self) -> dict[str, Any]:
         """The robot as a plain, complete ``robots`` entry (JSON/YAML types)."""

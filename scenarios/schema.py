@@ -15,7 +15,6 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-import yaml
 from pydantic import Field, PrivateAttr, Strict, model_validator
 
 from robotarena.scenarios import limits
@@ -56,6 +55,7 @@ from robotarena.scenarios.resolve import (
     ResolvedRobot,
     resolve_entries,
 )
+from robotarena.scenarios.yamldump import dump_scenario
 
 __all__ = [
     "AngularSpeedConfig",
@@ -81,33 +81,6 @@ __all__ = [
 ]
 
 
-_SafeDumper: type[yaml.SafeDumper] = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-"""libyaml's emitter when PyYAML has it (about 3x faster for 1000-robot scenarios)."""
-
-
-class _FlowDumper(_SafeDumper):  # type: ignore[valid-type,misc]
-    """Writes lists of numbers (poses, points) and mappings of scalars (gains) on one line."""
-
-
-def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
-    flat = all(isinstance(v, int | float | str | bool) or v is None for v in data)
-    points = all(
-        isinstance(v, list) and all(isinstance(c, int | float) for c in v) for v in data
-    )
-    return dumper.represent_sequence(
-        "tag:yaml.org,2002:seq", data, flow_style=bool(data) and (flat or points)
-    )
-
-
-def _represent_dict(dumper: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
-    flat = all(isinstance(v, int | float | str | bool) or v is None for v in data.values())
-    return dumper.represent_mapping(
-        "tag:yaml.org,2002:map", data, flow_style=bool(data) and flat and len(data) <= 8
-    )
-
-
-_FlowDumper.add_representer(list, _represent_list)
-_FlowDumper.add_representer(dict, _represent_dict)
 
 
 class Scenario(StrictModel):
@@ -210,18 +183,29 @@ class Scenario(StrictModel):
         return ordered
 
     def resolved(self) -> Scenario:
-        """This scenario in resolved form (only plain, complete robot entries)."""
-        out = Scenario.model_validate(self.resolved_dict())
-        out._controller_sources = self._controller_sources
-        return out
+        """This scenario in resolved form (only plain, complete robot entries).
+
+        Equal to ``Scenario.model_validate(self.resolved_dict())``, but assembled from this
+        scenario's validated and checked parts instead of validating and checking every
+        robot a second time (which took seconds for 10,000 robots).
+        """
+        placed = self._placed()
+        names = list(RobotEntry.model_fields)
+        entries = []
+        for p in placed:
+            values = p.robot.entry_fields(names)
+            if values is None:  # a field the resolved robot does not carry: validate
+                out = Scenario.model_validate(self.resolved_dict())
+                out._controller_sources = self._controller_sources
+                return out
+            entries.append(RobotEntry.model_construct(**values))
+        fields = {name: getattr(self, name) for name in type(self).model_fields}
+        fields["robots"] = entries
+        result = Scenario.model_construct(**fields)
+        result._placed_cache = [Placed(p.robot, f"robots[{k}]") for k, p in enumerate(placed)]
+        result._controller_sources = self._controller_sources
+        return result
 
     def to_yaml(self) -> str:
         """The resolved scenario as YAML; loading it gives an equal, resolved Scenario."""
-        return yaml.dump(
-            self.resolved_dict(),
-            Dumper=_FlowDumper,
-            sort_keys=False,
-            allow_unicode=True,
-            width=120,
-        )
-
+        return dump_scenario(self.resolved_dict())
