@@ -48,25 +48,29 @@ def test_engine_agrees_for_several_robots_and_start_poses() -> None:
     assert arena.contacts.a.size == 0
 
 
-def _push(force: float, grip: float, seconds: float = 3.0) -> EngineCart:
-    cart = EngineCart(1.0, 0.15, 0.8, 0.8, grip=grip)
+def _push(force: float, grip: float, seconds: float = 3.0, mass: float = 1.0) -> EngineCart:
+    cart = EngineCart(mass, 0.15, 0.8, 0.8, grip=grip)
     for _ in range(round(seconds / DT)):
         cart.evaluate(DT, 0.0, 0.0, external_force=(0.0, force))  # sideways: heading is +x
     return cart
 
 
-@pytest.mark.parametrize("grip", [0.3, 0.8])
-def test_sideways_push_below_grip_holds(grip: float) -> None:
-    cart = _push(0.95 * grip * GRAVITY, grip)
+GRIPS = [(0.3, 1.0), (0.8, 1.0), (0.8, 2.5)]
+"""(grip, mass kg): the limit is grip M g, so one case has M != 1."""
+
+
+@pytest.mark.parametrize(("grip", "mass"), GRIPS)
+def test_sideways_push_below_grip_holds(grip: float, mass: float) -> None:
+    cart = _push(0.95 * grip * mass * GRAVITY, grip, mass=mass)
     assert np.hypot(cart.x, cart.y) < 1e-3
 
 
-@pytest.mark.parametrize("grip", [0.3, 0.8])
-def test_sideways_push_above_grip_slides_at_the_coulomb_rate(grip: float) -> None:
-    force = 1.5 * grip * GRAVITY + 1.0
+@pytest.mark.parametrize(("grip", "mass"), GRIPS)
+def test_sideways_push_above_grip_slides_at_the_coulomb_rate(grip: float, mass: float) -> None:
+    force = 1.5 * grip * mass * GRAVITY + 1.0
     seconds = 3.0
-    cart = _push(force, grip, seconds)
-    expected_accel = force - grip * GRAVITY  # M = 1 kg
+    cart = _push(force, grip, seconds, mass=mass)
+    expected_accel = (force - grip * mass * GRAVITY) / mass
     measured_accel = cart.lateral_speed / seconds
     assert measured_accel == pytest.approx(expected_accel, rel=0.02)
     assert cart.y == pytest.approx(0.5 * expected_accel * seconds**2, rel=0.02)

@@ -118,6 +118,23 @@ def test_stalled_target_is_held_and_slow_progress_is_not_a_stall() -> None:
     assert held is not None and (xt[0], yt[0]) == held  # type: ignore[index]
 
 
+def test_creeping_slower_than_progress_distance_per_timeout_is_a_stall() -> None:
+    # 1 cm/s toward the goal: every step is closer, but 1 cm (progress_distance) takes
+    # 1 s, longer than stall_timeout = 0.5 s, so the robot stalls; it must not count each
+    # 0.1 mm gain as progress
+    dt = 0.01
+    path = Path2D(1.0, 2.0, 2.0, 0.01, stall_timeout=0.5, progress_distance=0.01)
+    path.set_paths([[(1.0, 0.0)]])
+    path.start((0.0, 0.0))
+    stalled_at = None
+    for k in range(100):
+        path.evaluate(dt, (np.array([0.01 * dt * k]), np.zeros(1), 0.0))
+        if stalled_at is None and path.newly_stalled[0]:
+            stalled_at = k
+    assert path.status.tolist() == [Path2D.STALLED]
+    assert stalled_at is not None and 0.5 <= stalled_at * dt <= 0.52
+
+
 def test_progress_resets_on_new_waypoint() -> None:
     path = Path2D(1.0, 2.0, 2.0, 0.05, stall_timeout=0.3)
     path.set_paths([[(0.0, 0.0), (0.0, 0.0), (0.0, 0.0)]])

@@ -184,6 +184,21 @@ def test_a_diverged_run_exits_3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     assert code == 3 and out.startswith("diverged: ") and "left the arena" in err
 
 
+def test_leaving_a_wide_arena_through_its_top_is_divergence(tmp_path: Path) -> None:
+    # 4 m wide, 1 m high: y = 2.5 m is outside although it is less than the width
+    scenario = load_scenario({"name": "wide", "duration": 1.0, "arena": {"size": [4.0, 1.0]},
+                              "robots": [{"name": "r", "start": [0.5, 0.5, 0.0],
+                                          "path": [[3.5, 0.5]]}]})
+
+    def lift(sim: Simulation) -> None:
+        if sim.steps == 100:
+            sim.world.robots.bodies[0].position = (2.0, 2.5)  # type: ignore[union-attr]
+
+    result = run_scenario(scenario, tmp_path / "run", on_step=lift)
+    assert result.status == "diverged"
+    assert "left the arena at (2, 2.5) m at step 101" in result.message
+
+
 def test_cli_run_with_set_overrides(tmp_path: Path) -> None:
     out = tmp_path / "run"
     proc = _cli("run", "seed_trajectory", "--out", str(out), "--duration", "1",
