@@ -21,6 +21,7 @@ from robotarena.scenarios.geometry import (
 )
 from robotarena.scenarios.limits import MAX_ROBOTS, steps_problem
 from robotarena.scenarios.resolve import Placed
+from robotarena.scenarios.robot_errors import robots_text, stability_groups
 
 MAX_REPORTED = 25
 """At most this many problems of one kind are listed; the rest are counted."""
@@ -159,20 +160,32 @@ def _check_names(placed: list[Placed], entries: Sequence[RobotEntry | GroupEntry
 
 
 def _check_stability(placed: list[Placed], dt: float) -> list[Problem]:
+    """One problem per distinct reason, naming every entry and robot it holds for."""
+    firsts: dict[str, int] = {}  # one robot per entry: a group's members share parameters
+    for i, p in enumerate(placed):
+        firsts.setdefault(p.source, i)
+    sources = list(firsts)
+    specs = [placed[firsts[source]].robot.spec() for source in sources]
     problems = []
-    checked: set[str] = set()
-    stable: set[tuple[float, ...]] = set()  # parameters already found stable at this dt
-    for p in placed:
-        robot = p.robot
-        params = (robot.mass, robot.radius, robot.linear_friction, robot.angular_friction)
-        if p.source in checked or params in stable:  # a group's members share parameters
-            continue
-        checked.add(p.source)
-        found = robot.spec().stability_problems(dt)
-        if not found:
-            stable.add(params)
-        problems += [Problem(p.source, text) for text in found]
+    for members, reason in stability_groups(specs, dt):
+        chosen = {sources[k] for k in members}
+        names = [p.robot.name for p in placed if p.source in chosen]
+        problems.append(Problem(_entry_list([sources[k] for k in members]),
+                                f"{robots_text(names)}: {reason}"))
     return problems
+
+
+def _entry_list(sources: Sequence[str]) -> str:
+    """``robots[0..11]`` for a run of entries, ``robots[0..3], robots[7]`` otherwise."""
+    indices = [int(s[len("robots[") : -1]) for s in sources]
+    runs: list[list[int]] = []
+    for i in indices:
+        if runs and i == runs[-1][-1] + 1:
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    return ", ".join(f"robots[{r[0]}]" if len(r) == 1 else f"robots[{r[0]}..{r[-1]}]"
+                     for r in runs)
 
 
 def _check_starts(

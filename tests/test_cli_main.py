@@ -43,3 +43,25 @@ def test_help_and_list_import_none_of_the_heavy_modules(args: list[str]) -> None
 def test_validate_imports_the_format_but_not_the_engine_or_the_outputs() -> None:
     assert loaded_by(["validate", "crossing"]) == [
         "numpy", "robotarena.scenarios.components", "robotarena.scenarios.schema"]
+
+
+def test_every_help_text_survives_the_help_renderer() -> None:
+    """typer renders help through rich, which eats ``[default: ...]`` as markup and left
+    "time ." behind: no help text may hold an unescaped '[' that starts a tag, and no
+    rendered --help may show a space before a full stop or comma."""
+    import re
+
+    import typer
+    from typer.testing import CliRunner
+
+    from robotarena.scenarios.cli.main import app
+
+    group = typer.main.get_command(app)
+    assert isinstance(group, typer.core.TyperGroup)
+    tag = re.compile(r"(?<!\\)\[[A-Za-z/@#]")
+    runner = CliRunner()
+    for name, command in group.commands.items():
+        texts = [command.help or ""] + [getattr(p, "help", None) or "" for p in command.params]
+        assert not [t for t in texts if tag.search(t)], name
+        shown = runner.invoke(app, [name, "--help"], env={"COLUMNS": "200"}).output
+        assert "Usage:" in shown and not re.search(r"\w \.|\w ,", shown), (name, shown)

@@ -34,8 +34,8 @@ def register(app: typer.Typer) -> None:
     @app.command("bench")
     def bench(
         robots: Annotated[str | None, typer.Option(
-            help="Robot counts to measure, comma separated [default: 1,10,100,1000,10000; "
-                 "none with --commands].")] = None,
+            help="Robot counts to measure, comma separated (default: 1,10,100,1000,10000; "
+                 "none with --commands).")] = None,
         seconds: Annotated[float, typer.Option(
             help="Wall time of each measurement, s (at least one step is run).")] = 0.4,
         repeats: Annotated[int, typer.Option(

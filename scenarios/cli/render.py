@@ -17,10 +17,10 @@ def register(app: typer.Typer) -> None:
     def render(
         run_dir: Annotated[Path, typer.Argument(help="Run directory written by `robotarena run`.")],
         fps: Annotated[float | None, typer.Option(
-            "--fps", help="Frames per second of simulated time [default: the scenario's]."
+            "--fps", help="Frames per second of simulated time (default: the scenario's)."
         )] = None,
         size: Annotated[str | None, typer.Option(
-            "--size", help="Image size WxH in pixels, e.g. 800x600 [default: the scenario's]."
+            "--size", help="Image size WxH in pixels, e.g. 800x600 (default: the scenario's)."
         )] = None,
         fmt: Annotated[str, typer.Option(
             "--format", help=f"Output: {' | '.join(FORMATS)} (png writes frames/*.png)."
@@ -35,7 +35,7 @@ def register(app: typer.Typer) -> None:
             "--to", help="End at this simulated time, s."
         )] = None,
         out: Annotated[Path | None, typer.Option(
-            "--out", help="Directory for the output [default: RUN_DIR]."
+            "--out", help="Directory for the output (default: RUN_DIR)."
         )] = None,
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     ) -> None:
@@ -58,10 +58,10 @@ def register(app: typer.Typer) -> None:
             help="Run directory (or a `robotarena compare` output directory)."
         )],
         out: Annotated[Path | None, typer.Option(
-            "--out", help="HTML file to write [default: RUN_DIR/report.html]."
+            "--out", help="HTML file to write (default: RUN_DIR/report.html)."
         )] = None,
     ) -> None:
-        """Write a self-contained report.html (plots and frames embedded) for RUN_DIR."""
+        """Write report.html for RUN_DIR: plots and frames embedded, its video linked beside."""
         from robotarena.scenarios.api import write_report
 
         typer.echo(f"report: {write_report(run_dir, out)}")

@@ -42,6 +42,7 @@ from robotarena.control import normalize_angle
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.compare.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
 from robotarena.scenarios.run.runner import versions as run_versions
 from robotarena.scenarios.run.simulation import Simulation, build_world
@@ -118,11 +119,10 @@ def parse_dts(text: str) -> list[float]:
 def check_dts(dts: Sequence[float], specs: Sequence[RobotSpec], duration: float) -> None:
     """UserError when a dt makes a robot's friction update unstable or the run too big."""
     for dt in dts:
-        for spec in specs:
-            try:
-                spec.check_stable(dt)
-            except ValueError as exc:
-                raise UserError(f"--dt {dt!r}: {exc}") from None
+        try:
+            check_all_stable(specs, dt)
+        except ValueError as exc:
+            raise UserError(f"--dt {dt!r}: {exc}") from None
         samples = max(1, round(duration / dt)) * len(specs)
         if samples > MAX_SAMPLES:
             raise UserError(

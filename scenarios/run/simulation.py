@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from robotarena.control import Path2D
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
@@ -88,8 +89,7 @@ class Simulation:
         self.robots = scenario.robots_resolved()
         self.names = [r.name for r in self.robots]
         self.specs = [r.spec() for r in self.robots]
-        for spec in self.specs:
-            spec.check_stable(self.dt)
+        check_all_stable(self.specs, self.dt)  # one message per reason, with its robots
         self.n = len(self.robots)
         self.starts = np.array([r.start for r in self.robots], dtype=np.float64).reshape(-1, 3)
         self.radius = np.array([s.radius for s in self.specs])
