@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -113,6 +114,19 @@ class ArenaInfo:
         return ArenaInfo((float(size[0]), float(size[1])), np.zeros((0, 3)), np.zeros((0, 5)),
                          np.zeros(0, np.int64), np.zeros(0, np.int64))
 
+    @cached_property
+    def _surfaces(self) -> tuple[FloatArray, IntArray, FloatArray, IntArray]:
+        """Every surface as a thick segment (a circle is a zero-length one): the obstacles'
+        rows and codes, then the same with the four walls appended."""
+        circles = np.column_stack((self.circles[:, :2], self.circles[:, :2], self.circles[:, 2]))
+        rows = np.concatenate((circles.reshape(-1, 5), self.edges.reshape(-1, 5)))
+        codes = np.concatenate((self.circle_code, self.edge_code)).astype(np.int64)
+        w, h = self.size
+        border = np.array([[0, 0, w, 0, 0], [w, 0, w, h, 0], [w, h, 0, h, 0], [0, h, 0, 0, 0]],
+                          dtype=np.float64)
+        return (rows, codes, np.concatenate((rows, border)),
+                np.concatenate((codes, np.full(4, WALL_CODE, np.int64))))
+
     def nearest_surface(self, x: ArrayLike, y: ArrayLike, walls: bool = True
                         ) -> tuple[FloatArray, FloatArray, FloatArray, IntArray]:
         """For N points (m), the nearest point on an obstacle (or wall) surface.
@@ -131,49 +145,28 @@ class ArenaInfo:
         px_ = np.asarray(x, dtype=np.float64).reshape(-1, 1)
         py_ = np.asarray(y, dtype=np.float64).reshape(-1, 1)
         n = px_.shape[0]
-        cand_x, cand_y, cand_d, cand_c = [], [], [], []
-        if self.circles.shape[0]:
-            cx, cy, r = self.circles[:, 0], self.circles[:, 1], self.circles[:, 2]
-            dx, dy = px_ - cx, py_ - cy
-            dist = np.hypot(dx, dy)
-            scale = r / np.where(dist > 0.0, dist, 1.0)
-            cand_x.append(cx + dx * scale + (dist == 0.0) * r)
-            cand_y.append(cy + dy * scale)
-            cand_d.append(dist - r)
-            cand_c.append(np.broadcast_to(self.circle_code, dist.shape))
-        edges = self.edges
+        rows, codes, with_walls, wall_codes = self._surfaces
         if walls:
-            w, h = self.size
-            border = np.array([[0, 0, w, 0, 0], [w, 0, w, h, 0], [w, h, 0, h, 0],
-                               [0, h, 0, 0, 0]], dtype=np.float64)
-            edges = np.concatenate([edges, border])
-            codes = np.concatenate([self.edge_code, np.full(4, WALL_CODE, np.int64)])
-        else:
-            codes = self.edge_code
-        if edges.shape[0]:
-            ax, ay, bx, by, r = (edges[:, i] for i in range(5))
-            ex, ey = bx - ax, by - ay
-            length2 = ex * ex + ey * ey
-            s = ((px_ - ax) * ex + (py_ - ay) * ey) / np.where(length2 > 0, length2, 1.0)
-            np.clip(s, 0.0, 1.0, out=s)
-            qx, qy = ax + s * ex, ay + s * ey
-            dx, dy = px_ - qx, py_ - qy
-            dist = np.hypot(dx, dy)
-            scale = r / np.where(dist > 0.0, dist, 1.0)
-            cand_x.append(qx + dx * scale)
-            cand_y.append(qy + dy * scale)
-            cand_d.append(dist - r)
-            cand_c.append(np.broadcast_to(codes, dist.shape))
-        if not cand_d:
+            rows, codes = with_walls, wall_codes
+        if rows.shape[0] == 0:
             inf = np.full(n, np.inf)
             return inf.copy(), inf.copy(), inf, np.zeros(n, np.int64)
-        all_d = np.concatenate(cand_d, axis=1)
-        pick = np.argmin(all_d, axis=1)[:, None]
-        take = np.take_along_axis
-        return (take(np.concatenate(cand_x, axis=1), pick, 1)[:, 0],
-                take(np.concatenate(cand_y, axis=1), pick, 1)[:, 0],
-                take(all_d, pick, 1)[:, 0],
-                take(np.concatenate(cand_c, axis=1), pick, 1)[:, 0].astype(np.int64))
+        ax, ay, bx, by, r = rows.T
+        ex, ey = bx - ax, by - ay
+        length2 = ex * ex + ey * ey
+        s = ((px_ - ax) * ex + (py_ - ay) * ey) / np.where(length2 > 0.0, length2, 1.0)
+        np.clip(s, 0.0, 1.0, out=s)
+        dx = px_ - (ax + s * ex)
+        dy = py_ - (ay + s * ey)
+        dist = np.hypot(dx, dy)
+        pick = np.argmin(dist - r, axis=1)
+        at = np.arange(n)
+        d, ddx, ddy, rr = dist[at, pick], dx[at, pick], dy[at, pick], r[pick]
+        scale = np.where(d > 0.0, (d - rr) / np.where(d > 0.0, d, 1.0), 0.0)
+        # from the point toward the surface; a point on a circle's centre goes +x
+        sx = px_[:, 0] - ddx * scale - np.where(d > 0.0, 0.0, -rr)
+        sy = py_[:, 0] - ddy * scale
+        return sx, sy, d - rr, codes[pick]
 
 
 # ---------------------------------------------------------------- what compute() receives

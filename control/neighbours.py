@@ -19,12 +19,39 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
+BRUTE_FORCE_MAX = 48
+"""Up to this many robots the query compares all pairs (a few microseconds) instead of
+building a k-d tree, whose fixed costs dominate at small N."""
+
+
+class PointSet:
+    """All-pairs stand-in for a cKDTree over few points: ``data``, ``n`` and ``query``
+    with cKDTree's conventions (nearest first, missing ones at distance inf, index n)."""
+
+    def __init__(self, points: FloatArray) -> None:
+        self.data = points
+        self.n = points.shape[0]
+
+    def query(self, points: FloatArray, k: int, distance_upper_bound: float = np.inf
+              ) -> tuple[FloatArray, NDArray[np.intp]]:
+        """The ``k`` nearest of the set to each of ``points`` (M, 2), within the bound."""
+        dx = points[:, :1] - self.data[:, 0]
+        dy = points[:, 1:2] - self.data[:, 1]
+        d2 = dx * dx + dy * dy
+        order = np.argsort(d2, axis=1, kind="stable")[:, :k]
+        dist = np.sqrt(np.take_along_axis(d2, order, 1))
+        far = dist >= distance_upper_bound
+        return np.where(far, np.inf, dist), np.where(far, self.n, order)
+
+
 def position_tree(x: ArrayLike, y: ArrayLike) -> Any:
-    """A ``scipy.spatial.cKDTree`` over the points ``(x, y)`` (m) for :func:`nearest_neighbours`.
-    """
+    """A ``scipy.spatial.cKDTree`` over the points ``(x, y)`` (m) for :func:`nearest_neighbours`
+    (a :class:`PointSet` up to :data:`BRUTE_FORCE_MAX` points)."""
+    points = np.column_stack((np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)))
+    if points.shape[0] <= BRUTE_FORCE_MAX:
+        return PointSet(points)
     from scipy.spatial import cKDTree  # imported on first use: scipy loads in ~0.1 s
 
-    points = np.column_stack((np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)))
     return cKDTree(points, balanced_tree=False, compact_nodes=False)
 
 
@@ -60,24 +87,28 @@ def nearest_neighbours(tree: Any, rows: IntArray, theta: FloatArray, vx: FloatAr
         dist, idx = dist[:, 1:], idx[:, 1:]
     else:  # coincident robots: drop each row's own entry wherever it is
         order = np.argsort(is_self, axis=1, kind="stable")[:, : want - 1]
-        dist = np.take_along_axis(dist, order, 1)
-        idx = np.take_along_axis(idx, order, 1)
+        at = np.arange(m)[:, None]
+        dist, idx = dist[at, order], idx[at, order]
     if dist.shape[1] < k_max:
         pad = k_max - dist.shape[1]
         dist = np.pad(dist, ((0, 0), (0, pad)), constant_values=np.inf)
         idx = np.pad(idx, ((0, 0), (0, pad)), constant_values=n)
     dist, idx = dist[:, :k_max], idx[:, :k_max]
-    real = (dist <= max_range[:, None]) & (np.arange(k_max) < k[:, None])
-    count = real.sum(axis=1)
-    index = np.where(real, idx, -1)
+    real = dist < np.inf  # within the largest range (the query's bound)
+    if not bool((max_range == bound).all()):
+        real &= dist <= max_range[:, None]
+    if not bool((k == k_max).all()):
+        real &= np.arange(k_max) < k[:, None]
+    count = np.count_nonzero(real, axis=1).astype(np.int64)
     safe = np.where(real, idx, 0)
     data = tree.data
     nan = np.nan
-    dx = np.where(real, data[safe, 0] - points[:, :1], nan)
-    dy = np.where(real, data[safe, 1] - points[:, 1:2], nan)
+    dx = data[safe, 0] - points[:, :1]
+    dy = data[safe, 1] - points[:, 1:2]
     bearing = normalize_angle(np.arctan2(dy, dx) - theta[:, None])
-    return Neighbours(index=index, count=count.astype(np.int64), dx=dx, dy=dy,
-                      range=np.where(real, dist, nan), bearing=bearing,
+    return Neighbours(index=np.where(real, idx, -1), count=count,
+                      dx=np.where(real, dx, nan), dy=np.where(real, dy, nan),
+                      range=np.where(real, dist, nan), bearing=np.where(real, bearing, nan),
                       vx=np.where(real, vx[safe], nan), vy=np.where(real, vy[safe], nan))
 
 

@@ -264,8 +264,8 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
                 built[key] = exc
                 problems.append((_origin(entry, source, exc.field), exc.message))
     dctl = defaults.control
-    if (dctl.controller is not None and dctl.mode != "custom" and not inherited_used
-            and "controller" in dctl.model_fields_set):
+    forgot_mode = "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set
+    if dctl.controller is not None and forgot_mode and not inherited_used:
         problems.append(("defaults.control.controller", "is set but no robot has mode: custom "
                          "(set defaults.control.mode: custom, or mode: custom on a group)"))
     return problems

@@ -73,3 +73,21 @@ def test_more_neighbours_asked_than_robots_exist_pads_the_rows() -> None:
     alone = nearest_neighbours(position_tree([0.0], [0.0]), np.arange(1), np.zeros(1),
                                np.zeros(1), np.zeros(1), np.full(1, 2), np.full(1, 1.0))
     assert alone.index.tolist() == [[-1, -1]] and alone.count.tolist() == [0]
+
+
+def test_the_all_pairs_path_for_few_robots_agrees_with_the_tree() -> None:
+    from scipy.spatial import cKDTree
+
+    from robotarena.control.neighbours import BRUTE_FORCE_MAX, PointSet
+
+    gen = np.random.default_rng(5)
+    n = BRUTE_FORCE_MAX
+    x, y = gen.uniform(0, 6, n), gen.uniform(0, 6, n)
+    z = np.zeros(n)
+    assert isinstance(position_tree(x, y), PointSet)
+    assert isinstance(position_tree(np.zeros(n + 1), np.zeros(n + 1)), cKDTree)
+    rows, k, reach = np.arange(n), np.full(n, 5), np.full(n, 1.5)
+    fast = nearest_neighbours(position_tree(x, y), rows, z, z, z, k, reach)
+    tree = nearest_neighbours(cKDTree(np.column_stack((x, y))), rows, z, z, z, k, reach)
+    assert np.array_equal(fast.index, tree.index) and np.array_equal(fast.count, tree.count)
+    assert np.allclose(fast.range, tree.range, rtol=0, atol=1e-12, equal_nan=True)

@@ -1,0 +1,16 @@
+"""Example controllers on the controller contract, shipped with robotarena.
+
+- :class:`ReactiveAvoidance`: a sampled reciprocal-velocity-obstacle law that follows the
+  path target and avoids robots (neighbour sensor), obstacles and walls;
+- :class:`PurePursuit`: pure pursuit along each path segment, lookahead as a parameter;
+- :class:`ConstantSpeed`: constant speed targets (the trivial controller of ``bench``).
+
+In a scenario: ``control: {mode: custom, controller: "robotarena.control.examples:PurePursuit",
+params: {lookahead: 0.2}}``.
+"""
+
+from robotarena.control.examples.avoidance import ReactiveAvoidance
+from robotarena.control.examples.constant import ConstantSpeed
+from robotarena.control.examples.pursuit import PurePursuit
+
+__all__ = ["ConstantSpeed", "PurePursuit", "ReactiveAvoidance"]
