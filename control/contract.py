@@ -19,7 +19,7 @@ heading, N m) is clamped to the limits. Both may carry the point the controller 
 (completed, stalled or without a path) hold: the framework drives their speed targets to
 zero through their speed loops, whatever the controller returned.
 
-This module is pure numpy and imports nothing else of robotarena's but ``control``.
+This module is pure numpy and imports nothing of robotarena's but ``control``.
 """
 
 from __future__ import annotations
@@ -31,6 +31,8 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from robotarena.control.angles import normalize_angle
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -178,9 +180,10 @@ class Neighbours:
 
     Arrays (N, k), rows padded past ``count``: ``index`` global robot index (-1 = none),
     ``dx``, ``dy`` their position relative to the robot (world frame, m), ``range`` their
-    centre distance (m), ``bearing`` their direction in the robot frame (rad, CCW from the
-    heading, in [-pi, pi)), ``vx``, ``vy`` their velocity (world frame, m/s); NaN where
-    padded. ``count`` (N,): how many are real.
+    centre distance (m), ``vx``, ``vy`` their velocity (world frame, m/s), and ``bearing``
+    their direction in the robot frame (rad, CCW from the heading, in [-pi, pi); computed
+    on first access from ``dx``, ``dy`` and ``heading``, the observing robots' headings
+    (N,), rad); NaN where padded. ``count`` (N,): how many are real.
     """
 
     index: IntArray
@@ -188,14 +191,19 @@ class Neighbours:
     dx: FloatArray
     dy: FloatArray
     range: FloatArray
-    bearing: FloatArray
     vx: FloatArray
     vy: FloatArray
+    heading: FloatArray
 
     @property
     def k(self) -> int:
         """Columns per robot (the largest ``k`` asked for in the group)."""
         return int(self.index.shape[1])
+
+    @cached_property
+    def bearing(self) -> FloatArray:
+        """Direction of each neighbour in the robot frame, rad in [-pi, pi) (NaN: padded)."""
+        return normalize_angle(np.arctan2(self.dy, self.dx) - self.heading[:, None])
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,11 @@
 """The neighbour query: for many robots at once, the k nearest others within a range.
 
 One k-d tree (``scipy.spatial.cKDTree``) over all robot centres answers every robot's
-query in one vectorised call; build it once per control period with :func:`position_tree`
-and pass it to :func:`nearest_neighbours` for each group. World frame, m and m/s.
+query in one vectorised call: :func:`position_tree` and :func:`nearest_neighbours` do it
+from scratch. :class:`NeighbourTracker` gives the same answer period after period for a
+fraction of the cost: it keeps each robot's ``k + extra`` nearest as candidates and
+re-queries the tree only when robots have moved far enough that a non-candidate could be
+among the k nearest (a Verlet list). World frame, m and m/s.
 """
 
 from __future__ import annotations
@@ -12,7 +15,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import Neighbours
 
 FloatArray = NDArray[np.float64]
@@ -77,43 +79,122 @@ def nearest_neighbours(tree: Any, rows: IntArray, theta: FloatArray, vx: FloatAr
     if m == 0 or k_max == 0 or n < 2:
         return _empty(m, k_max)
     want = min(k_max + 1, n)  # + 1: the robot itself comes back at distance 0
-    points = tree.data[rows]
     bound = float(max_range.max())
-    dist, idx = tree.query(points, k=want, distance_upper_bound=np.nextafter(bound, np.inf))
+    dist, idx = tree.query(tree.data[rows], k=want,
+                           distance_upper_bound=np.nextafter(bound, np.inf))
     dist = dist.reshape(m, want)
     idx = idx.reshape(m, want).astype(np.int64)
+    z = tree.data[:, 0] + 1j * tree.data[:, 1]
+    offset = z[np.minimum(idx, n - 1)] - z[rows][:, None]
+    return _finish(dist, idx, offset, rows, theta, vx + 1j * vy, k, max_range, n)
+
+
+class NeighbourTracker:
+    """:func:`nearest_neighbours` for the same robots period after period, cheaply.
+
+    Each call measures the distances to every robot's ``k + extra`` candidates (the
+    nearest when the tree was last queried) and picks the k nearest of those. The answer
+    is exact while no robot has moved more than a quarter of the smallest gap between a
+    robot's k-th and last candidate since that query (then no non-candidate can be nearer
+    than the k-th); past that the tree is queried again. Deterministic: the same inputs
+    give the same outputs.
+    """
+
+    def __init__(self, extra: int = 8) -> None:
+        if extra < 1:
+            raise ValueError(f"extra must be >= 1 candidate, got {extra}")
+        self.extra = extra
+        self.rebuilds = 0
+        self._key: tuple[int, int, int] | None = None
+        self._reference: NDArray[np.complex128] = np.zeros(0, dtype=np.complex128)
+        self._candidates: IntArray = np.zeros((0, 0), np.int64)
+        self._row_start: IntArray = np.zeros((0, 1), np.int64)
+        self._slack = -1.0
+
+    def query(self, x: FloatArray, y: FloatArray, rows: IntArray, theta: FloatArray,
+              vx: FloatArray, vy: FloatArray, k: IntArray, max_range: FloatArray
+              ) -> Neighbours:
+        """As :func:`nearest_neighbours` over the robots at ``(x, y)`` (N,), m."""
+        m, n = rows.shape[0], x.shape[0]
+        k_max = int(k.max()) if m else 0
+        if m == 0 or k_max == 0 or n < 2:
+            return _empty(m, k_max)
+        if n <= BRUTE_FORCE_MAX:
+            return nearest_neighbours(position_tree(x, y), rows, theta, vx, vy, k, max_range)
+        want = min(k_max + 1, n)
+        z = x + 1j * y  # positions as complex numbers: one gather and one abs per step
+        if self._stale(z, rows, want):
+            self._rebuild(x, y, z, rows, want)
+        cand = self._candidates
+        offset = z[cand] - z[rows][:, None]
+        d = np.abs(offset)
+        # the nearest first; candidates were sorted at the last tree query, so rows are
+        # nearly sorted already. Flat indices: the cheapest gathers
+        flat = np.argsort(d, axis=1, kind="stable")[:, :want] + self._row_start
+        return _finish(np.take(d, flat), np.take(cand, flat), np.take(offset, flat), rows,
+                       theta, vx + 1j * vy, k, max_range, n)
+
+    def _stale(self, z: NDArray[np.complex128], rows: IntArray, want: int) -> bool:
+        if self._key != (z.shape[0], rows.shape[0], want):
+            return True
+        return bool(np.abs(z - self._reference).max() >= self._slack)
+
+    def _rebuild(self, x: FloatArray, y: FloatArray, z: NDArray[np.complex128],
+                 rows: IntArray, want: int) -> None:
+        n = z.shape[0]
+        count = min(want + self.extra, n)
+        tree = position_tree(x, y)
+        dist, idx = tree.query(tree.data[rows], k=count)
+        dist = dist.reshape(rows.shape[0], count)
+        self._candidates = idx.reshape(rows.shape[0], count).astype(np.int64)
+        self._row_start = (np.arange(rows.shape[0]) * count)[:, None]
+        if count == n:  # every robot is a candidate: never stale
+            self._slack = np.inf
+        else:
+            self._slack = float(((dist[:, -1] - dist[:, want - 1]) / 4.0).min())
+        self._reference = z.copy()
+        self._key = (n, rows.shape[0], want)
+        self.rebuilds += 1
+
+
+def _finish(dist: FloatArray, idx: IntArray, offset: NDArray[np.complex128], rows: IntArray,
+            theta: FloatArray, velocity: NDArray[np.complex128], k: IntArray,
+            max_range: FloatArray, n: int) -> Neighbours:
+    """:class:`Neighbours` from each row's ``want`` nearest, nearest first, itself included
+    (distances, indices and offsets ``x + iy``, m, as complex numbers)."""
+    m, want = dist.shape
+    k_max = int(k.max())
     is_self = idx == rows[:, None]
     if bool(is_self[:, 0].all()):  # the usual case: every robot is its own nearest
-        dist, idx = dist[:, 1:], idx[:, 1:]
+        dist, idx, offset = dist[:, 1:], idx[:, 1:], offset[:, 1:]
     else:  # coincident robots: drop each row's own entry wherever it is
         order = np.argsort(is_self, axis=1, kind="stable")[:, : want - 1]
         at = np.arange(m)[:, None]
-        dist, idx = dist[at, order], idx[at, order]
+        dist, idx, offset = dist[at, order], idx[at, order], offset[at, order]
     if dist.shape[1] < k_max:
-        pad = k_max - dist.shape[1]
-        dist = np.pad(dist, ((0, 0), (0, pad)), constant_values=np.inf)
-        idx = np.pad(idx, ((0, 0), (0, pad)), constant_values=n)
-    dist, idx = dist[:, :k_max], idx[:, :k_max]
-    real = dist < np.inf  # within the largest range (the query's bound)
-    if not bool((max_range == bound).all()):
-        real &= dist <= max_range[:, None]
+        pad = ((0, 0), (0, k_max - dist.shape[1]))
+        dist = np.pad(dist, pad, constant_values=np.inf)
+        idx = np.pad(idx, pad, constant_values=n)
+        offset = np.pad(offset, pad)
+    dist, idx, offset = dist[:, :k_max], idx[:, :k_max], offset[:, :k_max]
+    real = dist <= max_range[:, None]
     if not bool((k == k_max).all()):
         real &= np.arange(k_max) < k[:, None]
     count = np.count_nonzero(real, axis=1).astype(np.int64)
-    safe = np.where(real, idx, 0)
-    data = tree.data
+    if int(count.sum()) == real.size:  # nothing padded (a crowd): no masking needed
+        moving = velocity[idx]
+        return Neighbours(index=idx, count=count, dx=offset.real, dy=offset.imag, range=dist,
+                          vx=moving.real, vy=moving.imag, heading=theta)
     nan = np.nan
-    dx = data[safe, 0] - points[:, :1]
-    dy = data[safe, 1] - points[:, 1:2]
-    bearing = normalize_angle(np.arctan2(dy, dx) - theta[:, None])
+    moving = velocity[np.where(real, idx, 0)]
     return Neighbours(index=np.where(real, idx, -1), count=count,
-                      dx=np.where(real, dx, nan), dy=np.where(real, dy, nan),
-                      range=np.where(real, dist, nan), bearing=np.where(real, bearing, nan),
-                      vx=np.where(real, vx[safe], nan), vy=np.where(real, vy[safe], nan))
+                      dx=np.where(real, offset.real, nan), dy=np.where(real, offset.imag, nan),
+                      range=np.where(real, dist, nan), vx=np.where(real, moving.real, nan),
+                      vy=np.where(real, moving.imag, nan), heading=theta)
 
 
 def _empty(m: int, k: int) -> Neighbours:
     nan = np.full((m, k), np.nan)
     return Neighbours(index=np.full((m, k), -1, np.int64), count=np.zeros(m, np.int64),
-                      dx=nan, dy=nan.copy(), range=nan.copy(), bearing=nan.copy(),
-                      vx=nan.copy(), vy=nan.copy())
+                      dx=nan, dy=nan.copy(), range=nan.copy(), vx=nan.copy(), vy=nan.copy(),
+                      heading=np.zeros(m))

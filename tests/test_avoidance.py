@@ -60,7 +60,7 @@ def _two_robots(gap: float, v: float) -> Observation:
     d = x[1] - x[0]
     nb = Neighbours(index=np.array([[1], [0]]), count=np.array([1, 1]),
                     dx=np.array([[d], [-d]]), dy=np.zeros((2, 1)), range=np.array([[d], [d]]),
-                    bearing=np.zeros((2, 1)), vx=np.array([[-v], [v]]), vy=np.zeros((2, 1)))
+                    vx=np.array([[-v], [v]]), vy=np.zeros((2, 1)), heading=theta)
     targets = np.array([[x[1] + 1.0, 2.0], [x[0] - 1.0, 2.0]])
     return Observation(t=0.0, dt=1e-3, index=np.arange(2), names=["a", "b"], x=x, y=y,
                        theta=theta, v=np.full(2, v), w=np.zeros(2), waypoint=targets,
@@ -96,7 +96,7 @@ def test_robots_passing_on_parallel_lanes_feel_no_field() -> None:
     obs = _two_robots(1.0, 0.8)
     lanes = Neighbours(index=np.array([[1], [0]]), count=np.array([1, 1]),
                        dx=np.array([[1.0], [-1.0]]), dy=np.array([[0.5], [-0.5]]),
-                       range=np.full((2, 1), np.hypot(1.0, 0.5)), bearing=np.zeros((2, 1)),
+                       range=np.full((2, 1), np.hypot(1.0, 0.5)), heading=obs.theta,
                        vx=np.array([[-0.8], [0.8]]), vy=np.zeros((2, 1)))
     passing = Observation(**{**_fields(obs), "neighbours": lanes})
     no_field = ReactiveAvoidance(repulsion=0.0, vortex=0.0)

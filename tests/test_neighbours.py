@@ -91,3 +91,27 @@ def test_the_all_pairs_path_for_few_robots_agrees_with_the_tree() -> None:
     tree = nearest_neighbours(cKDTree(np.column_stack((x, y))), rows, z, z, z, k, reach)
     assert np.array_equal(fast.index, tree.index) and np.array_equal(fast.count, tree.count)
     assert np.allclose(fast.range, tree.range, rtol=0, atol=1e-12, equal_nan=True)
+
+
+def test_the_tracker_gives_the_fresh_answer_while_robots_move() -> None:
+    """A random walk of 300 robots for 300 periods: every period the tracker's neighbours
+    are those of a fresh k-d tree query, with far fewer tree queries than periods."""
+    from robotarena.control.neighbours import NeighbourTracker
+
+    gen = np.random.default_rng(11)
+    n = 300
+    x, y = gen.uniform(0, 12, n), gen.uniform(0, 12, n)
+    rows = np.arange(0, n, 2)
+    k, reach = np.full(rows.size, 8), np.full(rows.size, 1.2)
+    tracker = NeighbourTracker()
+    for _ in range(300):
+        x = x + gen.normal(0, 0.01, n)
+        y = y + gen.normal(0, 0.01, n)
+        theta = gen.uniform(-np.pi, np.pi, rows.size)
+        vx, vy = gen.normal(size=n), gen.normal(size=n)
+        got = tracker.query(x, y, rows, theta, vx, vy, k, reach)
+        want = nearest_neighbours(position_tree(x, y), rows, theta, vx, vy, k, reach)
+        assert np.array_equal(got.index, want.index) and np.array_equal(got.count, want.count)
+        assert np.allclose(got.range, want.range, rtol=0, atol=1e-12, equal_nan=True)
+        assert np.array_equal(got.bearing, want.bearing, equal_nan=True)
+    assert 2 <= tracker.rebuilds < 150

@@ -51,10 +51,14 @@ def register(app: typer.Typer) -> None:
                                "fresh process, median of --repeats.")] = False,
         lidar: Annotated[bool, typer.Option(
             help="Also time a lidar scan of every robot (32 and 64 rays).")] = True,
+        controllers: Annotated[bool, typer.Option(
+            "--controllers", help="Also compare the built-in controller with a trivial "
+                                  "custom one and time the neighbour query.")] = False,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
-        lidar scan of every robot (ms); with --commands, whole commands as a user runs them
-        (s)."""
+        lidar scan of every robot (ms); with --controllers, the built-in against a trivial
+        custom controller and the neighbour query (us); with --commands, whole commands as
+        a user runs them (s)."""
         from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
         from robotarena.scenarios.bench.stages import format_stages
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
@@ -76,14 +80,25 @@ def register(app: typer.Typer) -> None:
         if counts:
             rows = run_bench(counts, seconds, repeats, render, log=say, stages=stages)
             scans = run_lidar_bench(counts, seconds, repeats, log=say) if lidar else []
+            laws = []
+            if controllers:
+                from robotarena.scenarios.bench.controllers import run_controller_bench
+
+                laws = run_controller_bench(counts, seconds, repeats, log=say)
             typer.echo(format_table(rows, seconds, repeats))
             if stages:
                 typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
             if scans:
                 typer.echo(format_lidar(scans, repeats))
+            if laws:
+                from robotarena.scenarios.bench.controllers import format_controllers
+
+                typer.echo(format_controllers(laws, repeats))
             found = [r.as_json() for r in rows]
             for entry, scan in zip(found, scans, strict=False):
                 entry["lidar"] = scan.as_json()
+            for entry, law in zip(found, laws, strict=False):
+                entry["controllers"] = law.as_json()
             entries += found
         if commands:
             from robotarena.scenarios.bench.commands import format_commands, run_commands

@@ -4,8 +4,9 @@ Once per control period :meth:`ObservationBuilder.begin` takes the world's state
 path follower's; :meth:`ObservationBuilder.observation` then gives a group its view: the
 state arrays themselves when the group is every robot in order, slices when its robots
 are contiguous, gathered copies otherwise. The costly parts (contacts, neighbours, the
-path distances) are built on first access, the neighbour tree once per period for all
-groups. World frame, SI units.
+path distances) are built on first access; each group's neighbours come from its own
+:class:`~robotarena.control.neighbours.NeighbourTracker`, which keeps candidates from one
+period to the next. World frame, SI units.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from robotarena.control.contract import (
     RobotSpecs,
     obstacle_code,
 )
-from robotarena.control.neighbours import nearest_neighbours, position_tree
+from robotarena.control.neighbours import NeighbourTracker
 from robotarena.world import Box, Circle, Obstacle, Polygon, Segment
 
 FloatArray = NDArray[np.float64]
@@ -139,7 +140,7 @@ class ObservationBuilder:
         self._target: FloatArray = np.zeros((self.n, 2))
         self._done: BoolArray = np.zeros(self.n, dtype=bool)
         self._stalled: BoolArray = self._done
-        self._tree: Any = None
+        self._trackers: dict[int, NeighbourTracker] = {}
         self._velocity: tuple[FloatArray, FloatArray] | None = None
         self.refresh_status()
 
@@ -156,7 +157,6 @@ class ObservationBuilder:
         self.t, self.dt = t, dt
         self._state = (world.x, world.y, world.theta, world.v, world.w)
         self._target = target
-        self._tree = None
         self._velocity = None
 
     def observation(self, group: GroupView) -> Observation:
@@ -186,11 +186,16 @@ class ObservationBuilder:
             self._velocity = (v * c - lat * s, v * s + lat * c)
         return self._velocity
 
-    def tree(self) -> Any:
-        """The k-d tree over every robot's position, once per period."""
-        if self._tree is None:
-            self._tree = position_tree(self._state[0], self._state[1])
-        return self._tree
+    def neighbours(self, group: GroupView, theta: FloatArray) -> Any:
+        """The neighbours of ``group``'s robots (headings ``theta``, rad) for this period,
+        from the group's own :class:`NeighbourTracker` (it keeps candidates between
+        periods)."""
+        tracker = self._trackers.get(id(group))
+        if tracker is None:
+            tracker = self._trackers[id(group)] = NeighbourTracker()
+        vx, vy = self.velocity()
+        return tracker.query(self._state[0], self._state[1], group.rows, theta, vx, vy,
+                             group.k, group.max_range)
 
     def contacts(self, group: GroupView) -> ContactsSeen:
         """The last step's contacts of ``group``'s robots, both sides of robot pairs."""
@@ -236,7 +241,5 @@ class _Parts:
         if name == "neighbours":
             if not group.senses_neighbours:
                 return None
-            vx, vy = builder.velocity()
-            return nearest_neighbours(builder.tree(), group.rows, obs.theta, vx, vy, group.k,
-                                      group.max_range)
+            return builder.neighbours(group, obs.theta)
         return None  # lidar, odometry: issue 12's sensors
