@@ -92,7 +92,8 @@ def _module_from_text(path: str, text: str) -> types.ModuleType:
     module.__file__ = path
     sys.modules[name] = module
     try:
-        exec(compile(text, path, "exec"), module.__dict__)  # noqa: S102 - the user's own file
+        # dont_inherit: the file gets only its own __future__ imports, not this module's
+        exec(compile(text, path, "exec", dont_inherit=True), module.__dict__)  # noqa: S102
     except BaseException as exc:
         del sys.modules[name]
         if isinstance(exc, SyntaxError):

@@ -138,7 +138,7 @@ BAD = [
      "defaults.control.controller: cannot import module 'no_such_pkg.mod'"),
     ({"mode": "custom", "controller": "controllers/drive.py:Drive", "params": {"speed": 1}},
      "defaults.control.params: {file}:Drive: got an unexpected keyword argument 'speed'; its "
-     "signature is Drive(v: 'float' = 0.3)"),
+     "signature is Drive(v: float = 0.3)"),  # the file's own annotations, not postponed
     ({"mode": "custom", "controller": "controllers/drive.py:Drive", "params": {"v": -1.0}},
      "defaults.control.params: {file}:Drive rejected its params {{'v': -1.0}}: v must be > 0"),
     ({"mode": "custom", "controller": "controllers/drive.py:NoCompute"},

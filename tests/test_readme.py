@@ -35,3 +35,19 @@ def test_python_api_script_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     assert isinstance(image, np.ndarray) and image.dtype == np.uint8 and image.shape[2] == 3
     pose = namespace["sim"].pose  # type: ignore[attr-defined]
     assert pose.shape == (4, 3) and np.isfinite(pose).all()
+
+
+def test_the_pure_pursuit_table_is_what_its_script_measures(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The README's comparison table holds the numbers its script prints, to its digits."""
+    monkeypatch.chdir(tmp_path)
+    exec(compile(python_block("### Pure pursuit against the slides' follower on `seed_path`"),
+                 "README.md", "exec"), {})  # noqa: S102 - our own README
+    printed = capsys.readouterr().out.splitlines()
+    measured = [re.findall(r"([\d.]+) (?:s|cm)", line) for line in printed]
+    text = README.read_text(encoding="utf-8")
+    table = text[text.index("| follower | completion (s)"):].split("\n\n")[0].splitlines()[2:]
+    shown = [[cell.strip() for cell in row.split("|")[2:5]] for row in table]
+    assert len(measured) == len(shown) == 4
+    assert measured == shown
