@@ -38,9 +38,13 @@ def test_rows_measure_both_controllers_and_the_query() -> None:
     for r in rows:
         assert r.builtin > 0 and r.custom > 0 and r.neighbours_us > 0
         assert r.ratio == r.builtin / r.custom
-        assert set(r.as_json()) == {"n", "builtin", "custom", "neighbours_us", "ratio"}
+        assert r.builtin_control_us > 0 and r.custom_control_us > 0
+        assert set(r.as_json()) == {"n", "builtin", "custom", "builtin_control_us",
+                                    "custom_control_us", "builtin_contacts", "custom_contacts",
+                                    "neighbours_us", "ratio"}
     table = format_controllers(rows, 1).splitlines()
-    assert table[1].split() == ["N", "builtin", "custom", "builtin/custom", "neighbours_us"]
+    assert table[1].split() == ["N", "builtin", "custom", "builtin/custom", "control_us",
+                                "contacts/robot", "neighbours_us"]
     assert table[2].split()[0] == "60" and f"k = {NEIGHBOURS_K}" in table[0]
 
 

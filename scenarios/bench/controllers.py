@@ -8,7 +8,10 @@ dense grid, robots driving to random goals 1-3 m away, so they touch):
 - ``custom``: the same crowd with every robot on ``mode: custom`` and the trivial
   :class:`~robotarena.control.examples.ConstantSpeed` controller (constant speed
   targets): the framework's cost of a user controller (observation, output checks)
-  without any control law of its own. ``custom / builtin`` is the ratio of the two;
+  without any control law of its own. ``builtin/custom`` is the ratio of the two rates;
+  the robots' motion differs (constant speeds crowd them differently: the contacts per
+  robot are shown), so the control phase alone is timed too (``control_us``, built-in /
+  custom, per step, :mod:`robotarena.scenarios.bench.stages`);
 - ``neighbours_us``: the neighbour query for all N robots (k = 8 within 2 m), as a
   control period pays it: one :class:`~robotarena.control.neighbours.NeighbourTracker`
   query per physics step of the moving crowd (its k-d tree re-queried when robots have
@@ -30,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from robotarena.control.neighbours import NeighbourTracker
+from robotarena.scenarios.bench.stages import stage_times
 from robotarena.scenarios.bench.suite import WARMUP_STEPS, bench_scenario, timed_rate
 from robotarena.scenarios.loader import with_overrides
 from robotarena.scenarios.run.simulation import Simulation
@@ -46,11 +50,18 @@ NEIGHBOURS_RANGE = 2.0
 @dataclass(frozen=True)
 class ControllerRow:
     """One robot count: robot-steps per second with the built-in and the trivial custom
-    controller, and the neighbour query's time (us per control period)."""
+    controller, the microseconds per step of their control phase alone (path follower,
+    controller, checks, speed loops; :data:`~robotarena.scenarios.bench.stages.STAGES`),
+    their contacts per robot (the physics differs: constant speeds crowd differently), and
+    the neighbour query's time (us per control period)."""
 
     n: int
     builtin: float
     custom: float
+    builtin_control_us: float
+    custom_control_us: float
+    builtin_contacts: float
+    custom_contacts: float
     neighbours_us: float
 
     @property
@@ -98,13 +109,20 @@ def bench_controllers_one(n: int, seconds: float, repeats: int,
         for _ in range(WARMUP_STEPS):
             sim.step()
     rates: dict[str, list[float]] = {name: [] for name in sims}
+    control: dict[str, list[float]] = {name: [] for name in sims}
+    contacts: dict[str, list[float]] = {name: [] for name in sims}
     for _ in range(repeats):
         for name, sim in sims.items():
             gc.collect()
-            rates[name].append(timed_rate(sim.step, n, seconds)[0])
+            rate, steps = timed_rate(sim.step, n, seconds)
+            rates[name].append(rate)
+            contacts[name].append(sim.world.contacts.a.size / n)
+            control[name].append(stage_times(sim, max(1, steps // 4))["control"])
     queries = [neighbour_time(sims["custom"], seconds) for _ in range(repeats)]
-    row = ControllerRow(n, statistics.median(rates["builtin"]),
-                        statistics.median(rates["custom"]), statistics.median(queries))
+    med = statistics.median
+    row = ControllerRow(n, med(rates["builtin"]), med(rates["custom"]), med(control["builtin"]),
+                        med(control["custom"]), med(contacts["builtin"]),
+                        med(contacts["custom"]), med(queries))
     say(f"N={n}: builtin {row.builtin:,.0f}, custom {row.custom:,.0f} robot-steps/s "
         f"(x{row.ratio:.2f}); neighbour query {row.neighbours_us:,.0f} us")
     return row
@@ -127,9 +145,11 @@ def format_controllers(rows: Sequence[ControllerRow], repeats: int) -> str:
             f"neighbour query: k = {NEIGHBOURS_K} within {NEIGHBOURS_RANGE:g} m for every "
             "robot, us")
     cols = (f"{'N':>6} {'builtin':>12} {'custom':>12} {'builtin/custom':>14} "
-            f"{'neighbours_us':>13}")
+            f"{'control_us':>15} {'contacts/robot':>14} {'neighbours_us':>13}")
     lines = [head, cols]
     for r in rows:
+        control = f"{r.builtin_control_us:,.0f} / {r.custom_control_us:,.0f}"
+        touching = f"{r.builtin_contacts:.2f} / {r.custom_contacts:.2f}"
         lines.append(f"{r.n:>6} {r.builtin:>12,.0f} {r.custom:>12,.0f} {r.ratio:>14.2f} "
-                     f"{r.neighbours_us:>13,.0f}")
+                     f"{control:>15} {touching:>14} {r.neighbours_us:>13,.0f}")
     return "\n".join(lines)
