@@ -34,6 +34,8 @@ EXPECTED_BUILTINS = {
     "warehouse": 12,
     "swarm": 1000,
     "pileup": 6,
+    "swap_avoid": 10,
+    "seed_path_pursuit": 1,
 }
 
 
