@@ -55,3 +55,18 @@ def test_near_lists_every_overlapping_box_once() -> None:
                    & (grid.y0[None, :] <= (y + reach)[:, None])
                    & (grid.y1[None, :] >= (y - reach)[:, None]))
         assert set(zip(*np.nonzero(overlap), strict=True)) <= got  # none missed
+
+
+def test_polygons_containing_finds_every_box_that_holds_a_point() -> None:
+    rng = np.random.default_rng(6)
+    obstacles = [o for o in random_obstacles(rng, 80, SIZE) if isinstance(o, Box | Polygon)]
+    scene = StaticScene(SIZE, obstacles, 1.5)
+    grid = scene._polygons
+    for count in (50, 2000):  # every pair against the boxes, then by grid cell
+        x, y = rng.uniform(-1, 10, count), rng.uniform(-1, 8, count)
+        point, polygon = scene.polygons_containing(x, y)
+        inside = ((grid.x0 <= x[:, None]) & (x[:, None] <= grid.x1)
+                  & (grid.y0 <= y[:, None]) & (y[:, None] <= grid.y1))
+        assert sorted(zip(point.tolist(), polygon.tolist(), strict=True)) == sorted(
+            zip(*(a.tolist() for a in np.nonzero(inside)), strict=True))
+        assert point.size > 20

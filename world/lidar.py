@@ -83,27 +83,33 @@ class Lidar:
         longest = float(self.max_range.max(initial=1.0))
         self.scene = scene if scene is not None else StaticScene(size, obstacles, longest)
 
-    def rays(self, x: FloatArray, y: FloatArray, theta: FloatArray) -> Rays:
-        """The carriers' rays for the robot poses (x, y, theta), (N,) each."""
-        c = self.carriers
-        return Rays.build(x[c], y[c], theta[c], self.angles, self.max_range, self._step,
-                          self._cos_sin)
+    def rays(self, x: FloatArray, y: FloatArray, theta: FloatArray,
+             rows: IntArray | None = None) -> Rays:
+        """The carriers' rays for the robot poses (x, y, theta), (N,) each; ``rows``
+        (indices into :attr:`carriers`) takes only those carriers."""
+        c = self.carriers if rows is None else self.carriers[rows]
+        reach = self.max_range if rows is None else self.max_range[rows]
+        return Rays.build(x[c], y[c], theta[c], self.angles, reach, self._step, self._cos_sin)
 
     def distances(self, x: FloatArray, y: FloatArray, theta: FloatArray,
-                  radius: FloatArray) -> FloatArray:
+                  radius: FloatArray, rows: IntArray | None = None) -> FloatArray:
         """Exact distance along each carrier's rays to the first wall, obstacle or other
         robot, (M, R), m; ``max_range`` where nothing is hit. All robots are circles of
-        ``radius`` at (x, y) with heading ``theta``, (N,) each."""
-        return cast_rays(self.scene, self.rays(x, y, theta), x, y, radius, self.carriers)
+        ``radius`` at (x, y) with heading ``theta``, (N,) each; ``rows`` (indices into
+        :attr:`carriers`) scans only those carriers."""
+        own = self.carriers if rows is None else self.carriers[rows]
+        return cast_rays(self.scene, self.rays(x, y, theta, rows), x, y, radius, own)
 
     def scan(self, x: FloatArray, y: FloatArray, theta: FloatArray, radius: FloatArray,
-             rng: np.random.Generator) -> FloatArray:
+             rng: np.random.Generator, rows: IntArray | None = None) -> FloatArray:
         """The readings (M, R), m: :meth:`distances` with the noise and clipping of the
         module docstring; ``rng`` draws M x R standard normals when any noise_std > 0."""
-        exact = self.distances(x, y, theta, radius)
-        reach = self.max_range[:, None]
+        exact = self.distances(x, y, theta, radius, rows)
+        pick = slice(None) if rows is None else rows
+        reach, floor, std = (self.max_range[pick][:, None], self.min_range[pick][:, None],
+                             self.noise_std[pick][:, None])
         reading = exact
-        if (self.noise_std > 0).any():
-            reading = exact + self.noise_std[:, None] * rng.standard_normal(exact.shape)
-        reading = np.minimum(np.maximum(reading, self.min_range[:, None]), reach)
+        if (std > 0).any():
+            reading = exact + std * rng.standard_normal(exact.shape)
+        reading = np.minimum(np.maximum(reading, floor), reach)
         return np.where(exact < reach, reading, reach)

@@ -149,8 +149,9 @@ class RayHits:
         n = np.maximum(counts, 0)
         ends = n.cumsum()
         total = int(ends[-1]) if ends.size else 0
-        owner = pair.repeat(n)
-        k = np.arange(total) + (start - (ends - n)).repeat(n)
+        local = np.arange(n.size).repeat(n)  # one np.repeat, then gathers (cheaper per pair)
+        owner = pair[local]
+        k = np.arange(total) + (start - (ends - n))[local]
         if wrap:
             k -= self.count * (k >= self.count)
         return owner, sensor[owner] * self.count + k

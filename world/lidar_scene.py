@@ -26,6 +26,10 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
+DENSE_PAIRS = 20_000
+"""Up to this many (point, box) pairs a containment query tests them all, without the grid."""
+
+
 def _array(values: Sequence[float]) -> FloatArray:
     return np.array(values, dtype=np.float64)
 
@@ -103,13 +107,18 @@ class _Grid:
 
     def near(self, x: FloatArray, y: FloatArray, reach: FloatArray) -> tuple[IntArray, IntArray]:
         """(point, item) pairs whose box overlaps the square of half-side ``reach`` round the
-        point, each pair once (reported by the lowest cell the two cell ranges share)."""
+        point, each pair once (reported by the lowest cell the two cell ranges share); on a
+        grid of at most 3 x 3 cells, where a point's square covers most of it anyway, simply
+        every pair."""
+        if self.nx <= 3 and self.ny <= 3:
+            items = self.x0.size
+            return np.arange(x.size).repeat(items), np.tile(np.arange(items), x.size)
         sx0, sy0 = self.cell_of(x - reach, y - reach)
         sx1, sy1 = self.cell_of(x + reach, y + reach)
         wx, wy = sx1 - sx0 + 1, sy1 - sy0 + 1
         kx, ky = int(wx.max(initial=1)), int(wy.max(initial=1))
-        ox = np.tile(np.arange(kx), ky)
-        oy = np.repeat(np.arange(ky), kx)
+        slots = np.arange(kx * ky)
+        ox, oy = slots % kx, slots // kx  # the cell offsets of a block (np.tile is slow)
         point, slot = np.nonzero((ox < wx[:, None]) & (oy < wy[:, None]))
         col, row = sx0[point] + ox[slot], sy0[point] + oy[slot]
         cell = row * self.nx + col
@@ -124,7 +133,13 @@ class _Grid:
         return point[first], item[first]
 
     def containing(self, x: FloatArray, y: FloatArray) -> tuple[IntArray, IntArray]:
-        """(point, item) pairs whose box contains the point."""
+        """(point, item) pairs whose box contains the point (by the grid cell of the point;
+        with few pairs, every point against every box)."""
+        if x.size * self.x0.size <= DENSE_PAIRS:
+            holds = ((self.x0 <= x[:, None]) & (x[:, None] <= self.x1)
+                     & (self.y0 <= y[:, None]) & (y[:, None] <= self.y1))
+            pairs = holds.nonzero()
+            return pairs[0].astype(np.int64), pairs[1].astype(np.int64)
         cx, cy = self.cell_of(x, y)
         cell = cy * self.nx + cx
         counts = self.count[cell]
