@@ -27,6 +27,7 @@ Pure numpy, vectorised over N robots.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -65,22 +66,25 @@ class DeadReckoning:
         linear_std: noise on the distance travelled, per robot or one for all (m/sqrt(s),
             or m per update with ``per="step"``).
         angular_std: noise on the heading change (rad/sqrt(s), or rad per update).
-        per: ``"sqrt_s"`` or ``"step"``.
+        per: ``"sqrt_s"`` or ``"step"``, for all robots or one per robot.
         rng: the generator of the noise (seed it for deterministic runs).
     """
 
     def __init__(self, start: ArrayLike, linear_std: ArrayLike = 0.0,
-                 angular_std: ArrayLike = 0.0, per: NoisePer = "sqrt_s",
+                 angular_std: ArrayLike = 0.0, per: NoisePer | Sequence[NoisePer] = "sqrt_s",
                  rng: np.random.Generator | None = None) -> None:
         pose = np.array(start, dtype=np.float64).reshape(-1, 3)
         if not np.isfinite(pose).all():
             raise ValueError("start poses must be finite")
-        if per not in NOISE_PER:
-            raise ValueError(f"per must be one of {', '.join(NOISE_PER)}, got {per!r}")
         n = pose.shape[0]
+        kinds = [per] * n if isinstance(per, str) else list(per)
+        if len(kinds) != n or any(k not in NOISE_PER for k in kinds):
+            raise ValueError(f"per must be one of {', '.join(NOISE_PER)} (or one per robot), "
+                             f"got {per!r}")
         self.linear_std = _per_robot("linear_std", linear_std, n)
         self.angular_std = _per_robot("angular_std", angular_std, n)
-        self.per: NoisePer = per
+        self.per_sqrt_s = np.array([k == "sqrt_s" for k in kinds], dtype=bool)
+        """Per robot: noise per sqrt(s) (True) or per update (False)."""
         self.noisy = bool((self.linear_std > 0).any() or (self.angular_std > 0).any())
         if self.noisy and rng is None:
             raise ValueError("a noisy DeadReckoning needs rng, a numpy Generator")
@@ -92,18 +96,26 @@ class DeadReckoning:
         """The estimated poses (N, 3): x, y (m), theta (rad)."""
         return self._pose
 
-    def update(self, v: ArrayLike, w: ArrayLike, dt: float) -> FloatArray:
-        """Integrate the measured speeds v (m/s) and w (rad/s), (N,) or scalars, held over
-        ``dt`` s (> 0); returns the new poses."""
-        if not dt > 0:
+    def update(self, v: ArrayLike, w: ArrayLike, dt: ArrayLike,
+               rows: ArrayLike | None = None) -> FloatArray:
+        """Integrate the measured speeds v (m/s) and w (rad/s), held over ``dt`` s (> 0),
+        of every robot, or of the robots ``rows`` only (then v, w and dt are per row or
+        scalars); returns the new poses of all robots."""
+        index = None if rows is None else np.asarray(rows, dtype=np.int64).reshape(-1)
+        n = self._pose.shape[0] if index is None else index.size
+        step = np.broadcast_to(np.asarray(dt, dtype=np.float64), (n,))
+        if not (step > 0).all():
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
-        ds = np.asarray(v, dtype=np.float64) * dt
-        dth = np.asarray(w, dtype=np.float64) * dt
-        ds, dth = np.broadcast_arrays(ds, dth)
+        ds = np.broadcast_to(np.asarray(v, dtype=np.float64), (n,)) * step
+        dth = np.broadcast_to(np.asarray(w, dtype=np.float64), (n,)) * step
+        pick = slice(None) if index is None else index
         if self.noisy and self.rng is not None:
-            scale = np.sqrt(dt) if self.per == "sqrt_s" else 1.0
-            noise = self.rng.standard_normal((2, self._pose.shape[0]))
-            ds = ds + self.linear_std * scale * noise[0]
-            dth = dth + self.angular_std * scale * noise[1]
-        self._pose = arc_step(self._pose, ds, dth)
+            scale = np.where(self.per_sqrt_s[pick], np.sqrt(step), 1.0)
+            noise = self.rng.standard_normal((2, n))
+            ds = ds + self.linear_std[pick] * scale * noise[0]
+            dth = dth + self.angular_std[pick] * scale * noise[1]
+        if index is None:
+            self._pose = arc_step(self._pose, ds, dth)
+        else:
+            self._pose[index] = arc_step(self._pose[index], ds, dth)
         return self._pose
