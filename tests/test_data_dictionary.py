@@ -19,6 +19,7 @@ from robotarena.scenarios.sweep.results import RESULT_FIELDS, to_table
 from robotarena.world.data_dictionary import (
     EVENT_FIELDS,
     EVENT_KINDS,
+    SENSOR_FIELDS,
     SUMMARY_ROBOT_FIELDS,
     SUMMARY_RUN_FIELDS,
     TRAJECTORY_FIELDS,
@@ -109,6 +110,7 @@ def test_time_decimals_and_format() -> None:
 def test_data_md_tables_match_the_dictionary() -> None:
     assert md_table("## trajectory.parquet") == as_rows(TRAJECTORY_FIELDS)
     assert md_table("## events.csv") == as_rows(EVENT_FIELDS)
+    assert md_table("## sensors.parquet") == as_rows(SENSOR_FIELDS)
     assert md_table("## summary.json", "`run`:") == as_rows(SUMMARY_RUN_FIELDS)
     assert md_table("## summary.json", "`robots.<name>`:") == as_rows(SUMMARY_ROBOT_FIELDS)
     assert md_table("## Sweeps: results.parquet and results.csv") == as_rows(RESULT_FIELDS)

@@ -60,6 +60,33 @@ TRAJECTORY_FIELDS = _fields(
 )
 """Columns of ``trajectory.parquet``: one row per robot per record tick."""
 
+SENSOR_FIELDS = _fields(
+    FieldDoc("t", "s", "simulated time of the record tick (the ticks of trajectory.parquet)"),
+    FieldDoc("robot", "", "robot name; only robots that carry a lidar or odometry have rows, "
+             "in the scenario's robot order within a tick"),
+    FieldDoc("odo_x", "m", "x of the dead-reckoned pose (sensors.odometry), world frame; "
+             "NaN for a robot without odometry"),
+    FieldDoc("odo_y", "m", "y of the dead-reckoned pose, world frame; NaN without odometry"),
+    FieldDoc("odo_theta", "rad", "heading of the dead-reckoned pose, counter-clockwise from "
+             "+x, not wrapped; NaN without odometry"),
+    FieldDoc("scan_x", "m", "x of the robot's centre when the latest scan was taken (it "
+             "may be older than t: a lidar scans at its own rate); NaN without a lidar"),
+    FieldDoc("scan_y", "m", "y of the robot's centre when the latest scan was taken"),
+    FieldDoc("scan_theta", "rad", "the robot's heading when the latest scan was taken: ray k "
+             "points at scan_theta + angle_min + k * angle_step (world frame)"),
+    FieldDoc("angle_min", "rad", "direction of the first lidar ray, counter-clockwise from "
+             "the robot's heading; NaN without a lidar"),
+    FieldDoc("angle_step", "rad", "angle between consecutive rays (ray k points at angle_min "
+             "+ k * angle_step from the heading); 0 for a single ray, NaN without a lidar"),
+    FieldDoc("range_max", "m", "the lidar's range: a ray that hits nothing reads it; NaN "
+             "without a lidar"),
+    FieldDoc("ranges", "m", "the latest lidar scan (list of float64, one per ray): distance "
+             "from the robot's centre along each ray; the lidar's range where nothing was "
+             "hit; null without a lidar"),
+)
+"""Columns of ``sensors.parquet`` (``record: {sensors: true}``): one row per robot that
+carries a sensor per record tick."""
+
 EVENT_FIELDS = _fields(
     FieldDoc("t", "s", "simulated time at the end of the physics step in which the event was "
              "seen: a multiple of dt, written rounded to dt's decimals"),

@@ -75,7 +75,94 @@ GROUP_ROWS = 200_000
 WRITE_OPTIONS = {"compression": "zstd", "use_dictionary": ["robot"]}
 
 
-class TrajectoryRecorder:
+class PartedParquet:
+    """A Parquet file written as it grows: complete part files in the directory ``path``
+    while recording, merged into the one file ``path`` (row groups of ``group_rows`` rows)
+    by :meth:`close`. A failed write raises OSError once; the parts written before it stay
+    readable, and nothing more is written."""
+
+    def __init__(self, path: Path, schema: pa.Schema, group_rows: int) -> None:
+        self.path = path
+        self.schema = schema
+        self.group_rows = max(1, group_rows)
+        path.mkdir()
+        self.parts = 0
+        self.rows_written = 0
+        self.closed = False
+        self.failed: OSError | None = None
+        self.segmented = True
+        """True while (or if, after a failed close) ``path`` is a directory of parts."""
+
+    def write_part(self, table: pa.Table) -> None:
+        """Write ``table`` as the next part (written hidden, then renamed)."""
+        name = f"part-{self.parts:06d}.parquet"
+        hidden = self.path / f".{name}"
+        try:
+            pq.write_table(table, hidden, **WRITE_OPTIONS)
+            os.rename(hidden, self.path / name)
+        except OSError as exc:
+            self.failed = exc
+            with contextlib.suppress(OSError):
+                hidden.unlink()
+            raise
+        self.parts += 1
+        self.rows_written += table.num_rows
+
+    def flush(self) -> None:
+        """Write what is buffered as the next part (subclasses buffer their rows)."""
+
+    def close(self) -> None:
+        """Write what is buffered and merge the parts into one file (safe to call twice).
+
+        After an earlier failure nothing more is written and nothing is raised; the parts
+        stay as they are. Otherwise an OSError of the last part or of the merge is raised
+        once, and the parts (all but a failed last one) stay readable in ``path``.
+        """
+        if self.closed:
+            return
+        if self.failed is None:
+            try:
+                self.flush()
+            except OSError:
+                self.closed = True
+                raise
+        self.closed = True
+        if self.failed is None:
+            self._merge()
+            self.segmented = False
+
+    def _merge(self) -> None:
+        parts = [self.path / f"part-{k:06d}.parquet" for k in range(self.parts)]
+        merged = self.path.with_name(f".{self.path.name}.merged")
+        aside = self.path.with_name(f".{self.path.name}.parts")
+        group = self.group_rows
+        writer = pq.ParquetWriter(str(merged), self.schema, **WRITE_OPTIONS)
+        try:
+            pending: list[pa.Table] = []
+            rows = 0
+            for part in parts:
+                table = pq.read_table(part)
+                pending.append(pa.Table.from_arrays(table.columns, schema=self.schema))
+                rows += table.num_rows
+                while rows >= group:
+                    combined = pa.concat_tables(pending)
+                    writer.write_table(combined.slice(0, group))
+                    pending, rows = [combined.slice(group)], rows - group
+            if rows:
+                writer.write_table(pa.concat_tables(pending))
+            writer.close()
+            os.rename(self.path, aside)
+        except BaseException:
+            with contextlib.suppress(Exception):
+                writer.close()
+            with contextlib.suppress(OSError):
+                merged.unlink()
+            raise
+        os.rename(merged, self.path)
+        shutil.rmtree(aside, ignore_errors=True)
+
+
+class TrajectoryRecorder(PartedParquet):
     """Writes one row per robot per record tick to ``path`` (``trajectory.parquet``).
 
     Rows are ordered by tick, then by robot in scenario order. While recording, ``path``
@@ -86,10 +173,11 @@ class TrajectoryRecorder:
 
     def __init__(self, path: Path, names: Sequence[str], ticks_per_group: int = 0,
                  flush_seconds: float = FLUSH_SECONDS, flush_bytes: int = FLUSH_BYTES) -> None:
-        self.path = path
-        self.n = len(names)
+        n = len(names)
         if ticks_per_group <= 0:
-            ticks_per_group = max(1, GROUP_ROWS // max(1, self.n))
+            ticks_per_group = max(1, GROUP_ROWS // max(1, n))
+        super().__init__(path, SCHEMA, ticks_per_group * n)
+        self.n = n
         self.ticks_per_group = ticks_per_group
         tick_bytes = 8 * len(TRAJECTORY_COLUMNS) * max(1, self.n)
         self.ticks_per_part = max(1, min(ticks_per_group, flush_bytes // tick_bytes))
@@ -98,13 +186,6 @@ class TrajectoryRecorder:
         self._fill = 0
         self._names = list(names)
         self._names_full = pa.array(self._names * self.ticks_per_part, type=pa.string())
-        path.mkdir()
-        self.parts = 0
-        self.rows_written = 0
-        self.closed = False
-        self.failed: OSError | None = None
-        self.segmented = True
-        """True while (or if, after a failed close) ``path`` is a directory of parts."""
 
     def record(self, t: float, columns: Sequence[NDArray[np.float64]]) -> None:
         """Buffer one tick: ``columns`` are the arrays after ``t`` in TRAJECTORY_COLUMNS order.
@@ -134,70 +215,9 @@ class TrajectoryRecorder:
 
     def flush(self) -> None:
         """Write the buffered ticks as the next part (written hidden, then renamed)."""
-        if not self.closed and self.failed is None:
-            self._write_part()
-
-    def _write_part(self) -> None:
-        if self._fill == 0:
-            return
-        name = f"part-{self.parts:06d}.parquet"
-        hidden = self.path / f".{name}"
-        try:
-            pq.write_table(self._table(self._fill), hidden, **WRITE_OPTIONS)
-            os.rename(hidden, self.path / name)
-        except OSError as exc:
-            self.failed = exc
-            with contextlib.suppress(OSError):
-                hidden.unlink()
-            raise
-        self.parts += 1
-        self.rows_written += self._fill * self.n
-        self._fill = 0
-
-    def close(self) -> None:
-        """Write what is buffered and merge the parts into one file (safe to call twice).
-
-        After an earlier failure nothing more is written and nothing is raised; the parts
-        stay as they are. Otherwise an OSError of the last part or of the merge is raised
-        once, and the parts (all but a failed last one) stay readable in ``path``.
-        """
-        if self.closed:
-            return
-        self.closed = True
-        if self.failed is None:
-            self._write_part()
-            self._merge()
-            self.segmented = False
-
-    def _merge(self) -> None:
-        parts = [self.path / f"part-{k:06d}.parquet" for k in range(self.parts)]
-        merged = self.path.with_name(f".{self.path.name}.merged")
-        aside = self.path.with_name(f".{self.path.name}.parts")
-        group = self.ticks_per_group * self.n
-        writer = pq.ParquetWriter(str(merged), SCHEMA, **WRITE_OPTIONS)
-        try:
-            pending: list[pa.Table] = []
-            rows = 0
-            for part in parts:
-                table = pq.read_table(part)
-                pending.append(pa.Table.from_arrays(table.columns, schema=SCHEMA))
-                rows += table.num_rows
-                while rows >= group:
-                    combined = pa.concat_tables(pending)
-                    writer.write_table(combined.slice(0, group))
-                    pending, rows = [combined.slice(group)], rows - group
-            if rows:
-                writer.write_table(pa.concat_tables(pending))
-            writer.close()
-            os.rename(self.path, aside)
-        except BaseException:
-            with contextlib.suppress(Exception):
-                writer.close()
-            with contextlib.suppress(OSError):
-                merged.unlink()
-            raise
-        os.rename(merged, self.path)
-        shutil.rmtree(aside, ignore_errors=True)
+        if not self.closed and self.failed is None and self._fill:
+            self.write_part(self._table(self._fill))
+            self._fill = 0
 
 
 class EventRecorder:

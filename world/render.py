@@ -37,6 +37,10 @@ from robotarena.world.render_marks import (  # noqa: E402
     TRAIL_BANDS,
     flash_ring,
     heading_width,
+    lidar_dot,
+    lidar_dot_size,
+    lidar_shade,
+    odometry_ghost,
     path_shade,
     stall_box,
     target_cross,
@@ -139,6 +143,8 @@ class Renderer:
         mean_r = float(np.mean(self._radius_arr)) if n else 5.0
         self._line_width = max(1, min(4, round(mean_r / 6)))
         self._flash_radius = max(4.0, 0.9 * mean_r)
+        self._dot_size = lidar_dot_size(mean_r)
+        self._lidar_colors = [lidar_shade(c, self._background) for c in self._colors]
         self._labels = self._make_labels()
         self._static = self._draw_static()
 
@@ -241,6 +247,10 @@ class Renderer:
             self._draw_trails(state)
         if self.style.targets and state.target_x.size == n:
             self._draw_targets(state.target_x, state.target_y)
+        if self.style.lidar and state.lidar_x.size:
+            self._draw_lidar(state)
+        if self.style.odometry and state.odo_x.size == n:
+            self._draw_odometry(state)
         self._draw_robots(state)
         if state.stalled.size == n and state.stalled.any():
             self._draw_stalls(state)
@@ -314,6 +324,24 @@ class Renderer:
                 labels.append((label, (xs[j] + 0.8 * r, ys[j] - 0.8 * r - label.get_height())))
         if labels:
             surface.blits(labels, doreturn=False)
+
+    def _draw_lidar(self, state: FrameState) -> None:
+        px, py = self._pixels(state.lidar_x, state.lidar_y)
+        ok = (np.isfinite(px) & np.isfinite(py)).nonzero()[0]
+        size = self._dot_size
+        colors = self._lidar_colors
+        surface = self.surface
+        for k, j in zip(ok.tolist(), state.lidar_robot[ok].tolist(), strict=True):
+            lidar_dot(surface, colors[j], (px[k], py[k]), size)
+
+    def _draw_odometry(self, state: FrameState) -> None:
+        px, py = self._pixels(state.odo_x, state.odo_y)
+        hx = np.rint(px + self._radius_arr * np.cos(state.odo_theta))
+        hy = np.rint(py - self._radius_arr * np.sin(state.odo_theta))
+        ok = (np.isfinite(px) & np.isfinite(py) & np.isfinite(hx) & np.isfinite(hy))
+        for j in ok.nonzero()[0].tolist():
+            odometry_ghost(self.surface, self._colors[j], (px[j], py[j]), self._radius_px[j],
+                           (hx[j], hy[j]))
 
     def _draw_stalls(self, state: FrameState) -> None:
         px, py = self._pixels(state.x, state.y)

@@ -17,6 +17,10 @@ import pygame
 from robotarena.world.render_marks import (
     Pixel,
     flash_ring,
+    lidar_dot,
+    lidar_dot_size,
+    lidar_shade,
+    odometry_ghost,
     path_shade,
     robot_disc,
     stall_box,
@@ -77,6 +81,17 @@ def legend_items(style: RenderStyle, sample_radius: int) -> list[LegendItem]:
     if style.flash > 0:
         flash = style.rgb("flash_color")
         items.append(LegendItem("contact", lambda s, c: flash_ring(s, flash, c, r)))
+    if style.lidar:
+        dots, size = lidar_shade(color, background), lidar_dot_size(r)
+
+        def lidar(surface: pygame.Surface, c: Pixel) -> None:
+            for k in range(-2, 3):
+                lidar_dot(surface, dots, (c[0] + k * 0.8 * r, c[1] + 0.15 * k * k * r), size)
+
+        items.append(LegendItem("lidar hits", lidar))
+    if style.odometry:
+        items.append(LegendItem("odometry pose", lambda s, c: odometry_ghost(
+            s, color, c, r, (c[0] + r, c[1]))))
     return items
 
 

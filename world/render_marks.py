@@ -71,3 +71,32 @@ def waypoint_ring(surface: pygame.Surface, color: RGB, center: Pixel, robot_radi
 def flash_ring(surface: pygame.Surface, color: RGB, center: Pixel, radius: int) -> None:
     """A contact flash: a ring of ``radius`` px (it grows and fades with its age)."""
     pygame.draw.circle(surface, color, center, radius, width=2)
+
+
+LIDAR_ALPHA = 0.8  # lidar hits: robot colour blended this much over the background
+
+
+def lidar_shade(color: RGB, background: RGB) -> RGB:
+    """The colour of a robot's lidar hits."""
+    return blend(color, background, LIDAR_ALPHA)
+
+
+def lidar_dot_size(robot_radius: float) -> int:
+    """Side (px) of a lidar hit's dot for robots of ``robot_radius`` px."""
+    return max(2, min(5, round(robot_radius / 4)))
+
+
+def lidar_dot(surface: pygame.Surface, color: RGB, center: Pixel, size: int) -> None:
+    """A lidar hit: a small filled square of ``size`` px (in the robot's colour)."""
+    half = size // 2
+    surface.fill(color, pygame.Rect(round(center[0]) - half, round(center[1]) - half, size,
+                                    size))
+
+
+def odometry_ghost(surface: pygame.Surface, color: RGB, center: Pixel, radius: int,
+                   tip: Pixel | None) -> None:
+    """Where a robot's odometry believes it is: an outline of the robot, heading line
+    included (a thin ring, so the true robot shows through where they overlap)."""
+    pygame.draw.circle(surface, color, center, radius, width=max(1, radius // 6))
+    if tip is not None:
+        pygame.draw.line(surface, color, center, tip, 1)

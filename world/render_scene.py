@@ -73,6 +73,9 @@ class FrameState:
     shape (K, N), oldest row first, with ``trail_age`` (K,) in s before ``t``.
     ``flash_x``, ``flash_y``, ``flash_age``: contact points (m) and their age (s).
     ``stalled``: (N,) bool, robots drawn with the stalled mark (empty: none).
+    ``lidar_x``, ``lidar_y`` (m): lidar hit points, of the robots ``lidar_robot`` (scene
+    indices); ``odo_x``, ``odo_y``, ``odo_theta``: (N,) odometry poses, NaN where none
+    (empty: none).
     """
 
     t: float
@@ -88,6 +91,12 @@ class FrameState:
     flash_y: FloatArray = field(default_factory=_empty)
     flash_age: FloatArray = field(default_factory=_empty)
     stalled: BoolArray = field(default_factory=_no_flags)
+    lidar_x: FloatArray = field(default_factory=_empty)
+    lidar_y: FloatArray = field(default_factory=_empty)
+    lidar_robot: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, np.int64))
+    odo_x: FloatArray = field(default_factory=_empty)
+    odo_y: FloatArray = field(default_factory=_empty)
+    odo_theta: FloatArray = field(default_factory=_empty)
 
 
 @dataclass(frozen=True)

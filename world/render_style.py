@@ -22,6 +22,8 @@ paths               true          draw planned paths and their waypoints
 targets             true          draw each controller's moving target point
 legend              false         a key of the marks in a strip under the arena
                                   (reports always draw it)
+lidar               false         each robot's latest recorded lidar hits, as dots
+odometry            false         each robot's odometry pose, as a ghost outline
 ==================  ============  ==============================================
 
 Colours are ``"#rrggbb"`` strings or colour names pygame knows (``"red"``).
@@ -121,6 +123,8 @@ class RenderStyle:
     paths: bool = True
     targets: bool = True
     legend: bool = False
+    lidar: bool = False
+    odometry: bool = False
 
     def __post_init__(self) -> None:
         if not (isinstance(self.fps, int | float) and math.isfinite(self.fps) and self.fps > 0):
