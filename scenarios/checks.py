@@ -6,6 +6,7 @@ non-empty list into one validation error with a line per problem.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,7 +20,7 @@ from robotarena.scenarios.geometry import (
     disks_overlap_obstacle,
     overlapping_pairs,
 )
-from robotarena.scenarios.limits import MAX_ROBOTS, steps_problem
+from robotarena.scenarios.limits import MAX_ROBOTS, MAX_SCAN_RAYS, steps_problem
 from robotarena.scenarios.resolve import Placed
 from robotarena.scenarios.robot_errors import robots_text, stability_groups
 
@@ -286,3 +287,72 @@ def _check_waypoints(
     return _capped(outside, "waypoints outside the arena") + _capped(
         blocked, "waypoints on obstacles"
     )
+
+
+def check_sensors(placed: list[Placed], defaults: Any,
+                  entries: Sequence[RobotEntry | GroupEntry], control_period: float,
+                  record_sensors: bool, render: Any) -> list[Problem]:
+    """Sensor rates not above the control rate (a sensor is read at control ticks);
+    min_range below range once merged; at most MAX_SCAN_RAYS lidar rays over all robots;
+    the lidars of one custom controller's robots of one model (its scan is one (N, R)
+    array); frames that draw sensors drawing recorded ones."""
+    problems: list[Problem] = []
+    control_rate = 1.0 / control_period
+    sections = [("defaults", defaults.sensors)]
+    sections += [(f"robots[{i}]", e.sensors) for i, e in enumerate(entries)]
+    for where, sensors in sections:
+        for kind in ("lidar", "odometry"):
+            config = None if sensors is None else getattr(sensors, kind)
+            rate = None if config is None else config.rate
+            if rate is not None and rate > control_rate * (1.0 + 1e-9):
+                problems.append(Problem(
+                    f"{where}.sensors.{kind}.rate",
+                    f"{rate:g} Hz is above the control rate ({control_rate:g} Hz, one tick "
+                    f"every {control_period:g} s): sensors are read at control ticks; "
+                    f"allowed: up to {control_rate:g} Hz, or leave rate out for every tick"))
+    lidars = [p.robot.sensors.lidar for p in placed]
+    inverted: dict[str, tuple[float, float]] = {}  # min_range from one section, range another
+    for p, c in zip(placed, lidars, strict=True):
+        if c is not None and c.min_range >= c.range:
+            inverted.setdefault(p.source, (c.min_range, c.range))
+    problems += [Problem(f"{where}.sensors.lidar.min_range", (
+        f"{low:g} m (inherited or set) is not below range ({reach:g} m) once the robot's "
+        f"sensors.lidar is merged with defaults.sensors.lidar; allowed: min_range < range"))
+        for where, (low, reach) in inverted.items()]
+    total = sum(int(c.rays) for c in lidars if c is not None)
+    if total > MAX_SCAN_RAYS:
+        problems.append(Problem("robots", (
+            f"the robots' lidars have {total} rays together, more than the limit of "
+            f"{MAX_SCAN_RAYS} (a scan of all of them must fit in memory); allowed: at most "
+            f"{MAX_SCAN_RAYS} rays over all robots (fewer rays or fewer robots with a lidar)")))
+    groups: dict[tuple[str, str], list[Placed]] = {}
+    for p in placed:
+        ctl = p.robot.control
+        if ctl.mode == "custom":
+            key = (str(ctl.controller), json.dumps(ctl.params, sort_keys=True, default=repr))
+            groups.setdefault(key, []).append(p)
+    for (controller, _), members in groups.items():
+        carriers = [p for p in members if p.robot.sensors.lidar is not None]
+        models = {_lidar_model(p.robot.sensors.lidar) for p in carriers}
+        if len(models) > 1:
+            shown = ", ".join(f"{p.robot.name!r}: {_describe(_lidar_model(p.robot.sensors.lidar))}"
+                              for p in carriers[:4])
+            problems.append(Problem(
+                f"{carriers[0].source}.sensors.lidar",
+                f"robots driven by one controller ({controller}) see one scan array, so their "
+                f"lidars need the same rays and fov (robots without one get NaN rows); got "
+                f"{shown}"))
+    if (render.lidar or render.odometry) and not record_sensors:
+        drawn = "render.lidar" if render.lidar else "render.odometry"
+        problems.append(Problem(drawn, "frames draw the recorded sensors: set record: "
+                                       "{sensors: true} too"))
+    return problems
+
+
+def _lidar_model(config: Any) -> tuple[int, float] | None:
+    return None if config is None else (int(config.rays), float(config.fov))
+
+
+def _describe(model: tuple[int, float] | None) -> str:
+    return "no lidar" if model is None else f"{model[0]} rays over {model[1]:g} rad"
+

@@ -30,9 +30,11 @@ from robotarena.scenarios import limits
 from robotarena.scenarios.control_config import (
     AngularSpeedConfig,
     ControlConfig,
+    LidarConfig,
     LinearSpeedConfig,
     MotionConfig,
     NeighboursConfig,
+    OdometryConfig,
     PIDConfig,
     PolarConfig,
     SensorsConfig,
@@ -74,6 +76,7 @@ __all__ = [
     "GridLayout",
     "GroupEntry",
     "Layout",
+    "LidarConfig",
     "LinearSpeedConfig",
     "MirrorGoals",
     "MotionConfig",
@@ -82,6 +85,7 @@ __all__ = [
     "NonNegative",
     "Number",
     "Obstacle",
+    "OdometryConfig",
     "OffsetGoals",
     "PIDConfig",
     "Point",
@@ -366,17 +370,22 @@ RobotOrGroup = Annotated[
 
 
 class RecordConfig(StrictModel):
-    """How often the state is sampled into trajectory.parquet, Hz."""
+    """How often the state is sampled into trajectory.parquet, Hz; ``sensors: true`` also
+    writes every lidar scan and odometry pose at those ticks into sensors.parquet."""
 
     rate: Positive = 100.0
+    sensors: bool = Field(default=False, description=(
+        "also write sensors.parquet: every lidar scan (m) and odometry pose (m, m, rad) at "
+        "the record rate (Hz)"))
 
 
 class RenderConfig(StrictModel):
     """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none),
     ``flash`` (s a contact flash stays visible), colours of border, obstacles, text and
     flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius),
-    whether planned ``paths`` and moving ``targets`` are drawn, and a ``legend`` of the
-    marks. Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
+    whether planned ``paths`` and moving ``targets`` are drawn, a ``legend`` of the marks,
+    and from ``sensors.parquet`` each robot's ``lidar`` hits and ``odometry`` pose.
+    Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
     fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = _STYLE.fps
     size: tuple[FrameSide, FrameSide] = _STYLE.size
@@ -391,3 +400,9 @@ class RenderConfig(StrictModel):
     paths: bool = _STYLE.paths
     targets: bool = _STYLE.targets
     legend: bool = _STYLE.legend
+    lidar: bool = Field(default=_STYLE.lidar, description=(
+        "draw each robot's recorded lidar hits (points, m in the world frame); needs "
+        "record: {sensors: true}"))
+    odometry: bool = Field(default=_STYLE.odometry, description=(
+        "draw each robot's recorded odometry pose as a ghost outline; needs record: "
+        "{sensors: true}"))

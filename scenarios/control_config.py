@@ -7,11 +7,13 @@ Gains and limits in SI units (m/s, rad/s, N, N m); the controllers are those of 
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, Strict, field_validator
+from pydantic import Field, Strict, ValidationInfo, field_validator
 
+from robotarena.scenarios import limits
 from robotarena.scenarios.fields import NonNegative, Positive, PositiveInt, StrictModel
 
 
@@ -142,7 +144,78 @@ class NeighboursConfig(StrictModel):
     k: PositiveInt = 8
 
 
+FULL_TURN = 2.0 * math.pi
+FOV_TOLERANCE = 1e-9
+"""rad: a ``fov`` this far above 2 pi still counts as the full turn (typed-in digits)."""
+
+
+class LidarConfig(StrictModel):
+    """A planar lidar: ``rays`` rays spread over ``fov`` rad (2 pi: all round; less: evenly
+    from -fov/2 to +fov/2 about the heading), ranges from the robot's centre up to ``range``
+    m (what a ray that hits nothing reads), readings nearer than ``min_range`` m read
+    ``min_range``, Gaussian noise of ``noise_std`` m on every hit, a scan every ``1 / rate``
+    s (default: every control period)."""
+
+    rays: Annotated[int, Strict(), Field(
+        ge=1, le=limits.MAX_LIDAR_RAYS,
+        description=f"number of rays (count, 1 to {limits.MAX_LIDAR_RAYS}), spread evenly "
+                    f"over fov")] = 64
+    fov: Positive = Field(default=FULL_TURN, description=(
+        "field of view (rad, in (0, 2 pi]): 2 pi all round, less: from -fov/2 to +fov/2 "
+        "about the heading"))
+    range: Positive = Field(default=4.0, description=(
+        "longest range (m, > min_range), measured from the robot's centre; what a ray that "
+        "hits nothing reads"))
+    min_range: NonNegative = Field(default=0.0, description=(
+        "shortest reading (m, >= 0 and below range): nearer hits read min_range"))
+    noise_std: NonNegative = Field(default=0.0, description=(
+        "standard deviation of the Gaussian noise on every hit (m, >= 0)"))
+    rate: Positive | None = Field(default=None, description=(
+        "scans per second (Hz, at most the control rate 1 / control_dt); null: one every "
+        "control period"))
+
+    @field_validator("fov")
+    @classmethod
+    def _fov(cls, value: float) -> float:
+        if value > FULL_TURN + FOV_TOLERANCE:
+            raise ValueError(f"must be in (0, 2 pi] rad (2 pi = {FULL_TURN!r} is all round), "
+                             f"got {value!r}")
+        return value
+
+    @field_validator("min_range")
+    @classmethod
+    def _below_range(cls, value: float, info: ValidationInfo) -> float:
+        reach = info.data.get("range")
+        if reach is not None and value >= reach:
+            raise ValueError(f"must be below range ({reach!r} m), got {value!r}")
+        return value
+
+
+class OdometryConfig(StrictModel):
+    """Dead reckoning from the robot's measured heading speed and turn rate, starting at its
+    true start pose, with Gaussian drift: ``linear_noise`` (m) and ``angular_noise`` (rad)
+    per square root of a second (``noise_per: sqrt_s``) or per update (``noise_per:
+    step``); an update every ``1 / rate`` s (default: every control period)."""
+
+    linear_noise: NonNegative = Field(default=0.0, description=(
+        "standard deviation of the noise on the distance travelled (m per sqrt(s), or m per "
+        "update with noise_per: step; >= 0)"))
+    angular_noise: NonNegative = Field(default=0.0, description=(
+        "standard deviation of the noise on the heading change (rad per sqrt(s), or rad per "
+        "update with noise_per: step; >= 0)"))
+    noise_per: Literal["sqrt_s", "step"] = Field(default="sqrt_s", description=(
+        "what the noise is given per: sqrt_s (a random walk whose spread grows as the "
+        "square root of time, s) or step (per update)"))
+    rate: Positive | None = Field(default=None, description=(
+        "updates per second (Hz, at most the control rate 1 / control_dt); null: one every "
+        "control period"))
+
+
 class SensorsConfig(StrictModel):
     """What a robot's controller observes beyond its own state (null: not sensed)."""
 
     neighbours: NeighboursConfig | None = None
+    lidar: LidarConfig | None = Field(default=None, description=(
+        "a planar lidar: ranges (m) per ray in the robot frame (null: none)"))
+    odometry: OdometryConfig | None = Field(default=None, description=(
+        "dead-reckoned pose (m, m, rad) from the measured speeds, with drift (null: none)"))

@@ -40,6 +40,13 @@ MAX_DT = 0.1
 MAX_STEPS = 10_000_000
 """Most physics steps in one run (``duration / dt``: 600 s at dt = 6e-5 s)."""
 
+MAX_LIDAR_RAYS = 4096
+"""Most rays of one lidar (a 0.09 degree step all round)."""
+
+MAX_SCAN_RAYS = 2_000_000
+"""Most rays of all robots' lidars together: one scan's readings are 16 MB and its
+working arrays several times that (10,000 robots x 200 rays)."""
+
 MIN_FPS = 0.1
 """Fewest frames per simulated second (one frame per 10 s)."""
 

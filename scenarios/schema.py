@@ -22,6 +22,7 @@ from robotarena.scenarios.checks import (
     CrossCheckError,
     Problem,
     check_robots,
+    check_sensors,
     check_timing,
     robot_count_problem,
 )
@@ -122,6 +123,8 @@ class Scenario(StrictModel):
         except GroupExpansionError as exc:
             raise CrossCheckError([*problems, Problem(exc.path, exc.message)]) from exc
         problems += check_robots(placed, self.robots, self.arena, self.dt)
+        problems += check_sensors(placed, self.defaults, self.robots, self.control_period,
+                                  self.record.sensors, self.render)
         if problems:
             raise CrossCheckError(problems)
         return self
