@@ -1,11 +1,11 @@
 """SHA-256 digests that tie a run directory's files to its ``summary.json``.
 
 A run records, under ``summary.json``'s ``files``, the SHA-256 and size of
-``scenario.yaml``, ``trajectory.parquet`` and ``events.csv`` as written. ``render`` and
-``report`` check them before reading, so a file changed afterwards (a flipped bit, an
-edit) or copied in from another run is refused with the file named, instead of being
-drawn as if it were this run's. A summary without ``files`` (written before digests
-existed) is not checked.
+``scenario.yaml``, ``trajectory.parquet``, ``events.csv`` (and ``sensors.parquet`` when
+recorded) as written. ``render`` and ``report`` check them before reading, so a file
+changed afterwards (a flipped bit, an edit) or copied in from another run is refused with
+the file named, instead of being drawn as if it were this run's. A summary without
+``files`` (written before digests existed) is not checked.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from typing import Any
 
 from robotarena.scenarios.errors import UserError
 
-DIGESTED = ("scenario.yaml", "trajectory.parquet", "events.csv")
+DIGESTED = ("scenario.yaml", "trajectory.parquet", "events.csv", "sensors.parquet")
 """The files of a run directory whose digests ``summary.json`` records."""
 
 CHUNK = 1 << 20

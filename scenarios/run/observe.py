@@ -6,7 +6,8 @@ state arrays themselves when the group is every robot in order, slices when its 
 are contiguous, gathered copies otherwise. The costly parts (contacts, neighbours, the
 path distances) are built on first access; each group's neighbours come from its own
 :class:`~robotarena.control.neighbours.NeighbourTracker`, which keeps candidates from one
-period to the next. World frame, SI units.
+period to the next; the lidar scans and odometry poses are the sensors' latest readings
+(:mod:`robotarena.scenarios.run.sensing`). World frame, SI units.
 """
 
 from __future__ import annotations
@@ -142,6 +143,8 @@ class ObservationBuilder:
         self._stalled: BoolArray = self._done
         self._trackers: dict[int, NeighbourTracker] = {}
         self._velocity: tuple[FloatArray, FloatArray] | None = None
+        self.sensing: Any = None
+        """The run's :class:`~robotarena.scenarios.run.sensing.Sensing`, or None."""
         self.refresh_status()
 
     def refresh_status(self) -> None:
@@ -242,4 +245,11 @@ class _Parts:
             if not group.senses_neighbours:
                 return None
             return builder.neighbours(group, obs.theta)
-        return None  # lidar, odometry: issue 12's sensors
+        sensing = builder.sensing
+        if sensing is None:
+            return None
+        if name == "lidar":
+            return sensing.lidar(group.rows)
+        if name == "odometry":
+            return sensing.odometry(group.rows)
+        return None

@@ -1,9 +1,9 @@
 """Read a run directory back: scenario, summary, trajectory, events; frame snapshots from them.
 
 A run directory (written by ``robotarena run``) holds ``scenario.yaml``,
-``summary.json``, ``trajectory.parquet`` and ``events.csv``; a missing or
-unreadable one is a :class:`~robotarena.scenarios.errors.UserError` that
-names the file.
+``summary.json``, ``trajectory.parquet`` and ``events.csv`` (and, with ``record:
+{sensors: true}``, ``sensors.parquet``); a missing or unreadable one is a
+:class:`~robotarena.scenarios.errors.UserError` that names the file.
 
 Frame sampling rule (simulated time, s): frame ``k`` shows the recorded tick
 at or before ``t_k = t0 + k / fps``, for every ``t_k < t_end``. ``t0`` is the
@@ -31,6 +31,7 @@ from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.contact_points import contact_point
 from robotarena.scenarios.run.digests import verify_digests
 from robotarena.scenarios.run.events import Event, contact_sides, events_dataframe, load_events
+from robotarena.scenarios.run.sensor_recording import SensorTrack
 from robotarena.scenarios.yamlio import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
 from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
@@ -93,6 +94,7 @@ class RunRecording:
         self._scene: RenderScene | None = None
         self._flashes: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._stall_times: FloatArray | None = None
+        self._sensors: SensorTrack | None = None
 
     # ------------------------------------------------------------------ loading
     def _load_mapping(self, name: str) -> dict[str, Any]:
@@ -355,10 +357,17 @@ class RunRecording:
             self._stall_times = times
         return self._stall_times
 
+    def sensors(self) -> SensorTrack | None:
+        """``sensors.parquet`` read back (cached), or None when the run did not record it."""
+        path = self.run_dir / "sensors.parquet"
+        if self._sensors is None and path.exists():
+            self._sensors = SensorTrack(path, self.robot_names, self.ticks)
+        return self._sensors
+
     def frame_state(self, t: float, trail: float = 2.0, flash: float = 0.3) -> FrameState:
         """The snapshot at ``t`` (s): the tick at or before ``t``, its last ``trail`` s of
-        positions, the contacts that began within ``flash`` s before it and the robots
-        stalled by then."""
+        positions, the contacts that began within ``flash`` s before it, the robots
+        stalled by then, and the sensors recorded at that tick (if recorded)."""
         i = self.tick_at(t)
         ti = float(self.ticks[i])
         x, y, theta = self.column("x"), self.column("y"), self.column("theta")
@@ -372,9 +381,16 @@ class RunRecording:
         b = int(np.searchsorted(f_t, ti + TIME_TOLERANCE, side="right"))
         if flash <= 0:
             a = b
+        sensed: dict[str, Any] = {}
+        track = self.sensors()
+        if track is not None:
+            hx, hy, robot = track.hits(i)
+            odo = track.odometry(i)
+            sensed = {"lidar_x": hx, "lidar_y": hy, "lidar_robot": robot,
+                      "odo_x": odo[:, 0], "odo_y": odo[:, 1], "odo_theta": odo[:, 2]}
         return FrameState(
             t=ti, x=x[i], y=y[i], theta=theta[i], target_x=tx, target_y=ty,
             trail_x=x[lo:i + 1], trail_y=y[lo:i + 1], trail_age=ti - self.ticks[lo:i + 1],
             flash_x=f_x[a:b], flash_y=f_y[a:b], flash_age=np.maximum(0.0, ti - f_t[a:b]),
-            stalled=self.stall_times() <= ti + TIME_TOLERANCE,
+            stalled=self.stall_times() <= ti + TIME_TOLERANCE, **sensed,
         )  # fmt: skip

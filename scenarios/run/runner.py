@@ -39,6 +39,7 @@ from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.world import partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
+from robotarena.world.sensor_recorder import SensorRecorder
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
                 Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
@@ -96,13 +97,44 @@ class Progress:
                       f"real-time x{t / wall:7.2f}  done {done}/{n}", end=force)
 
 
-def _record(rec: TrajectoryRecorder, events: EventRecorder, sim: Simulation) -> None:
+@dataclass
+class _Recorders:
+    """The files a run streams to: the trajectory, the events and, with ``record:
+    {sensors: true}``, the sensors (their rows: the robots ``sensing_rows``)."""
+
+    trajectory: TrajectoryRecorder
+    events: EventRecorder
+    sensors: SensorRecorder | None = None
+    sensing_rows: Any = None
+
+    def named(self) -> list[tuple[TrajectoryRecorder | EventRecorder | SensorRecorder, str]]:
+        """Each recorder with its file name."""
+        out: list[tuple[TrajectoryRecorder | EventRecorder | SensorRecorder, str]] = [
+            (self.trajectory, "trajectory.parquet"), (self.events, "events.csv")]
+        if self.sensors is not None:
+            out.append((self.sensors, "sensors.parquet"))
+        return out
+
+
+def _open_sensors(tmp: Path, sim: Simulation) -> tuple[SensorRecorder, Any]:
+    """The sensors recorder of a run that records them (rows: the sensing robots)."""
+    sensing = sim.sensing
+    rows = np.zeros(0, dtype=np.int64) if sensing is None else sensing.carriers()
+    counts, angles = ([], []) if sensing is None else sensing.ray_layout(rows)
+    names = [sim.names[i] for i in rows.tolist()]
+    return SensorRecorder(tmp / "sensors.parquet", names, counts, angles), rows
+
+
+def _record(rec: _Recorders, sim: Simulation) -> None:
     w = sim.world
-    parts = rec.parts
-    rec.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
-                       sim.bank.target_x, sim.bank.target_y))
-    if rec.parts != parts:
-        events.flush()  # events reach the disk with the trajectory part they belong to
+    parts = rec.trajectory.parts
+    rec.trajectory.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
+                                  sim.bank.target_x, sim.bank.target_y))
+    if rec.sensors is not None and sim.sensing is not None:
+        poses, origins, scans = sim.sensing.readings(rec.sensing_rows)
+        rec.sensors.record(sim.t, poses, origins, scans)
+    if rec.trajectory.parts != parts:
+        rec.events.flush()  # events reach the disk with the trajectory part they belong to
 
 
 def _write_problem(exc: OSError, name: str, when: str) -> str:
@@ -110,21 +142,22 @@ def _write_problem(exc: OSError, name: str, when: str) -> str:
     return f"writing {name} failed ({reason}) {when}; the data written before is kept"
 
 
-def _failure(exc: Exception, t: float, traj: TrajectoryRecorder, events: EventRecorder) -> str:
+def _failure(exc: Exception, t: float, rec: _Recorders) -> str:
     """What made a run fail, in a sentence."""
-    for recorder, name in ((traj, "trajectory.parquet"), (events, "events.csv")):
-        if exc is recorder.failed:
-            return _write_problem(recorder.failed, name,
+    for recorder, name in rec.named():
+        failed = recorder.failed
+        if failed is not None and exc is failed:
+            return _write_problem(failed, name,
                                   f"at t = {t:.3f} s, and the run stopped there")
     return f"{type(exc).__name__}: {exc}"
 
 
-def _close_recorders(traj: TrajectoryRecorder, events: EventRecorder, t: float
-                     ) -> tuple[str, str]:
-    """Close both files whatever happened: the first problem closing them (or ""), and a
+def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
+    """Close every file whatever happened: the first problem closing them (or ""), and a
     note if the trajectory stayed a directory of parts (or "")."""
     problem = ""
-    for recorder, name in ((traj, "trajectory.parquet"), (events, "events.csv")):
+    traj = rec.trajectory
+    for recorder, name in rec.named():
         try:
             recorder.close()
         except OSError as exc:
@@ -234,8 +267,10 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
         (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
-        traj = TrajectoryRecorder(tmp / "trajectory.parquet", sim.names)
-        events = EventRecorder(tmp / "events.csv", sim.dt)
+        rec = _Recorders(TrajectoryRecorder(tmp / "trajectory.parquet", sim.names),
+                         EventRecorder(tmp / "events.csv", sim.dt))
+        if scenario.record.sensors:
+            rec.sensors, rec.sensing_rows = _open_sensors(tmp, sim)
     except OSError as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
@@ -249,20 +284,20 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
     with stop_on_signals(flag):  # until the directory is in place: a second Ctrl-C waits
         try:
-            _record(traj, events, sim)
+            _record(rec, sim)
             recorded_step = 0
             while sim.steps < total_steps:
                 change = sim.step()
                 if change.begin_a.size or change.end_a.size or sim.path_events:
-                    _events(events, sim, change)
+                    _events(rec.events, sim, change)
                 problem = sim.divergence()
                 if problem is not None:
                     stopped, message = "diverged", problem
-                    events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
+                    rec.events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
                     break
                 tick = record_tick(sim.steps, ticks_per_step)
                 if tick > recorded_tick:
-                    _record(traj, events, sim)
+                    _record(rec, sim)
                     recorded_step, recorded_tick = sim.steps, tick
                 if on_step is not None:
                     on_step(sim)
@@ -274,15 +309,15 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                 if bar.enabled:
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
             if recorded_step != sim.steps:
-                _record(traj, events, sim)  # the final state, whatever ended the run
+                _record(rec, sim)  # the final state, whatever ended the run
         except KeyboardInterrupt:
             stopped, message = "interrupted", "stopped by SIGINT"
         except ControllerError as exc:  # the message names the controller and its robots
             stopped, message = "failed", str(exc)
         except Exception as exc:  # keep what was recorded and say what happened
-            stopped, message = "failed", _failure(exc, sim.t, traj, events)
+            stopped, message = "failed", _failure(exc, sim.t, rec)
         statuses = sim.status.copy()
-        closing, note = _close_recorders(traj, events, sim.t)
+        closing, note = _close_recorders(rec, sim.t)
         if closing and stopped != "failed":
             stopped, message = "failed", closing
         message = "; ".join(m for m in (message, note) if m)

@@ -3,8 +3,9 @@
 :class:`Simulation` owns the fixed order of one step (the arena's step is the
 middle of it):
 
-1. every ``control_every``-th step, the control bank (path followers, every
-   controller group, speed loops; :mod:`robotarena.scenarios.run.bank`) maps the
+1. every ``control_every``-th step, the sensors that are due read the state
+   (:mod:`robotarena.scenarios.run.sensing`), then the control bank (path followers,
+   every controller group, speed loops; :mod:`robotarena.scenarios.run.bank`) maps the
    state to force and torque (held constant in between: the control rate may be
    below the physics rate);
 2. the world (engine :class:`~robotarena.world.Arena` or analytic
@@ -32,6 +33,7 @@ from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
+from robotarena.scenarios.run.sensing import Sensing
 from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
 
 FloatArray = NDArray[np.float64]
@@ -100,6 +102,12 @@ class Simulation:
         obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
         self.bank = ControlBank(self.robots, specs, self.world, groups,
                                 arena_info(self.world.size, obstacles), int(scenario.seed))
+        sensing = Sensing(self.robots, self.world, self.radius, obstacles, int(scenario.seed))
+        self.sensing = sensing if sensing.any else None
+        """The lidars and odometry (None when no robot carries any)."""
+        if self.sensing is not None:
+            self.sensing.update(0.0)  # the first readings, before anything is recorded
+        self.bank.observations.sensing = self.sensing
         self.size = self.world.size
         self.steps = 0
         self.diverged_index = -1
@@ -165,6 +173,8 @@ class Simulation:
         """Step 1: on a control tick, new force and torque and the path flags."""
         self._path_events = False
         if self.steps % self.control_every == 0:
+            if self.sensing is not None:
+                self.sensing.update(self.t)
             self.force, self.torque = self.bank.control(self.control_dt, self.t)
             path = self.bank.path
             self.reached = path.reached
