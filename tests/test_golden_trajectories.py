@@ -17,7 +17,7 @@ from trajectory_digest import data_digest, events_digest
 from robotarena.scenarios import load_scenario, run_scenario
 
 GOLDEN = json.loads((Path(__file__).parent / "golden" / "trajectories.json").read_text())
-DURATIONS = {"swarm": 2.0}  # as in tests/golden/record_digests.py
+DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}  # as in tests/golden/record_digests.py
 
 
 def test_every_builtin_has_a_stored_digest() -> None:

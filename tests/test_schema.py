@@ -32,6 +32,7 @@ EXPECTED_BUILTINS = {
     "swap_circle": 8,
     "corridor": 8,
     "warehouse": 12,
+    "warehouse_lidar": 6,
     "swarm": 1000,
     "pileup": 6,
     "swap_avoid": 10,

@@ -19,7 +19,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from trajectory_digest import data_digest, events_digest  # noqa: E402
 
-DURATIONS = {"swarm": 2.0}
+DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}
 """Built-ins run shorter than their own duration (s), to keep the test quick."""
 
 DT = 0.001
