@@ -404,5 +404,5 @@ class RenderConfig(StrictModel):
         "draw each robot's recorded lidar hits (points, m in the world frame); needs "
         "record: {sensors: true}"))
     odometry: bool = Field(default=_STYLE.odometry, description=(
-        "draw each robot's recorded odometry pose as a ghost outline; needs record: "
-        "{sensors: true}"))
+        "draw each robot's recorded odometry pose (m, m, rad, world frame) as a ghost "
+        "outline; needs record: {sensors: true}"))

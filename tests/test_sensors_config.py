@@ -91,3 +91,22 @@ def test_more_lidar_rays_than_a_scan_may_hold_exit_2(
     assert "192 rays together" in err and "at most 191 rays over all robots" in err
     monkeypatch.setattr(checks, "MAX_SCAN_RAYS", 192)
     assert run_cli(["validate", str(path)], monkeypatch, capsys)[0] == 0
+
+
+def test_every_sensor_field_says_what_it_is_with_its_unit() -> None:
+    from robotarena.scenarios.components import (
+        LidarConfig,
+        OdometryConfig,
+        RecordConfig,
+        RenderConfig,
+        SensorsConfig,
+    )
+    fields = [*LidarConfig.model_fields.values(), *OdometryConfig.model_fields.values(),
+              SensorsConfig.model_fields["lidar"], SensorsConfig.model_fields["odometry"],
+              RecordConfig.model_fields["sensors"], RenderConfig.model_fields["lidar"],
+              RenderConfig.model_fields["odometry"]]
+    for field in fields:
+        assert field.description and "(" in field.description, field
+    schema = load_scenario(scenario({"lidar": {}})).model_json_schema()
+    assert "rad, in (0, 2 pi]" in schema["$defs"]["LidarConfig"]["properties"]["fov"][
+        "description"]
