@@ -9,6 +9,7 @@ controller as a :class:`BaseController` subclass whose ``compute(obs)`` returns
 :class:`SpeedTargets` or :class:`Wrench` (see docs/CONTROLLERS.md).
 """
 
+from robotarena.control._arrays import SCALAR_MAX, fmax, fmin
 from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import (
     ArenaInfo,
@@ -31,6 +32,7 @@ from robotarena.control.pid import PIDSat
 from robotarena.control.virtual_robot import SpeedProfileGenerator, VirtualRobot
 
 __all__ = [
+    "SCALAR_MAX",
     "ArenaInfo",
     "BaseController",
     "ContactsSeen",
@@ -47,5 +49,7 @@ __all__ = [
     "StraightLine2DMotion",
     "VirtualRobot",
     "Wrench",
+    "fmax",
+    "fmin",
     "normalize_angle",
 ]

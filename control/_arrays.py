@@ -7,6 +7,7 @@ hot loop); otherwise it is a 1-D array whose length fixes N.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -117,3 +118,34 @@ def const(value: float) -> FloatArray:
 def operand(value: FloatOrArray) -> FloatArray:
     """A parameter as a hot-loop operand: arrays unchanged, floats as :func:`const`."""
     return const(value) if isinstance(value, float) else value
+
+
+SCALAR_MAX = 8
+"""Up to this many robots the controllers' hot loops run on Python floats, robot by robot,
+through the same arithmetic as their numpy path (bitwise the same numbers, tested):
+numpy costs about 0.4-0.8 us a call whatever the length of its arrays, a float operation
+some 30 ns. The robot models switch at the same count
+(:data:`robotarena.robots.cart2d.SCALAR_MAX`)."""
+
+
+def fmin(a: float, b: float) -> float:
+    """``np.minimum`` on two floats, bitwise: NaN if either is NaN, ``b`` on a tie (so
+    ``fmin(0.0, -0.0)`` is -0.0, as numpy gives)."""
+    return a if a < b or a != a else b
+
+
+def fmax(a: float, b: float) -> float:
+    """``np.maximum`` on two floats, bitwise (NaN if either is NaN, ``b`` on a tie)."""
+    return a if a > b or a != a else b
+
+
+def frint(x: float) -> float:
+    """``np.rint`` on a float, bitwise (half to even; a zero keeps the sign of ``x``;
+    NaN and infinities unchanged)."""
+    return math.copysign(float(round(x)), x) if x - x == 0.0 else x
+
+
+def ffloor(x: float) -> float:
+    """``np.floor`` on a float, bitwise (a zero keeps the sign of ``x``; NaN and
+    infinities unchanged)."""
+    return math.copysign(float(math.floor(x)), x) if x - x == 0.0 else x

@@ -6,7 +6,9 @@ Poses are ``(x, y, theta)`` tuples of floats or of arrays of shape (N,).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -17,7 +19,8 @@ from robotarena.control._arrays import (
     FloatOrArray,
     check_dt,
     common_size,
-    const,
+    ffloor,
+    frint,
     is_scalar_params,
     param,
     points,
@@ -29,10 +32,12 @@ from robotarena.control.virtual_robot import SpeedProfileGenerator, VirtualRobot
 REACHED_DISTANCE = 1e-9
 INV_PI = 1.0 / np.pi
 # the same numbers as read-only 0-d arrays: cheaper ufunc operands than Python floats
-_REACHED, _INV_PI, _PI = const(REACHED_DISTANCE), const(INV_PI), const(np.pi)
-_HALF, _ONE, _FOUR = const(0.5), const(1.0), const(4.0)
+# Python floats: on arrays the same results as numpy scalars, and cheap on floats
+_REACHED, _INV_PI, _PI = REACHED_DISTANCE, INV_PI, math.pi
+_HALF, _ONE, _FOUR = 0.5, 1.0, 4.0
 
 Pose = Sequence[ArrayLikeFloat]
+Op = Callable[[Any], Any]
 
 
 def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
@@ -46,15 +51,24 @@ def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
     (distance < REACHED_DISTANCE) the heading error is 0: ``atan2(0, 0)`` would make it jump.
     Returns ``(bearing, distance, heading_error, sign)`` with sign -1.0 where behind.
     """
-    # operators and new arrays rather than in-place updates: cheaper at small N
     bearing = np.arctan2(dy, dx)
-    distance = np.sqrt(dx * dx + dy * dy)
+    return (bearing, *polar_law(bearing, dx, dy, theta))
+
+
+def polar_law(bearing: Any, dx: Any, dy: Any, theta: Any, sqrt: Op = np.sqrt,
+              rint: Op = np.rint, floor: Op = np.floor) -> tuple[Any, Any, Any]:
+    """``(distance, heading_error, sign)`` of :func:`_signed_polar` from the bearing
+    ``atan2(dy, dx)`` (rad): on arrays with numpy's functions, or on one robot's floats
+    with :func:`math.sqrt`, :func:`frint`, :func:`ffloor` (bitwise the same; the bearing
+    always comes from ``np.arctan2``, which differs from ``math.atan2`` in the last bit)."""
+    # operators and new arrays rather than in-place updates: cheaper at small N
+    distance = sqrt(dx * dx + dy * dy)
     raw_error = bearing - theta
-    turns = np.rint(raw_error * _INV_PI)
+    turns = rint(raw_error * _INV_PI)
     half = _HALF * turns
-    sign = _ONE - _FOUR * (half - np.floor(half))  # (-1)**turns, NaN-safe
+    sign = _ONE - _FOUR * (half - floor(half))  # (-1)**turns, NaN-safe
     heading_error = (raw_error - _PI * turns) * (distance >= _REACHED)
-    return bearing, distance * sign, heading_error, sign
+    return distance * sign, heading_error, sign
 
 
 def _deltas(xt: ArrayLikeFloat, yt: ArrayLikeFloat, pose: Pose
@@ -109,6 +123,19 @@ class Polar2DController:
         if scalar and self._scalar_params:
             return float(v[0]), float(w[0])  # type: ignore[index]
         return v, w
+
+    def evaluate_floats(self, dt: float, xt: list[float], yt: list[float], x: list[float],
+                        y: list[float], theta: list[float]) -> tuple[list[float], list[float]]:
+        """:meth:`evaluate` on lists of floats, one per robot (the small-N path of the
+        control bank): the same :func:`polar_law` robot by robot, bitwise equal results."""
+        dx = [a - b for a, b in zip(xt, x, strict=True)]
+        dy = [a - b for a, b in zip(yt, y, strict=True)]
+        bearing = np.arctan2(dy, dx).tolist()
+        distance, error = dx[:], dy[:]
+        for i, th in enumerate(theta):
+            distance[i], error[i], _ = polar_law(bearing[i], dx[i], dy[i], th, math.sqrt,
+                                                 frint, ffloor)
+        return self.linear.evaluate_floats(dt, distance), self.angular.evaluate_floats(dt, error)
 
 
 class StraightLine2DMotion:

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from robotarena.control._arrays import (
+    SCALAR_MAX,
     ArrayLikeFloat,
     BoolArray,
     FloatArray,
@@ -14,10 +16,44 @@ from robotarena.control._arrays import (
     check_dt,
     common_size,
     const,
+    fmax,
+    fmin,
     is_scalar_params,
     operand,
     param,
 )
+
+
+def pid_law(e: Any, prev: Any, integral: Any, unsat: Any, kp: Any, ki_dt: Any, kd: Any,
+            dt: Any, integrating: bool, derivative: bool, u_plus_integral: bool
+            ) -> tuple[Any, Any]:
+    """The PID's unclamped output and new integral, on floats or on arrays alike.
+
+    ``e`` the error, ``prev`` the previous one, ``unsat`` the previous output's
+    not-saturated flag (None: no anti-windup), ``ki_dt`` = ki * dt. Gains that are zero for
+    every robot are skipped (``integrating``, ``derivative`` False: the same result, as
+    0 * finite = 0); ``u_plus_integral`` adds the (zero) integral anyway, which broadcasts a
+    scalar error to the state's shape. Operators only, so both paths round alike.
+    """
+    u = kp * e
+    if integrating:
+        increment = e * ki_dt
+        if unsat is not None:
+            # no update where the previous output was saturated: adding exactly 0 there
+            # (a 0/1 multiply is cheaper than a masked add)
+            increment = increment * unsat
+        integral = integral + increment
+        u = u + integral
+    elif u_plus_integral:
+        u = u + integral
+    if derivative:
+        u = u + kd * ((e - prev) / dt)
+    return u, integral
+
+
+def _floats(value: Any, n: int) -> list[float]:
+    """A hot-loop operand (0-d or (N,) array) as n floats."""
+    return [float(value)] * n if value.ndim == 0 else value.tolist()
 
 
 class PIDSat:
@@ -69,39 +105,46 @@ class PIDSat:
         self._ki_dt: FloatArray = const(0.0)
         self._dt: FloatArray = const(math.nan)
         self._dt_for = math.nan  # the dt that _ki_dt and _dt hold
+        self._float_params_for = (math.nan, 0)
+        self._float_params: tuple[list[float], ...] = ()
         self._allocate(self._n)
 
     def _allocate(self, n: int) -> None:
         self._n = n
-        self._integral: FloatArray = np.zeros(n)
-        self._prev_error: FloatArray = np.zeros(n)
+        # up to SCALAR_MAX robots the state is kept as lists of floats (see _floats)
+        self._on_floats = n <= SCALAR_MAX
+        zeros: Any = [0.0] * n if self._on_floats else np.zeros(n)
+        self._integral: Any = zeros
+        self._prev_error: Any = zeros.copy()
         # the flags of the last output, or None: derive them from the unclamped output
         # ``_raw`` when needed (the anti-windup loop needs them every step, others rarely)
-        self._unsat: BoolArray | None = np.ones(n, dtype=bool)
-        self._raw: FloatArray = np.zeros(n)
+        self._unsat: Any = [True] * n if self._on_floats else np.ones(n, dtype=bool)
+        self._raw: Any = zeros.copy()
 
     def reset(self) -> None:
         """Zero the integral and the previous error; clear the saturation flags."""
-        self._integral.fill(0.0)
-        self._prev_error.fill(0.0)
-        self._unsat = np.ones(self._n, dtype=bool)
+        self._allocate(self._n)
 
     @property
     def _unsaturated(self) -> BoolArray:
         """True where the last unclamped output was within the saturation limit."""
         if self._unsat is None:
-            self._unsat = np.abs(self._raw) <= self._saturation
-        return self._unsat
+            self._unsat = np.abs(np.asarray(self._raw)) <= self._saturation
+            if self._on_floats:
+                self._unsat = self._unsat.tolist()
+        return np.asarray(self._unsat)
 
     @property
     def integral(self) -> FloatOrArray:
         """Accumulated ``sum(ki * e * dt)`` (output units)."""
-        return float(self._integral[0]) if self._scalar_out else self._integral
+        integral = np.array(self._integral, dtype=np.float64)
+        return float(integral[0]) if self._scalar_out else integral
 
     @property
     def prev_error(self) -> FloatOrArray:
         """Error of the previous evaluation (0 after construction or reset)."""
-        return float(self._prev_error[0]) if self._scalar_out else self._prev_error
+        prev = np.array(self._prev_error, dtype=np.float64)
+        return float(prev[0]) if self._scalar_out else prev
 
     @property
     def saturated(self) -> bool | BoolArray:
@@ -115,11 +158,14 @@ class PIDSat:
         """Control output for ``target - current`` over the step ``dt`` (s)."""
         return self.evaluate_error(dt, np.subtract(target, current))
 
-    def evaluate_error(self, dt: float, error: ArrayLikeFloat) -> FloatOrArray:
-        """Control output for the error ``error`` over the step ``dt`` (s)."""
+    def _set_dt(self, dt: float) -> None:
         if dt != self._dt_for:  # ki*dt once per time step size, not per call
             check_dt(dt)
             self._ki_dt, self._dt, self._dt_for = operand(self.ki * dt), const(dt), dt
+
+    def evaluate_error(self, dt: float, error: ArrayLikeFloat) -> FloatOrArray:
+        """Control output for the error ``error`` over the step ``dt`` (s)."""
+        self._set_dt(dt)
         # the hot loop passes float64 arrays of shape (N,): skip the conversion then
         e = error if type(error) is np.ndarray and error.dtype == np.float64 else np.asarray(
             error, dtype=np.float64)
@@ -129,28 +175,64 @@ class PIDSat:
             self._scalar_out = False
         else:
             self._scalar_out = self._scalar_params
-        # new arrays rather than in-place updates: cheaper at small N, equal results
-        u = self._kp * e
-        if self._integrating:
-            increment = e * self._ki_dt
-            if self.antiwindup:
-                # no update where the previous output was saturated: adding exactly 0 there
-                # (a 0/1 multiply is cheaper than a masked add)
-                increment = increment * self._unsaturated
-            self._integral = self._integral + increment
-            u = u + self._integral
-        elif u.ndim == 0 or u.shape[0] != self._n:
-            u = u + self._integral  # shape (N,) like the state
-        if self._derivative:
-            u = u + self._kd * ((e - self._prev_error) / self._dt)
+        if self._on_floats:
+            errors = e.tolist() if e.ndim else [float(e)] * self._n
+            out = self._floats(errors, e.ndim == 0)
+            return out[0] if self._scalar_out else np.array(out)
+        aw = self._integrating and self.antiwindup
+        u, self._integral = pid_law(
+            e, self._prev_error, self._integral, self._unsaturated if aw else None,
+            self._kp, self._ki_dt, self._kd, self._dt, self._integrating, self._derivative,
+            u_plus_integral=e.ndim == 0 or e.shape[0] != self._n)
         self._prev_error[...] = e
         out = np.maximum(np.minimum(u, self._saturation), self._neg_saturation)
-        if self._integrating and self.antiwindup:
+        if aw:
             # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
             self._unsat = out == u
         else:
             self._unsat, self._raw = None, u
         return float(out[0]) if self._scalar_out else out
+
+    def evaluate_floats(self, dt: float, errors: list[float]) -> list[float]:
+        """:meth:`evaluate_error` for N <= SCALAR_MAX robots on lists of floats (one error
+        per robot in, one output per robot out): the control bank's small-N path."""
+        self._set_dt(dt)
+        if len(errors) != self._n or not self._on_floats:
+            return np.asarray(self.evaluate_error(dt, np.array(errors, dtype=np.float64))
+                              ).reshape(-1).tolist()
+        self._scalar_out = False
+        return self._floats(errors, False)
+
+    def _floats(self, errors: list[float], u_plus_integral: bool) -> list[float]:
+        """The step on Python floats, robot by robot (N <= SCALAR_MAX): the same
+        :func:`pid_law` as the array path, so bitwise the same outputs and state."""
+        n = self._n
+        if self._float_params_for != (self._dt_for, n):  # once per dt and robot count
+            self._float_params = (_floats(self._kp, n), _floats(self._kd, n),
+                                  _floats(self._saturation, n), _floats(self._ki_dt, n))
+            self._float_params_for = (self._dt_for, n)
+        kp, kd, sat, ki_dt = self._float_params
+        dt = self._dt_for
+        aw = self._integrating and self.antiwindup
+        integrating, derivative = self._integrating, self._derivative
+        integral, prev = self._integral, self._prev_error
+        unsat = self._unsat if aw and self._unsat is not None else None
+        if aw and unsat is None:
+            unsat = self._unsaturated.tolist()
+        new_integral, out, raw, flags = [0.0] * n, [0.0] * n, [0.0] * n, [True] * n
+        for i in range(n):
+            u, new_integral[i] = pid_law(errors[i], prev[i], integral[i],
+                                         unsat[i] if unsat is not None else None, kp[i],
+                                         ki_dt[i], kd[i], dt, integrating, derivative,
+                                         u_plus_integral)
+            o = fmax(fmin(u, sat[i]), -sat[i])
+            out[i], raw[i], flags[i] = o, u, o == u
+        self._integral, self._prev_error = new_integral, list(errors)
+        if aw:
+            self._unsat = flags
+        else:
+            self._unsat, self._raw = None, raw
+        return out
 
     def _resize(self, e: FloatArray) -> None:
         if e.ndim != 1:
@@ -159,8 +241,13 @@ class PIDSat:
         if not self._scalar_params or self._n != 1:
             raise ValueError(f"error has {e.shape[0]} entries but the controller has {self._n}")
         n = e.shape[0]
-        integral, prev, unsat = self._integral, self._prev_error, self._unsaturated
+        integral = float(np.asarray(self._integral)[0])
+        prev = float(np.asarray(self._prev_error)[0])
+        unsat = bool(self._unsaturated[0])
         self._allocate(n)
-        self._integral[:] = integral
-        self._prev_error[:] = prev
-        self._unsat = np.broadcast_to(unsat, (n,)).copy()
+        if self._on_floats:
+            self._integral, self._prev_error = [integral] * n, [prev] * n
+            self._unsat = [unsat] * n
+        else:
+            self._integral[:], self._prev_error[:] = integral, prev
+            self._unsat = np.full(n, unsat)

@@ -228,3 +228,36 @@ def test_controllers_given_from_python_are_checked() -> None:
         Simulation(scenario())
     with pytest.raises(ValueError, match="has no reset"):
         Simulation(scenario(), controllers={"team": object()})
+
+
+def _fleet(extra: int) -> Any:
+    """Five varied robots (force and torque limits, two segments, a repeated waypoint, no
+    path, a wall in the way that stalls one) and ``extra`` idle robots far away."""
+    robots: list[dict[str, Any]] = [
+        {"name": "a", "start": [0.7, 0.5, 0.3], "path": [[0.705, 0.5], [0.705, 0.5]]},
+        {"name": "b", "start": [0.5, 1.5, -2.0], "path": [[2.0, 1.5], [2.0, 1.5], [0.7, 2.2]],
+         "max_torque": 0.5},
+        {"name": "c", "start": [1.0, 2.5, 3.0], "path": []},
+        {"name": "d", "start": [2.8, 2.8, 0.0], "path": [[6.0, 2.8]], "max_force": 1e-3,
+         "control": {"stall_timeout": 0.5}},
+        {"name": "e", "start": [1.5, 1.0, 1.0], "path": [[0.3, 0.3]],
+         "max_force": 2.0, "control": {"mode": "speed_profile"}},
+    ]
+    robots += [{"name": f"far{i}", "start": [10.0 + i, 10.0, 0.0], "path": [[10.0 + i, 12.0]]}
+               for i in range(extra)]
+    return load_scenario({"name": "floats", "duration": 3.0, "arena": {"size": [20.0, 20.0]},
+                          "robots": robots})
+
+
+def test_a_few_robots_on_floats_move_bitwise_as_among_many_on_arrays() -> None:
+    """Up to SCALAR_MAX robots the bank, the polar controller and the speed loops run on
+    Python floats; the same five robots among twelve (numpy arrays) move bitwise alike."""
+    from robotarena.control import SCALAR_MAX
+
+    few = Simulation(_fleet(0), model="analytic")
+    many = Simulation(_fleet(SCALAR_MAX + 2), model="analytic")
+    ours = _states(few, 3000)
+    theirs = _states(many, 3000)[:, :, :5]
+    assert few.status.tolist() == many.status[:5].tolist()
+    assert set(few.status.tolist()) >= {1, 2, 3}  # completed, stalled, empty all happen
+    assert ours.tobytes() == theirs.tobytes()

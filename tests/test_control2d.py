@@ -245,3 +245,21 @@ def test_polar_matches_the_slides_formula(xt: float, yt: float, x: float, y: flo
         assert v == pytest.approx(distance, abs=1e-12)
         if abs(distance) > 1e-9:
             assert w == pytest.approx(heading_error, abs=1e-9)
+
+
+def test_polar_on_floats_is_bitwise_the_array_path() -> None:
+    """evaluate_floats (the bank's small-N path) against evaluate on arrays of 40 robots,
+    for random targets all around (math.atan2 would differ here in the last bit)."""
+    rng = np.random.default_rng(5)
+    n = 40
+    gains = (rng.uniform(0.5, 3, n), rng.uniform(0.5, 2, n), rng.uniform(1, 6, n),
+             rng.uniform(1, 3, n))
+    vec = Polar2DController(*gains)
+    one = [Polar2DController(*(float(g[i]) for g in gains)) for i in range(n)]
+    for _ in range(20):
+        x, y, theta, xt, yt = (rng.normal(0, 2, n) for _ in range(5))
+        v, w = vec.evaluate(1e-3, xt, yt, (x, y, theta))
+        got = [c.evaluate_floats(1e-3, [xt[i]], [yt[i]], [x[i]], [y[i]], [theta[i]])
+               for i, c in enumerate(one)]
+        assert np.array([g[0][0] for g in got]).tobytes() == np.asarray(v).tobytes()
+        assert np.array([g[1][0] for g in got]).tobytes() == np.asarray(w).tobytes()

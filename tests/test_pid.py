@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from robotarena.control import PIDSat
+from robotarena.control import SCALAR_MAX, PIDSat
 
 
 def test_p_step_is_kp_times_error() -> None:
@@ -72,9 +72,9 @@ def test_reset_clears_state() -> None:
     assert pid.evaluate_error(0.01, 0.2) == fresh.evaluate_error(0.01, 0.2)
 
 
-def test_vectorised_equals_scalar_instances_exactly() -> None:
+@pytest.mark.parametrize("n", [7, SCALAR_MAX + 12])  # floats inside, then arrays
+def test_vectorised_equals_scalar_instances_exactly(n: int) -> None:
     rng = np.random.default_rng(1)
-    n = 7
     kp, ki, kd = rng.uniform(0, 5, n), rng.uniform(0, 20, n), rng.uniform(0, 0.1, n)
     sat = rng.uniform(0.5, 3, n)
     vec = PIDSat(kp, ki, kd, sat)

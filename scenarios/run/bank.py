@@ -26,7 +26,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import Path2D, PIDSat
+from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fmax, fmin
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
 
@@ -172,6 +172,8 @@ class ControlBank:
         # clamping to +-inf changes nothing (NaN stays NaN), so skip it when unlimited
         self._limit_force = bool(np.isfinite(self.max_force).any())
         self._limit_torque = bool(np.isfinite(self.max_torque).any())
+        self._max_force: list[float] = self.max_force.tolist()
+        self._max_torque: list[float] = self.max_torque.tolist()
         self.target_x = starts[:, 0].copy()
         self.target_y = starts[:, 1].copy()
         self.v_target = np.zeros(n)
@@ -245,6 +247,8 @@ class ControlBank:
                 v_t, w_t = a, b
         else:
             v_t, w_t, xt, yt, wrench = self._dispatch(xt, yt, v, w)
+        if wrench is None and self.n <= SCALAR_MAX:
+            return self._speed_loops_floats(dt, xt, yt, v_t, w_t, v, w)
         if not path.all_active:  # cached by the path until a status changes
             holding = ~path.active
             v_t = np.where(holding, 0.0, v_t)
@@ -263,6 +267,31 @@ class ControlBank:
         if self._limit_torque:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
+
+    def _speed_loops_floats(self, dt: float, xt: FloatArray, yt: FloatArray, v_t: Any,
+                            w_t: Any, v: FloatArray, w: FloatArray
+                            ) -> tuple[FloatArray, FloatArray]:
+        """The hold, both speed loops and the limits of the array path below, on Python
+        floats robot by robot (N <= SCALAR_MAX): bitwise the same force and torque."""
+        vt = v_t if type(v_t) is list else np.asarray(v_t, dtype=np.float64).tolist()
+        wt = w_t if type(w_t) is list else np.asarray(w_t, dtype=np.float64).tolist()
+        path = self.path
+        if not path.all_active:
+            active = path.active.tolist()
+            vt = [a if on else 0.0 for a, on in zip(vt, active, strict=True)]
+            wt = [a if on else 0.0 for a, on in zip(wt, active, strict=True)]
+        force = self.linear.evaluate_floats(
+            dt, [a - b for a, b in zip(vt, v.tolist(), strict=True)])
+        torque = self.angular.evaluate_floats(
+            dt, [a - b for a, b in zip(wt, w.tolist(), strict=True)])
+        if self._limit_force:
+            force = [fmin(fmax(f, -m), m) for f, m in zip(force, self._max_force, strict=True)]
+        if self._limit_torque:
+            torque = [fmin(fmax(t, -m), m) for t, m in zip(torque, self._max_torque,
+                                                              strict=True)]
+        self.target_x, self.target_y = xt, yt
+        self.v_target, self.w_target = np.array(vt), np.array(wt)
+        return np.array(force), np.array(torque)
 
     def _dispatch(self, xt: FloatArray, yt: FloatArray, v: FloatArray, w: FloatArray
                   ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None]:

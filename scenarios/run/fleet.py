@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import (
+    SCALAR_MAX,
     Polar2DController,
     SpeedProfileGenerator,
     SpeedProfileGenerator2D,
@@ -90,8 +91,14 @@ class Fleet:
     def compute(self, obs: Observation) -> SpeedTargets:
         """Speed targets (m/s, rad/s) and the tracked point (m) for every robot."""
         dt = obs.dt
-        pose = (obs.x, obs.y, obs.theta)
         xt, yt = obs.path_target[:, 0], obs.path_target[:, 1]
+        if self.n <= SCALAR_MAX and not self.any_profiled:
+            # a few robots: Python floats (bitwise numpy's numbers, far fewer calls); the
+            # bank takes the lists as they are
+            v, w = self.polar.evaluate_floats(dt, xt.tolist(), yt.tolist(), obs.x.tolist(),
+                                              obs.y.tolist(), obs.theta.tolist())
+            return SpeedTargets(v, w, xt, yt)
+        pose = (obs.x, obs.y, obs.theta)
         if self.any_trajectory:
             v_pol, w_pol = self.polar.evaluate(dt, xt, yt, pose)
             v_t, w_t = np.asarray(v_pol), np.asarray(w_pol)
