@@ -149,3 +149,8 @@ def ffloor(x: float) -> float:
     """``np.floor`` on a float, bitwise (a zero keeps the sign of ``x``; NaN and
     infinities unchanged)."""
     return math.copysign(float(math.floor(x)), x) if x - x == 0.0 else x
+
+
+def as_floats(value: FloatOrArray, n: int) -> list[float]:
+    """A parameter or hot-loop operand (float, 0-d or (N,) array) as n Python floats."""
+    return [float(value)] * n if np.ndim(value) == 0 else np.asarray(value).tolist()

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from robotarena.control._arrays import (
+    SCALAR_MAX,
     ArrayLikeFloat,
     BoolArray,
     FloatArray,
@@ -138,6 +139,16 @@ class Polar2DController:
         return self.linear.evaluate_floats(dt, distance), self.angular.evaluate_floats(dt, error)
 
 
+def line_target(distance: Any, p: Any, inv: Any, end: Any, delta: Any) -> Any:
+    """The target on the segment ending at ``end`` with vector ``delta`` after ``p`` of
+    ``distance`` (m; ``inv`` = 1/distance): arrays ((2, N) rows), or one robot's floats
+    (pairs) alike, rounding alike."""
+    remaining_fraction = (distance - p) * inv
+    if isinstance(end, tuple):
+        return end[0] - remaining_fraction * delta[0], end[1] - remaining_fraction * delta[1]
+    return end - remaining_fraction * delta
+
+
 class StraightLine2DMotion:
     """A virtual robot moving on the straight segment ``start -> end`` (m), per robot.
 
@@ -227,11 +238,26 @@ class StraightLine2DMotion:
         vr = self._vr
         if vr is None:
             raise RuntimeError("call start_motion(start, end) before evaluate()")
-        vr.evaluate(dt)
-        remaining_fraction = (vr.distance - vr._p) * self._inv
-        target = self._end - remaining_fraction * self._delta
+        if self._n <= SCALAR_MAX:
+            target = np.array(self.evaluate_floats(dt))
+        else:
+            vr.evaluate(dt)
+            target = line_target(vr.distance, vr._p, self._inv, self._end, self._delta)
         self.target_rows = target
         return target[0], target[1]
+
+    def evaluate_floats(self, dt: float) -> tuple[list[float], list[float]]:
+        """The targets ``(xt, yt)`` (m) as lists of floats, robot by robot (N <=
+        SCALAR_MAX): the same :func:`line_target`, bitwise; ``target_rows`` is left to the
+        caller."""
+        vr = self.virtual_robot
+        p, distance = vr.evaluate_floats(dt)
+        inv = self._inv.tolist()
+        (xe, ye), (dx, dy) = self._end.tolist(), self._delta.tolist()
+        xt, yt = p[:], p[:]
+        for i, d in enumerate(distance):
+            xt[i], yt[i] = line_target(d, p[i], inv[i], (xe[i], ye[i]), (dx[i], dy[i]))
+        return xt, yt
 
     def evaluate(self, dt: float) -> tuple[FloatOrArray, FloatOrArray]:
         """Advance by ``dt`` (s); the target point ``(xt, yt)`` (m)."""

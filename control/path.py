@@ -4,16 +4,19 @@ stall detection. World frame: x right, y up (m); theta CCW from +x (rad)."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from robotarena.control._arrays import (
+    SCALAR_MAX,
     ArrayLikeFloat,
     BoolArray,
     FloatArray,
     FloatOrArray,
+    as_floats,
     check_dt,
     const,
     is_scalar_params,
@@ -24,6 +27,20 @@ from robotarena.control._arrays import (
 from robotarena.control.control2d import Pose, StraightLine2DMotion
 
 Point = Sequence[float]
+Op = Callable[[Any], Any]
+
+
+def progress_law(ex: Any, ey: Any, best: Any, timer: Any, dt: Any, threshold: Any,
+                 progress_distance: Any, stall_timeout: Any, sqrt: Op = np.sqrt
+                 ) -> tuple[Any, Any, Any, Any, Any]:
+    """Arrival and stall bookkeeping for robots ``(ex, ey)`` (m) from their waypoints, on
+    arrays or on one robot's floats alike: ``(distance, reached, progress, timer,
+    stalled)``; ``best`` (the closest distance so far, m) takes ``distance`` where
+    ``progress`` (the caller's job: in place on arrays)."""
+    dist = sqrt(ex * ex + ey * ey)
+    progress = dist <= best - progress_distance
+    timer = (timer + dt) * (progress == False)  # noqa: E712 (0 where progress; arrays too)
+    return dist, dist < threshold, progress, timer, timer >= stall_timeout
 
 
 class Path2D:
@@ -81,6 +98,8 @@ class Path2D:
         self._stall_timeout = operand(self.stall_timeout)
         self._progress_distance = operand(self.progress_distance)
         self._dt, self._dt_for = const(math.nan), math.nan
+        self._float_params_for = (math.nan, 0)
+        self._float_params: tuple[list[float], ...] = ()
         self._waypoints: FloatArray | None = None
         self._single = True
         self._scalar = False
@@ -169,21 +188,18 @@ class Path2D:
             check_dt(dt)
             self._dt, self._dt_for = const(dt), dt
         x, y = pose[0], pose[1]
-        xt, yt = self.trajectory.evaluate_arrays(dt)
-        # operators and new arrays rather than in-place updates: cheaper at small N
-        ex = x - self._gx
-        ey = y - self._gy
-        dist = np.sqrt(ex * ex + ey * ey)
-        reached = dist < self._threshold
-        progress = dist <= self._best - self._progress_distance
-        np.copyto(self._best, dist, where=progress)
-        timer = self._timer + self._dt
-        np.copyto(timer, 0.0, where=progress)
-        self._timer = timer
-        stalled = timer >= self._stall_timeout
-        if not self._all_active:  # the active mask only changes with the status
-            reached &= self._active
-            stalled &= self._active
+        if self.n <= SCALAR_MAX and type(x) is type(y) is np.ndarray:
+            xt, yt, reached, stalled = self._advance_floats(dt, x.tolist(), y.tolist())
+        else:
+            xt, yt = self.trajectory.evaluate_arrays(dt)
+            # operators and new arrays rather than in-place updates: cheaper at small N
+            dist, reached, progress, self._timer, stalled = progress_law(
+                x - self._gx, y - self._gy, self._best, self._timer, self._dt,
+                self._threshold, self._progress_distance, self._stall_timeout)
+            np.copyto(self._best, dist, where=progress)
+            if not self._all_active:  # the active mask only changes with the status
+                reached &= self._active
+                stalled &= self._active
         self.reached = reached
         self.newly_completed = self.newly_stalled = self._no_flags
         # count_nonzero: a far cheaper test than .any() (~0.2 us against ~1 us)
@@ -200,6 +216,39 @@ class Path2D:
             here = np.stack((xt, yt), axis=1)
             self.trajectory.start_motion(here, here, mask=stalled)
         return xt, yt
+
+    def _advance_floats(self, dt: float, x: list[float], y: list[float]
+                        ) -> tuple[FloatArray, FloatArray, BoolArray, BoolArray]:
+        """The segment motion and :func:`progress_law` on Python floats, robot by robot
+        (N <= SCALAR_MAX; bitwise the array path): targets, reached and stalled flags."""
+        n = self.n
+        if self._float_params_for != (dt, n):
+            self._float_params = (as_floats(self._threshold, n),
+                                  as_floats(self._progress_distance, n),
+                                  as_floats(self._stall_timeout, n))
+            self._float_params_for = (dt, n)
+        threshold, progress_distance, stall_timeout = self._float_params
+        xs, ys = self.trajectory.evaluate_floats(dt)
+        gx, gy = self._gx.tolist(), self._gy.tolist()
+        best, timer = self._best.tolist(), self._timer.tolist()
+        active = self._active.tolist() if not self._all_active else None
+        reached, stalled = [False] * n, [False] * n
+        for i in range(n):
+            dist, reached[i], progress, timer[i], stalled[i] = progress_law(
+                x[i] - gx[i], y[i] - gy[i], best[i], timer[i], dt, threshold[i],
+                progress_distance[i], stall_timeout[i], math.sqrt)
+            if progress:
+                best[i] = dist
+            if active is not None and not active[i]:
+                reached[i] = stalled[i] = False
+        self._best, self._timer = np.array(best), np.array(timer)
+        target = np.array((xs, ys))
+        self.trajectory.target_rows = target
+        no_flags = self._no_flags
+        any_reached = True in reached
+        # stalled is updated in place when a robot reached its waypoint: a fresh array then
+        return (target[0], target[1], np.array(reached) if any_reached else no_flags,
+                np.array(stalled) if any_reached or True in stalled else no_flags)
 
     def _status_changed(self) -> None:
         self._active: BoolArray = self.status == self.ACTIVE

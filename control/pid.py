@@ -13,6 +13,7 @@ from robotarena.control._arrays import (
     BoolArray,
     FloatArray,
     FloatOrArray,
+    as_floats,
     check_dt,
     common_size,
     const,
@@ -50,10 +51,6 @@ def pid_law(e: Any, prev: Any, integral: Any, unsat: Any, kp: Any, ki_dt: Any, k
         u = u + kd * ((e - prev) / dt)
     return u, integral
 
-
-def _floats(value: Any, n: int) -> list[float]:
-    """A hot-loop operand (0-d or (N,) array) as n floats."""
-    return [float(value)] * n if value.ndim == 0 else value.tolist()
 
 
 class PIDSat:
@@ -208,8 +205,8 @@ class PIDSat:
         :func:`pid_law` as the array path, so bitwise the same outputs and state."""
         n = self._n
         if self._float_params_for != (self._dt_for, n):  # once per dt and robot count
-            self._float_params = (_floats(self._kp, n), _floats(self._kd, n),
-                                  _floats(self._saturation, n), _floats(self._ki_dt, n))
+            self._float_params = (as_floats(self._kp, n), as_floats(self._kd, n),
+                                  as_floats(self._saturation, n), as_floats(self._ki_dt, n))
             self._float_params_for = (self._dt_for, n)
         kp, kd, sat, ki_dt = self._float_params
         dt = self._dt_for

@@ -3,22 +3,47 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 from robotarena.control._arrays import (
+    SCALAR_MAX,
     ArrayLikeFloat,
     BoolArray,
     FloatArray,
     FloatOrArray,
+    as_floats,
     check_dt,
     common_size,
     const,
+    fmin,
     is_scalar_params,
     operand,
     param,
 )
+
+Op = Callable[[Any], Any]
+Op2 = Callable[[Any, Any], Any]
+
+
+def profile_law(p: Any, v: Any, distance: Any, accel_dt: Any, v_max: Any, two_decel: Any,
+                dt: Any, sqrt: Op = np.sqrt, minimum: Op2 = np.minimum
+                ) -> tuple[Any, Any, Any, Any, Any]:
+    """One trapezoidal step of :class:`VirtualRobot` on arrays (numpy's functions) or on
+    one robot's floats (:func:`math.sqrt`, :func:`fmin`: bitwise the same):
+    ``(p, v, v_capped, v_brake, v_new)`` after it (m, m/s; the last three feed ``phase``)."""
+    remaining = distance - p
+    v_capped = minimum(v + accel_dt, v_max)
+    v_brake = sqrt(two_decel * remaining)
+    v_new = minimum(v_capped, v_brake)
+    # the arriving step covers just the remaining distance (0 once at the target);
+    # new arrays rather than in-place updates: cheaper at small N, equal results
+    return (minimum(p + v_new * dt, distance), minimum(v_new, remaining / dt), v_capped,
+            v_brake, v_new)
+
 
 
 class VirtualRobot:
@@ -71,10 +96,12 @@ class VirtualRobot:
                                                       self.ACCEL)
         # phase inputs of the last step (old speed, capped speed, braking speed, new speed):
         # the phase is derived from them only when read
-        self._pending: tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None = None
+        self._pending: tuple[Any, ...] | None = None  # arrays, or lists on floats
         self._accel_dt: FloatArray = const(0.0)
         self._dt: FloatArray = const(math.nan)
         self._dt_for = math.nan  # the dt that _accel_dt and _dt hold
+        self._float_params_for = (math.nan, 0)
+        self._float_params: tuple[list[float], ...] = ()
 
     @property
     def p(self) -> FloatOrArray:
@@ -94,7 +121,7 @@ class VirtualRobot:
 
     def _phase_array(self) -> npt.NDArray[np.int64]:
         if self._pending is not None:
-            v_old, v_capped, v_brake, v_new = self._pending
+            v_old, v_capped, v_brake, v_new = (np.asarray(a) for a in self._pending)
             # the step arrived iff it was clamped onto the target (p_new >= distance)
             arrived = self._p == self.distance
             braking = v_brake < v_capped
@@ -120,17 +147,35 @@ class VirtualRobot:
             check_dt(dt)
         if dt != self._dt_for:  # accel*dt once per time step size, not per call
             self._accel_dt, self._dt, self._dt_for = operand(self.accel * dt), const(dt), dt
-        dt_op = self._dt
-        p, v, distance = self._p, self._v, self.distance
-        remaining = distance - p
-        v_capped = np.minimum(v + self._accel_dt, self._v_max)
-        v_brake = np.sqrt(self._two_decel * remaining)
-        v_new = np.minimum(v_capped, v_brake)
-        # the arriving step covers just the remaining distance (0 once at the target);
-        # new arrays rather than in-place updates: cheaper at small N, equal results
-        self._p = np.minimum(p + v_new * dt_op, distance)
-        self._v = np.minimum(v_new, remaining / dt_op)
-        self._pending = (v, v_capped, v_brake, v_new)
+        if self._p.shape[0] <= SCALAR_MAX:
+            self.evaluate_floats(dt)
+            return
+        p, v = self._p, self._v
+        self._p, self._v, *pending = profile_law(p, v, self.distance, self._accel_dt,
+                                                 self._v_max, self._two_decel, self._dt)
+        self._pending = (v, *pending)
+
+    def evaluate_floats(self, dt: float) -> tuple[list[float], list[float]]:
+        """:meth:`evaluate` on Python floats, robot by robot (N <= SCALAR_MAX; the same
+        :func:`profile_law`, bitwise); returns the new positions and the distances (m)."""
+        if dt != self._dt_for:
+            check_dt(dt)
+            self._accel_dt, self._dt, self._dt_for = operand(self.accel * dt), const(dt), dt
+        n = self._p.shape[0]
+        if self._float_params_for != (dt, n):
+            self._float_params = (as_floats(self._accel_dt, n), as_floats(self._v_max, n),
+                                  as_floats(self._two_decel, n))
+            self._float_params_for = (dt, n)
+        accel_dt, v_max, two_decel = self._float_params
+        p, v, distance = self._p.tolist(), self._v.tolist(), self.distance.tolist()
+        p_new, v_out, capped, brake, v_new = p[:], v[:], v[:], v[:], v[:]
+        for i in range(n):
+            p_new[i], v_out[i], capped[i], brake[i], v_new[i] = profile_law(
+                p[i], v[i], distance[i], accel_dt[i], v_max[i], two_decel[i], dt, math.sqrt,
+                fmin)
+        self._p, self._v = np.array(p_new), np.array(v_out)
+        self._pending = (v, capped, brake, v_new)
+        return p_new, distance
 
 
 class SpeedProfileGenerator:

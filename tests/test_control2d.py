@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robotarena.control import (
+    SCALAR_MAX,
     PIDSat,
     Polar2DController,
     SpeedProfileGenerator2D,
@@ -123,9 +124,9 @@ def test_line_mask_restarts_only_masked_robots() -> None:
         line.start_motion((0.0, 0.0), (1.0, 1.0), mask=np.array([True, False]))
 
 
-def test_line_vectorised_equals_scalar_exactly() -> None:
+@pytest.mark.parametrize("n", [8, SCALAR_MAX + 5])  # floats inside, then arrays
+def test_line_vectorised_equals_scalar_exactly(n: int) -> None:
     rng = np.random.default_rng(5)
-    n = 8
     s, e = rng.uniform(-1, 1, (n, 2)), rng.uniform(-1, 1, (n, 2))
     e[0] = s[0]
     vm, a, d = rng.uniform(0.2, 2, n), rng.uniform(0.5, 3, n), rng.uniform(0.5, 3, n)

@@ -144,10 +144,12 @@ def test_progress_resets_on_new_waypoint() -> None:
     assert path.status.tolist() == [Path2D.COMPLETED]
 
 
-def test_vectorised_equals_scalar_instances_exactly() -> None:
+@pytest.mark.parametrize("copies", [1, 2])  # 6 robots on floats, 12 on arrays
+def test_vectorised_equals_scalar_instances_exactly(copies: int) -> None:
     rng = np.random.default_rng(7)
-    n = 6
-    paths = [[tuple(p) for p in rng.uniform(-0.5, 0.5, (k, 2))] for k in (1, 2, 3, 4, 2, 3)]
+    n = 6 * copies
+    paths = [[tuple(p) for p in rng.uniform(-0.5, 0.5, (k, 2))]
+             for k in (1, 2, 3, 4, 2, 3) * copies]
     paths[1][1] = paths[1][0]  # a repeated waypoint
     starts = rng.uniform(-0.5, 0.5, (n, 2))
     vm = rng.uniform(0.5, 1.5, n)

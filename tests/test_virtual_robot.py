@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robotarena.control import SpeedProfileGenerator, VirtualRobot
+from robotarena.control import SCALAR_MAX, SpeedProfileGenerator, VirtualRobot
 
 VR = VirtualRobot
 
@@ -73,9 +73,9 @@ def test_scalar_attributes_are_python_numbers() -> None:
     assert type(vr.p) is float and type(vr.v) is float and type(vr.phase) is int
 
 
-def test_vectorised_equals_scalar_instances_exactly() -> None:
+@pytest.mark.parametrize("n", [6, SCALAR_MAX + 6])  # floats inside, then arrays
+def test_vectorised_equals_scalar_instances_exactly(n: int) -> None:
     rng = np.random.default_rng(2)
-    n = 6
     d, vm = rng.uniform(0, 1, n), rng.uniform(0.1, 2, n)
     a, de = rng.uniform(0.5, 3, n), rng.uniform(0.5, 3, n)
     d[0] = 0.0
