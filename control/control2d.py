@@ -20,6 +20,7 @@ from robotarena.control._arrays import (
     FloatOrArray,
     check_dt,
     common_size,
+    const,
     ffloor,
     frint,
     is_scalar_params,
@@ -33,9 +34,10 @@ from robotarena.control.virtual_robot import SpeedProfileGenerator, VirtualRobot
 REACHED_DISTANCE = 1e-9
 INV_PI = 1.0 / np.pi
 # the same numbers as read-only 0-d arrays: cheaper ufunc operands than Python floats
-# Python floats: on arrays the same results as numpy scalars, and cheap on floats
-_REACHED, _INV_PI, _PI = REACHED_DISTANCE, INV_PI, math.pi
-_HALF, _ONE, _FOUR = 0.5, 1.0, 4.0
+# the constants of polar_law: read-only 0-d arrays for the array path (cheaper ufunc
+# operands than Python floats), floats for the float path (the same numbers)
+_FLOAT_CONSTANTS = (REACHED_DISTANCE, INV_PI, math.pi, 0.5, 1.0, 4.0)
+_ARRAY_CONSTANTS = tuple(const(c) for c in _FLOAT_CONSTANTS)
 
 Pose = Sequence[ArrayLikeFloat]
 Op = Callable[[Any], Any]
@@ -57,18 +59,20 @@ def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
 
 
 def polar_law(bearing: Any, dx: Any, dy: Any, theta: Any, sqrt: Op = np.sqrt,
-              rint: Op = np.rint, floor: Op = np.floor) -> tuple[Any, Any, Any]:
+              rint: Op = np.rint, floor: Op = np.floor,
+              constants: tuple[Any, ...] = _ARRAY_CONSTANTS) -> tuple[Any, Any, Any]:
     """``(distance, heading_error, sign)`` of :func:`_signed_polar` from the bearing
     ``atan2(dy, dx)`` (rad): on arrays with numpy's functions, or on one robot's floats
     with :func:`math.sqrt`, :func:`frint`, :func:`ffloor` (bitwise the same; the bearing
     always comes from ``np.arctan2``, which differs from ``math.atan2`` in the last bit)."""
+    reached, inv_pi, pi, half_, one, four = constants
     # operators and new arrays rather than in-place updates: cheaper at small N
     distance = sqrt(dx * dx + dy * dy)
     raw_error = bearing - theta
-    turns = rint(raw_error * _INV_PI)
-    half = _HALF * turns
-    sign = _ONE - _FOUR * (half - floor(half))  # (-1)**turns, NaN-safe
-    heading_error = (raw_error - _PI * turns) * (distance >= _REACHED)
+    turns = rint(raw_error * inv_pi)
+    half = half_ * turns
+    sign = one - four * (half - floor(half))  # (-1)**turns, NaN-safe
+    heading_error = (raw_error - pi * turns) * (distance >= reached)
     return distance * sign, heading_error, sign
 
 
@@ -135,7 +139,7 @@ class Polar2DController:
         distance, error = dx[:], dy[:]
         for i, th in enumerate(theta):
             distance[i], error[i], _ = polar_law(bearing[i], dx[i], dy[i], th, math.sqrt,
-                                                 frint, ffloor)
+                                                 frint, ffloor, _FLOAT_CONSTANTS)
         return self.linear.evaluate_floats(dt, distance), self.angular.evaluate_floats(dt, error)
 
 

@@ -31,16 +31,13 @@ Op = Callable[[Any], Any]
 
 
 def progress_law(ex: Any, ey: Any, best: Any, timer: Any, dt: Any, threshold: Any,
-                 progress_distance: Any, stall_timeout: Any, sqrt: Op = np.sqrt
-                 ) -> tuple[Any, Any, Any, Any, Any]:
-    """Arrival and stall bookkeeping for robots ``(ex, ey)`` (m) from their waypoints, on
-    arrays or on one robot's floats alike: ``(distance, reached, progress, timer,
-    stalled)``; ``best`` (the closest distance so far, m) takes ``distance`` where
-    ``progress`` (the caller's job: in place on arrays)."""
+                 progress_distance: Any, sqrt: Op = np.sqrt) -> tuple[Any, Any, Any, Any]:
+    """Arrival and progress of robots ``(ex, ey)`` (m) from their waypoints, on arrays or
+    on one robot's floats alike: ``(distance, reached, progress, timer + dt)``; where
+    ``progress`` the caller sets ``best`` (the closest distance so far, m) to the
+    distance and the timer (s) to 0 (in place on arrays)."""
     dist = sqrt(ex * ex + ey * ey)
-    progress = dist <= best - progress_distance
-    timer = (timer + dt) * (progress == False)  # noqa: E712 (0 where progress; arrays too)
-    return dist, dist < threshold, progress, timer, timer >= stall_timeout
+    return dist, dist < threshold, dist <= best - progress_distance, timer + dt
 
 
 class Path2D:
@@ -193,10 +190,13 @@ class Path2D:
         else:
             xt, yt = self.trajectory.evaluate_arrays(dt)
             # operators and new arrays rather than in-place updates: cheaper at small N
-            dist, reached, progress, self._timer, stalled = progress_law(
+            dist, reached, progress, timer = progress_law(
                 x - self._gx, y - self._gy, self._best, self._timer, self._dt,
-                self._threshold, self._progress_distance, self._stall_timeout)
+                self._threshold, self._progress_distance)
             np.copyto(self._best, dist, where=progress)
+            np.copyto(timer, 0.0, where=progress)
+            self._timer = timer
+            stalled = timer >= self._stall_timeout
             if not self._all_active:  # the active mask only changes with the status
                 reached &= self._active
                 stalled &= self._active
@@ -234,11 +234,12 @@ class Path2D:
         active = self._active.tolist() if not self._all_active else None
         reached, stalled = [False] * n, [False] * n
         for i in range(n):
-            dist, reached[i], progress, timer[i], stalled[i] = progress_law(
+            dist, reached[i], progress, timer[i] = progress_law(
                 x[i] - gx[i], y[i] - gy[i], best[i], timer[i], dt, threshold[i],
-                progress_distance[i], stall_timeout[i], math.sqrt)
+                progress_distance[i], math.sqrt)
             if progress:
-                best[i] = dist
+                best[i], timer[i] = dist, 0.0
+            stalled[i] = timer[i] >= stall_timeout[i]
             if active is not None and not active[i]:
                 reached[i] = stalled[i] = False
         self._best, self._timer = np.array(best), np.array(timer)
