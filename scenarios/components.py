@@ -1,8 +1,10 @@
 """The parts of a scenario file: obstacles, arena, controllers, robots, groups, record, render.
 
 The number types and :class:`StrictModel` live in :mod:`~robotarena.scenarios.fields`, the
-``control`` and ``sensors`` sections in :mod:`~robotarena.scenarios.control_config`; both
-are re-exported here.
+``control`` and ``sensors`` sections in :mod:`~robotarena.scenarios.control_config`, the
+``arena`` and its obstacles in :mod:`~robotarena.scenarios.arena_config`; all are
+re-exported here. Every field carries ``described(meaning, unit)``, so the JSON Schema and
+``docs/SCENARIOS.md`` say what it is.
 
 Every model rejects unknown keys (``extra="forbid"``) and non-finite numbers; numbers are
 strict (``"1.0"`` or ``true`` is not a number). Units are SI (m, kg, s, N, N m, rad);
@@ -27,6 +29,14 @@ from pydantic import (
 )
 
 from robotarena.scenarios import limits
+from robotarena.scenarios.arena_config import (
+    ArenaConfig,
+    BoxObstacle,
+    CircleObstacle,
+    Obstacle,
+    PolygonObstacle,
+    SegmentObstacle,
+)
 from robotarena.scenarios.control_config import (
     AngularSpeedConfig,
     ControlConfig,
@@ -55,8 +65,8 @@ from robotarena.scenarios.fields import (
     Region,
     Size,
     StrictModel,
+    described,
 )
-from robotarena.scenarios.shapes import convex_polygon_problem
 from robotarena.world.render_style import RenderStyle
 
 # the imported names are part of this module's interface too (re-exported)
@@ -130,6 +140,24 @@ _STYLE: Any = SimpleNamespace(**{f.name: f.default for f in fields(RenderStyle)}
 """The renderer's defaults, the one source of the ``render`` section's defaults (read from
 the dataclass fields, so importing the schema does not import pygame)."""
 
+_MEANING: dict[str, tuple[str, str]] = {
+    "mass": ("Robot mass", "kg"),
+    "radius": ("Robot radius (a uniform cylinder: moment M r^2 / 2)", "m"),
+    "linear_friction": ("Viscous friction b on the heading speed", "N s/m"),
+    "angular_friction": ("Viscous friction beta on the turn rate", "N m s/rad"),
+    "grip": ("Lateral Coulomb coefficient mu: sideways pushes up to mu M g are resisted", ""),
+    "max_force": ("Limit on the commanded force along the heading (null: unlimited)", "N"),
+    "max_torque": ("Limit on the commanded torque (null: unlimited)", "N m"),
+    "control": ("Controllers and the path follower", ""),
+    "sensors": ("What the robot's controller observes beyond its own state", ""),
+}
+"""Meaning and unit of each key a robot shares with ``defaults`` (the fields' descriptions)."""
+
+
+def _override(key: str) -> Any:
+    meaning, unit = _MEANING[key]
+    return described(f"{meaning}; left out: from defaults", unit, None)
+
 
 def _check_region(region: Region, what: str) -> None:
     (x0, y0), (x1, y1) = region
@@ -138,68 +166,6 @@ def _check_region(region: Region, what: str) -> None:
             f"{what} [[x0, y0], [x1, y1]] needs x1 > x0 and y1 > y0, "
             f"got {[list(p) for p in region]}"
         )
-
-
-# ---------------------------------------------------------------- obstacles
-
-
-class BoxObstacle(StrictModel):
-    """A rectangle centred at ``center``, ``size`` (width, height), m; turned ``angle`` rad."""
-
-    type: Literal["box"]
-    center: Point
-    size: Size
-    angle: Number = 0.0
-
-
-class CircleObstacle(StrictModel):
-    """A disk of ``radius`` (m) centred at ``center`` (m)."""
-
-    type: Literal["circle"]
-    center: Point
-    radius: Positive
-
-
-class PolygonObstacle(StrictModel):
-    """A convex polygon, vertices in world coordinates (m), either orientation, each once."""
-
-    type: Literal["polygon"]
-    points: Annotated[list[Point], Field(min_length=3, max_length=limits.MAX_POLYGON_POINTS)]
-
-    @model_validator(mode="after")
-    def _convex(self) -> PolygonObstacle:
-        problem = convex_polygon_problem(self.points)
-        if problem:
-            raise ValueError(problem)
-        return self
-
-
-class SegmentObstacle(StrictModel):
-    """A wall segment from ``a`` to ``b`` (m), thickened by ``radius`` (m) on each side."""
-
-    type: Literal["segment"]
-    a: Point
-    b: Point
-    radius: NonNegative = 0.01
-
-    @model_validator(mode="after")
-    def _not_degenerate(self) -> SegmentObstacle:
-        if self.a == self.b:
-            raise ValueError(f"segment end points a and b must differ, both are {list(self.a)}")
-        return self
-
-
-Obstacle = Annotated[
-    BoxObstacle | CircleObstacle | PolygonObstacle | SegmentObstacle, Field(discriminator="type")
-]
-
-
-class ArenaConfig(StrictModel):
-    """The walled rectangle [0, w] x [0, h] (m) and its static obstacles."""
-
-    size: Size
-    obstacles: Annotated[list[Obstacle], Field(max_length=limits.MAX_OBSTACLES)] = Field(
-        default_factory=list)
 
 
 # ---------------------------------------------------------------- robots
@@ -211,15 +177,15 @@ class RobotDefaults(StrictModel):
     ``max_force`` / ``max_torque``: null means unlimited.
     """
 
-    mass: Positive = 1.0
-    radius: Positive = 0.15
-    linear_friction: NonNegative = 0.8
-    angular_friction: NonNegative = 0.8
-    grip: NonNegative = 0.8
-    max_force: Positive | None = None
-    max_torque: Positive | None = None
-    control: ControlConfig = Field(default_factory=ControlConfig)
-    sensors: SensorsConfig = Field(default_factory=SensorsConfig)
+    mass: Positive = described(*_MEANING["mass"], 1.0)
+    radius: Positive = described(*_MEANING["radius"], 0.15)
+    linear_friction: NonNegative = described(*_MEANING["linear_friction"], 0.8)
+    angular_friction: NonNegative = described(*_MEANING["angular_friction"], 0.8)
+    grip: NonNegative = described(*_MEANING["grip"], 0.8)
+    max_force: Positive | None = described(*_MEANING["max_force"], None)
+    max_torque: Positive | None = described(*_MEANING["max_torque"], None)
+    control: ControlConfig = described(*_MEANING["control"], default_factory=ControlConfig)
+    sensors: SensorsConfig = described(*_MEANING["sensors"], default_factory=SensorsConfig)
 
 
 class RobotOverrides(StrictModel):
@@ -230,15 +196,15 @@ class RobotOverrides(StrictModel):
     key by key). ``max_force: null`` means unlimited.
     """
 
-    mass: Positive | None = None
-    radius: Positive | None = None
-    linear_friction: NonNegative | None = None
-    angular_friction: NonNegative | None = None
-    grip: NonNegative | None = None
-    max_force: Positive | None = None
-    max_torque: Positive | None = None
-    control: ControlConfig | None = None
-    sensors: SensorsConfig | None = None
+    mass: Positive | None = _override("mass")
+    radius: Positive | None = _override("radius")
+    linear_friction: NonNegative | None = _override("linear_friction")
+    angular_friction: NonNegative | None = _override("angular_friction")
+    grip: NonNegative | None = _override("grip")
+    max_force: Positive | None = _override("max_force")
+    max_torque: Positive | None = _override("max_torque")
+    control: ControlConfig | None = _override("control")
+    sensors: SensorsConfig | None = _override("sensors")
 
     @field_validator(
         "mass", "radius", "linear_friction", "angular_friction", "grip", "control", "sensors",
@@ -254,11 +220,13 @@ class RobotOverrides(StrictModel):
 class RobotEntry(RobotOverrides):
     """One robot: ``start`` pose (x m, y m, theta rad) and the waypoints it visits in order."""
 
-    name: Name
-    start: Pose
-    path: Annotated[list[Point], Field(max_length=limits.MAX_WAYPOINTS)] = Field(
+    name: Name = described("Unique robot name, used in every output")
+    start: Pose = described("Start pose (x m, y m, theta rad), world frame")
+    path: Annotated[list[Point], Field(max_length=limits.MAX_WAYPOINTS)] = described(
+        "Waypoints (x, y) visited in order, world frame; empty: hold the start", "m",
         default_factory=list)
-    color: Color | None = None
+    color: Color | None = described("Drawing colour '#rrggbb' (null: the next palette colour)",
+                                    "", None)
 
 
 class GridLayout(StrictModel):
@@ -268,9 +236,11 @@ class GridLayout(StrictModel):
     lower-left. ``heading`` (rad): null faces each robot toward its goal.
     """
 
-    type: Literal["grid"]
-    region: Region
-    heading: Number | None = None
+    type: Literal["grid"] = described("Layout kind: a grid of cells")
+    region: Region = described("The rectangle [[x0, y0], [x1, y1]] the grid fills", "m")
+    heading: Number | None = described(
+        "Start heading of every robot, from +x counter-clockwise (null: toward its goal)",
+        "rad", None)
 
     @model_validator(mode="after")
     def _region(self) -> GridLayout:
@@ -281,10 +251,11 @@ class GridLayout(StrictModel):
 class CircleLayout(StrictModel):
     """Robots evenly on a circle, the first at ``start_angle`` (rad), heading toward the centre."""
 
-    type: Literal["circle"]
-    center: Point
-    radius: Positive
-    start_angle: Number = 0.0
+    type: Literal["circle"] = described("Layout kind: evenly on a circle")
+    center: Point = described("Circle centre (x, y), world frame", "m")
+    radius: Positive = described("Circle radius", "m")
+    start_angle: Number = described(
+        "Polar angle of the first robot about the centre, from +x counter-clockwise", "rad", 0.0)
 
 
 Layout = Annotated[GridLayout | CircleLayout, Field(discriminator="type")]
@@ -297,22 +268,23 @@ class AntipodalGoals(StrictModel):
     centre by that angle, so the robots go round a central obstacle instead of through it.
     """
 
-    type: Literal["antipodal"]
-    via_angle: Number = 0.0
+    type: Literal["antipodal"] = described("Goals kind: the start reflected through the centre")
+    via_angle: Number = described(
+        "Rotation about the centre of an extra first waypoint (0: none)", "rad", 0.0)
 
 
 class MirrorGoals(StrictModel):
     """Goal = start mirrored across the arena centre: ``x`` flips x, ``y`` flips y, or ``both``."""
 
-    type: Literal["mirror"]
-    axis: Literal["x", "y", "both"]
+    type: Literal["mirror"] = described("Goals kind: the start mirrored across the arena centre")
+    axis: Literal["x", "y", "both"] = described("Which coordinates flip: x, y or both")
 
 
 class RandomGoals(StrictModel):
     """Goals drawn uniformly in ``region`` from the scenario's seed, kept a diameter apart."""
 
-    type: Literal["random"]
-    region: Region
+    type: Literal["random"] = described("Goals kind: drawn at random from the seed")
+    region: Region = described("The rectangle [[x0, y0], [x1, y1]] goals are drawn in", "m")
 
     @model_validator(mode="after")
     def _region(self) -> RandomGoals:
@@ -323,8 +295,8 @@ class RandomGoals(StrictModel):
 class OffsetGoals(StrictModel):
     """Goal = start + ``offset`` (m): the group moves as a block and keeps its order."""
 
-    type: Literal["offset"]
-    offset: Point
+    type: Literal["offset"] = described("Goals kind: the start moved by offset")
+    offset: Point = described("Displacement (dx, dy) from start to goal, world frame", "m")
 
 
 Goals = Annotated[
@@ -339,11 +311,14 @@ class GroupEntry(RobotOverrides):
     next palette colour.
     """
 
-    group: GroupName
-    count: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_ROBOTS)]
-    layout: Layout
-    goals: Goals | None = None
-    color: Color | None = None
+    group: GroupName = described("Group name; members are named <group>_000, <group>_001, ...")
+    count: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_ROBOTS)] = described(
+        "Number of robots in the group")
+    layout: Layout = described("Where the members start: a grid or a circle")
+    goals: Goals | None = described(
+        "Each member's single waypoint, from its start (null: hold the start)", "", None)
+    color: Color | None = described(
+        "Drawing colour '#rrggbb' of every member (null: palette colours)", "", None)
 
     @model_validator(mode="after")
     def _member_names_fit(self) -> GroupEntry:
@@ -373,10 +348,10 @@ class RecordConfig(StrictModel):
     """How often the state is sampled into trajectory.parquet, Hz; ``sensors: true`` also
     writes every lidar scan and odometry pose at those ticks into sensors.parquet."""
 
-    rate: Positive = 100.0
-    sensors: bool = Field(default=False, description=(
-        "also write sensors.parquet: every lidar scan (m) and odometry pose (m, m, rad) at "
-        "the record rate (Hz)"))
+    rate: Positive = described("Samples per simulated second", "Hz", 100.0)
+    sensors: bool = described(
+        "Also write sensors.parquet: every lidar scan and odometry pose at the record rate "
+        "(read back for frames)", "", False)
 
 
 class RenderConfig(StrictModel):
@@ -387,22 +362,27 @@ class RenderConfig(StrictModel):
     and from ``sensors.parquet`` each robot's ``lidar`` hits and ``odometry`` pose.
     Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
-    fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = _STYLE.fps
-    size: tuple[FrameSide, FrameSide] = _STYLE.size
-    background: Color = _STYLE.background
-    trail: NonNegative = _STYLE.trail
-    flash: NonNegative = _STYLE.flash
-    border_color: Color = _STYLE.border_color
-    obstacle_color: Color = _STYLE.obstacle_color
-    text_color: Color = _STYLE.text_color
-    flash_color: Color = _STYLE.flash_color
-    labels: Literal["auto", "all", "none"] = "auto"
-    paths: bool = _STYLE.paths
-    targets: bool = _STYLE.targets
-    legend: bool = _STYLE.legend
-    lidar: bool = Field(default=_STYLE.lidar, description=(
-        "draw each robot's recorded lidar hits (points, m in the world frame); needs "
-        "record: {sensors: true}"))
-    odometry: bool = Field(default=_STYLE.odometry, description=(
-        "draw each robot's recorded odometry pose (m, m, rad, world frame) as a ghost "
-        "outline; needs record: {sensors: true}"))
+    fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = described(
+        "Frames per simulated second", "1/s", _STYLE.fps)
+    size: tuple[FrameSide, FrameSide] = described("Frame width and height", "px", _STYLE.size)
+    background: Color = described("Background colour '#rrggbb'", "", _STYLE.background)
+    trail: NonNegative = described(
+        "Length of the trail behind each robot (0: none)", "s", _STYLE.trail)
+    flash: NonNegative = described(
+        "How long a contact flash stays visible", "s", _STYLE.flash)
+    border_color: Color = described("Arena wall colour '#rrggbb'", "", _STYLE.border_color)
+    obstacle_color: Color = described("Obstacle colour '#rrggbb'", "", _STYLE.obstacle_color)
+    text_color: Color = described("Label and clock colour '#rrggbb'", "", _STYLE.text_color)
+    flash_color: Color = described("Contact flash colour '#rrggbb'", "", _STYLE.flash_color)
+    labels: Literal["auto", "all", "none"] = described(
+        "Robot name labels: auto (only robots at least 6 px in radius), all or none", "",
+        "auto")
+    paths: bool = described("Draw each robot's planned path", "", _STYLE.paths)
+    targets: bool = described("Draw each robot's moving target", "", _STYLE.targets)
+    legend: bool = described("Draw a key to the marks", "", _STYLE.legend)
+    lidar: bool = described(
+        "Draw each robot's recorded lidar hits (world frame); needs record: {sensors: true}",
+        "", _STYLE.lidar)
+    odometry: bool = described(
+        "Draw each robot's recorded odometry pose as a ghost outline (world frame); needs "
+        "record: {sensors: true}", "", _STYLE.odometry)

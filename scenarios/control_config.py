@@ -14,64 +14,74 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, Strict, ValidationInfo, field_validator
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.fields import NonNegative, Positive, PositiveInt, StrictModel
+from robotarena.scenarios.fields import (
+    NonNegative,
+    Positive,
+    PositiveInt,
+    StrictModel,
+    described,
+)
 
 
 class PIDConfig(StrictModel):
     """PIDSat gains: output ``clamp(kp e + ki int e + kd de/dt, +-saturation)``."""
 
-    kp: NonNegative
-    ki: NonNegative
-    kd: NonNegative
-    saturation: Positive
-    antiwindup: Annotated[bool, Strict()] = True
+    kp: NonNegative = described("Proportional gain")
+    ki: NonNegative = described("Integral gain")
+    kd: NonNegative = described("Derivative gain")
+    saturation: Positive = described("Largest output magnitude")
+    antiwindup: Annotated[bool, Strict()] = described(
+        "Skip the integrator while the previous output was saturated", "", True)
 
 
 class LinearSpeedConfig(PIDConfig):
     """Speed loop v_target -> force (N); saturation in N."""
 
-    kp: NonNegative = 10.0
-    ki: NonNegative = 3.5
-    kd: NonNegative = 0.0
-    saturation: Positive = 5.0
+    kp: NonNegative = described("Force per speed error", "N s/m", 10.0)
+    ki: NonNegative = described("Force per integrated speed error", "N/m", 3.5)
+    kd: NonNegative = described("Force per rate of the speed error", "N s^2/m", 0.0)
+    saturation: Positive = described("Largest force the loop commands", "N", 5.0)
 
 
 class AngularSpeedConfig(PIDConfig):
     """Speed loop w_target -> torque (N m); saturation in N m."""
 
-    kp: NonNegative = 6.0
-    ki: NonNegative = 10.0
-    kd: NonNegative = 0.0
-    saturation: Positive = 4.0
+    kp: NonNegative = described("Torque per turn-rate error", "N m s/rad", 6.0)
+    ki: NonNegative = described("Torque per integrated turn-rate error", "N m/rad", 10.0)
+    kd: NonNegative = described("Torque per rate of the turn-rate error", "N m s^2/rad", 0.0)
+    saturation: Positive = described("Largest torque the loop commands", "N m", 4.0)
 
 
 class PolarConfig(StrictModel):
     """Polar2DController: v = kp_linear * distance (<= v_max m/s), w = kp_heading * error."""
 
-    kp_linear: NonNegative = 0.5
-    v_max: Positive = 2.0
-    kp_heading: NonNegative = 2.0
-    w_max: Positive = 2.0
+    kp_linear: NonNegative = described(
+        "Speed command per metre of distance to the target", "1/s", 0.5)
+    v_max: Positive = described("Largest speed command", "m/s", 2.0)
+    kp_heading: NonNegative = described(
+        "Turn-rate command per radian of heading error", "1/s", 2.0)
+    w_max: Positive = described("Largest turn-rate command", "rad/s", 2.0)
 
 
 class MotionConfig(StrictModel):
     """Path2D / StraightLine2DMotion profile (m/s, m/s^2) and waypoint threshold (m)."""
 
-    v_max: Positive = 1.5
-    accel: Positive = 2.0
-    decel: Positive = 2.0
-    threshold: Positive = 0.01
+    v_max: Positive = described("Cruise speed of the moving target along the path", "m/s", 1.5)
+    accel: Positive = described("Acceleration of the moving target", "m/s^2", 2.0)
+    decel: Positive = described("Deceleration of the moving target", "m/s^2", 2.0)
+    threshold: Positive = described(
+        "Distance at which a waypoint counts as reached", "m", 0.01)
 
 
 class SpeedProfileConfig(StrictModel):
     """SpeedProfileGenerator2D (linear, m/s, m/s^2) and the heading profile (rad/s, rad/s^2)."""
 
-    v_max: Positive = 0.2
-    accel: Positive = 0.5
-    decel: Positive = 0.5
-    w_max: Positive = 2.0
-    w_accel: Positive = 4.0
-    w_decel: Positive = 4.0
+    v_max: Positive = described("Largest speed toward the waypoint", "m/s", 0.2)
+    accel: Positive = described("Speed-up rate", "m/s^2", 0.5)
+    decel: Positive = described("Slow-down rate near the waypoint", "m/s^2", 0.5)
+    w_max: Positive = described("Largest turn rate", "rad/s", 2.0)
+    w_accel: Positive = described("Turn-rate speed-up", "rad/s^2", 4.0)
+    w_decel: Positive = described("Turn-rate slow-down near the target heading", "rad/s^2", 4.0)
 
 
 CONTROLLER_MODULE = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*$")
@@ -104,16 +114,35 @@ class ControlConfig(StrictModel):
     loops (``linear_speed``, ``angular_speed``) serve every mode.
     """
 
-    mode: Literal["trajectory", "speed_profile", "custom"] = "trajectory"
-    controller: Annotated[str, Strict()] | None = None
-    params: dict[str, Any] = Field(default_factory=dict)
-    linear_speed: LinearSpeedConfig = Field(default_factory=LinearSpeedConfig)
-    angular_speed: AngularSpeedConfig = Field(default_factory=AngularSpeedConfig)
-    polar: PolarConfig = Field(default_factory=PolarConfig)
-    motion: MotionConfig = Field(default_factory=MotionConfig)
-    speed_profile: SpeedProfileConfig = Field(default_factory=SpeedProfileConfig)
-    stall_timeout: Positive = 3.0
-    progress_distance: Positive = 0.01
+    mode: Literal["trajectory", "speed_profile", "custom"] = described(
+        "What drives the robot: the polar controller chasing the moving target (trajectory), "
+        "the speed profiles (speed_profile) or the class named by controller (custom)",
+        "", "trajectory")
+    controller: Annotated[str, Strict()] | None = described(
+        "With mode custom: 'package.module:Class', 'path/to/file.py:Class' (relative to the "
+        "scenario file) or a name given from Python", "", None)
+    params: dict[str, Any] = described(
+        "Keyword arguments the custom controller is built with", "",
+        default_factory=dict)
+    linear_speed: LinearSpeedConfig = described(
+        "The speed loop: heading-speed target to force", "", default_factory=LinearSpeedConfig)
+    angular_speed: AngularSpeedConfig = described(
+        "The turn-rate loop: turn-rate target to torque", "",
+        default_factory=AngularSpeedConfig)
+    polar: PolarConfig = described(
+        "The polar controller of mode trajectory: speed targets from the moving target", "",
+        default_factory=PolarConfig)
+    motion: MotionConfig = described(
+        "The path follower's moving target and waypoint threshold (every mode)", "",
+        default_factory=MotionConfig)
+    speed_profile: SpeedProfileConfig = described(
+        "The speed and heading profiles of mode speed_profile", "",
+        default_factory=SpeedProfileConfig)
+    stall_timeout: Positive = described(
+        "A robot that gets less than progress_distance closer to its waypoint in this time "
+        "is stalled", "s", 3.0)
+    progress_distance: Positive = described(
+        "Progress toward the waypoint that resets the stall clock", "m", 0.01)
 
     @field_validator("controller")
     @classmethod
@@ -140,8 +169,8 @@ class ControlConfig(StrictModel):
 class NeighboursConfig(StrictModel):
     """The neighbour sensor: the ``k`` nearest other robots within ``range`` (m)."""
 
-    range: Positive = 2.0
-    k: PositiveInt = 8
+    range: Positive = described("Farthest centre distance of a sensed robot", "m", 2.0)
+    k: PositiveInt = described("Most robots sensed, nearest first", "", 8)
 
 
 FULL_TURN = 2.0 * math.pi
@@ -156,23 +185,21 @@ class LidarConfig(StrictModel):
     ``min_range``, Gaussian noise of ``noise_std`` m on every hit, a scan every ``1 / rate``
     s (default: every control period)."""
 
-    rays: Annotated[int, Strict(), Field(
-        ge=1, le=limits.MAX_LIDAR_RAYS,
-        description=f"number of rays (count, 1 to {limits.MAX_LIDAR_RAYS}), spread evenly "
-                    f"over fov")] = 64
-    fov: Positive = Field(default=FULL_TURN, description=(
-        "field of view (rad, in (0, 2 pi]): 2 pi all round, less: from -fov/2 to +fov/2 "
-        "about the heading"))
-    range: Positive = Field(default=4.0, description=(
-        "longest range (m, > min_range), measured from the robot's centre; what a ray that "
-        "hits nothing reads"))
-    min_range: NonNegative = Field(default=0.0, description=(
-        "shortest reading (m, >= 0 and below range): nearer hits read min_range"))
-    noise_std: NonNegative = Field(default=0.0, description=(
-        "standard deviation of the Gaussian noise on every hit (m, >= 0)"))
-    rate: Positive | None = Field(default=None, description=(
-        "scans per second (Hz, at most the control rate 1 / control_dt); null: one every "
-        "control period"))
+    rays: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_LIDAR_RAYS)] = described(
+        f"Number of rays (1 to {limits.MAX_LIDAR_RAYS}), spread evenly over fov", "", 64)
+    fov: Positive = described(
+        "Field of view (in (0, 2 pi]): 2 pi all round, less: from -fov/2 to +fov/2 about "
+        "the heading", "rad", FULL_TURN)
+    range: Positive = described(
+        "Longest range (> min_range), from the robot's centre; what a ray that hits nothing "
+        "reads", "m", 4.0)
+    min_range: NonNegative = described(
+        "Shortest reading (below range): nearer hits read min_range", "m", 0.0)
+    noise_std: NonNegative = described(
+        "Standard deviation of the Gaussian noise on every hit (>= 0)", "m", 0.0)
+    rate: Positive | None = described(
+        "Scans per second (at most the control rate 1 / control_dt); null: one every "
+        "control period", "Hz", None)
 
     @field_validator("fov")
     @classmethod
@@ -197,25 +224,27 @@ class OdometryConfig(StrictModel):
     per square root of a second (``noise_per: sqrt_s``) or per update (``noise_per:
     step``); an update every ``1 / rate`` s (default: every control period)."""
 
-    linear_noise: NonNegative = Field(default=0.0, description=(
-        "standard deviation of the noise on the distance travelled (m per sqrt(s), or m per "
-        "update with noise_per: step; >= 0)"))
-    angular_noise: NonNegative = Field(default=0.0, description=(
-        "standard deviation of the noise on the heading change (rad per sqrt(s), or rad per "
-        "update with noise_per: step; >= 0)"))
-    noise_per: Literal["sqrt_s", "step"] = Field(default="sqrt_s", description=(
-        "what the noise is given per: sqrt_s (a random walk whose spread grows as the "
-        "square root of time, s) or step (per update)"))
-    rate: Positive | None = Field(default=None, description=(
-        "updates per second (Hz, at most the control rate 1 / control_dt); null: one every "
-        "control period"))
+    linear_noise: NonNegative = described(
+        "Standard deviation of the noise on the distance travelled, per sqrt(s) (or per "
+        "update with noise_per: step)", "m/sqrt(s) or m", 0.0)
+    angular_noise: NonNegative = described(
+        "Standard deviation of the noise on the heading change, per sqrt(s) (or per update "
+        "with noise_per: step)", "rad/sqrt(s) or rad", 0.0)
+    noise_per: Literal["sqrt_s", "step"] = described(
+        "What the noise is given per: sqrt_s (a random walk whose spread grows as the square "
+        "root of time) or step (per update)", "", "sqrt_s")
+    rate: Positive | None = described(
+        "Updates per second (at most the control rate 1 / control_dt); null: one every "
+        "control period", "Hz", None)
 
 
 class SensorsConfig(StrictModel):
     """What a robot's controller observes beyond its own state (null: not sensed)."""
 
-    neighbours: NeighboursConfig | None = None
-    lidar: LidarConfig | None = Field(default=None, description=(
-        "a planar lidar: ranges (m) per ray in the robot frame (null: none)"))
-    odometry: OdometryConfig | None = Field(default=None, description=(
-        "dead-reckoned pose (m, m, rad) from the measured speeds, with drift (null: none)"))
+    neighbours: NeighboursConfig | None = described(
+        "The k nearest other robots within range (null: not sensed)", "", None)
+    lidar: LidarConfig | None = described(
+        "A planar lidar: ranges per ray in the robot frame (null: none)", "", None)
+    odometry: OdometryConfig | None = described(
+        "Dead-reckoned pose (x, y, theta) from the measured speeds, with drift (null: none)",
+        "", None)

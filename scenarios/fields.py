@@ -6,9 +6,11 @@ number; NaN and infinities are rejected by :class:`StrictModel`.
 
 from __future__ import annotations
 
-from typing import Annotated
+from collections.abc import Callable
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints
+from pydantic_core import PydanticUndefined
 
 from robotarena.scenarios import limits
 
@@ -31,3 +33,23 @@ class StrictModel(BaseModel):
     """Base of every scenario model: unknown keys and NaN/inf are errors; instances are frozen."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+def described(
+    meaning: str,
+    unit: str = "",
+    default: Any = PydanticUndefined,
+    *,
+    default_factory: Callable[[], Any] | None = None,
+) -> Any:
+    """A pydantic ``Field`` whose JSON Schema carries ``meaning`` and its ``unit``.
+
+    The description reads ``meaning [unit]`` (just ``meaning`` without a unit); the unit is
+    also kept as the schema keyword ``unit``, which the format guide reads. Defaults and
+    validation are those of the annotated type: this adds words only.
+    """
+    text = f"{meaning} [{unit}]" if unit else meaning
+    extra: dict[str, Any] | None = {"unit": unit} if unit else None
+    if default_factory is not None:
+        return Field(default_factory=default_factory, description=text, json_schema_extra=extra)
+    return Field(default, description=text, json_schema_extra=extra)

@@ -50,6 +50,7 @@ from robotarena.scenarios.components import (
     SpeedProfileConfig,
     StrictModel,
 )
+from robotarena.scenarios.fields import described
 from robotarena.scenarios.resolve import (
     GroupExpansionError,
     Placed,
@@ -91,17 +92,25 @@ class Scenario(StrictModel):
     control step; ``duration`` the hard stop; ``seed`` drives every random choice.
     """
 
-    name: Name
-    description: str = ""
-    dt: Annotated[float, Strict(), Field(ge=limits.MIN_DT, le=limits.MAX_DT)] = 0.001
-    control_dt: Positive | None = None
-    duration: Positive = 20.0
-    seed: Annotated[int, Strict(), Field(ge=0)] = 0
-    arena: ArenaConfig
-    defaults: RobotDefaults = Field(default_factory=RobotDefaults)
-    robots: Annotated[list[RobotOrGroup], Field(min_length=1, max_length=limits.MAX_ROBOTS)]
-    record: RecordConfig = Field(default_factory=RecordConfig)
-    render: RenderConfig = Field(default_factory=RenderConfig)
+    name: Name = described("Scenario name, used in outputs and the run directory's name")
+    description: str = described("What the scenario shows, in words", "", "")
+    dt: Annotated[float, Strict(), Field(ge=limits.MIN_DT, le=limits.MAX_DT)] = described(
+        "Physics step", "s", 0.001)
+    control_dt: Positive | None = described(
+        "Control period, an integer multiple of dt (null: every physics step)", "s", None)
+    duration: Positive = described("Simulated time at which the run stops", "s", 20.0)
+    seed: Annotated[int, Strict(), Field(ge=0)] = described(
+        "Seed of every random choice (random goals, sensor noise, controller rngs)", "", 0)
+    arena: ArenaConfig = described("The walled rectangle and its obstacles")
+    defaults: RobotDefaults = described(
+        "What every robot starts from; a robot or group overrides keys", "",
+        default_factory=RobotDefaults)
+    robots: Annotated[list[RobotOrGroup], Field(min_length=1, max_length=limits.MAX_ROBOTS)] = (
+        described("Robots (entries with name) and groups (entries with group), in order"))
+    record: RecordConfig = described("What is recorded into trajectory.parquet", "",
+                                     default_factory=RecordConfig)
+    render: RenderConfig = described("How frames and videos look", "",
+                                     default_factory=RenderConfig)
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
     _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
