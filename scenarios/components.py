@@ -221,7 +221,7 @@ class RobotEntry(RobotOverrides):
     """One robot: ``start`` pose (x m, y m, theta rad) and the waypoints it visits in order."""
 
     name: Name = described("Unique robot name, used in every output")
-    start: Pose = described("Start pose (x m, y m, theta rad), world frame")
+    start: Pose = described("Start pose (x, y, theta), world frame", "m, m, rad")
     path: Annotated[list[Point], Field(max_length=limits.MAX_WAYPOINTS)] = described(
         "Waypoints (x, y) visited in order, world frame; empty: hold the start", "m",
         default_factory=list)

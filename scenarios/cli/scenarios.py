@@ -10,28 +10,9 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.limits import limits_text
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
-
-JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
-
-
-def scenario_json_schema() -> dict[str, Any]:
-    """JSON Schema (draft 2020-12) of the scenario YAML format, for editors."""
-    from robotarena.scenarios.schema import Scenario
-
-    schema = Scenario.model_json_schema()
-    return {
-        "$schema": JSON_SCHEMA_DIALECT,
-        "title": "robotarena scenario",
-        "description": "A robotarena scenario file (YAML). Units SI; world origin at the "
-        "arena's lower-left corner, x right, y up, theta counter-clockwise from +x. "
-        + limits_text(),
-        **{k: v for k, v in schema.items() if k not in ("title", "description")},
-    }
-
 
 def summary_line(scenario: Scenario) -> str:
     """``name: N robots, duration D s, dt T s, arena W x H m, K obstacles``."""
@@ -79,11 +60,20 @@ def register(app: typer.Typer) -> None:
     @app.command("schema")
     def schema(
         out: Annotated[
-            Path | None, typer.Option("--out", help="Write the JSON Schema to this file.")
+            Path | None, typer.Option("--out", help="Write the JSON Schema (or guide) here.")
         ] = None,
+        markdown: Annotated[
+            bool, typer.Option("--markdown", help="The format guide (docs/SCENARIOS.md) in "
+                               "Markdown instead of the JSON Schema.")
+        ] = False,
     ) -> None:
-        """Print (or write with --out) the JSON Schema of the scenario YAML format."""
-        text = json.dumps(scenario_json_schema(), indent=2) + "\n"
+        """Print (or write with --out) the JSON Schema of the scenario format, or its guide."""
+        from robotarena.scenarios.format_doc import scenario_json_schema, scenarios_markdown
+
+        if markdown:
+            text = scenarios_markdown()
+        else:
+            text = json.dumps(scenario_json_schema(), indent=2) + "\n"
         if out is None:
             typer.echo(text, nl=False)
             return
