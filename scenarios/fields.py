@@ -10,7 +10,6 @@ from collections.abc import Callable
 from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, Strict, StringConstraints
-from pydantic_core import PydanticUndefined
 
 from robotarena.scenarios import limits
 
@@ -38,7 +37,7 @@ class StrictModel(BaseModel):
 def described(
     meaning: str,
     unit: str = "",
-    default: Any = PydanticUndefined,
+    default: Any = ...,
     *,
     default_factory: Callable[[], Any] | None = None,
 ) -> Any:

@@ -114,6 +114,7 @@ class Scenario(StrictModel):
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
     _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
+    _origins: list[tuple[str, bool]] | None = PrivateAttr(default=None)
 
     @model_validator(mode="before")
     @classmethod
@@ -183,6 +184,14 @@ class Scenario(StrictModel):
         """
         return self._controller_sources
 
+    def robot_origins(self) -> list[tuple[str, bool]]:
+        """Per robot (scenario order): the entry it was written in (``robots[2]``) and whether
+        that entry is a group, as the user wrote the file (kept through :meth:`resolved`)."""
+        if self._origins is None:
+            self._origins = [(p.source, isinstance(self.robots[_entry_index(p.source)],
+                                                   GroupEntry)) for p in self._placed()]
+        return self._origins
+
     def robots_resolved(self) -> list[ResolvedRobot]:
         """Every robot in scenario order: groups expanded, defaults merged, colours chosen."""
         return [p.robot for p in self._placed()]
@@ -209,6 +218,7 @@ class Scenario(StrictModel):
             if values is None:  # a field the resolved robot does not carry: validate
                 out = Scenario.model_validate(self.resolved_dict())
                 out._controller_sources = self._controller_sources
+                out._origins = self.robot_origins()
                 return out
             entries.append(RobotEntry.model_construct(**values))
         fields = {name: getattr(self, name) for name in type(self).model_fields}
@@ -216,8 +226,14 @@ class Scenario(StrictModel):
         result = Scenario.model_construct(**fields)
         result._placed_cache = [Placed(p.robot, f"robots[{k}]") for k, p in enumerate(placed)]
         result._controller_sources = self._controller_sources
+        result._origins = self.robot_origins()
         return result
 
     def to_yaml(self) -> str:
         """The resolved scenario as YAML; loading it gives an equal, resolved Scenario."""
         return dump_scenario(self.resolved_dict())
+
+
+def _entry_index(source: str) -> int:
+    """``k`` of a robot's source ``robots[k]``."""
+    return int(source[len("robots[") : -1])

@@ -72,3 +72,21 @@ def test_a_robot_on_the_stalled_robots_waypoint_is_named(tmp_path: Path) -> None
     reason = robot_reasons(RunRecording(rec.run_dir))["a"]
     assert "0.30 m short of waypoint 2 of 2 (2, 1)" in reason
     assert reason.endswith("touching b; b stands on that waypoint (two robots cannot share a goal)")
+
+
+def test_a_time_out_names_the_robot_on_its_waypoint(tmp_path: Path) -> None:
+    rec = stuck_pair(tmp_path / "run", {"status": "timed_out"})
+    robots = json.loads(json.dumps(rec.scenario["robots"]))
+    robots[0]["path"] = [[1.0, 1.0], [2.0, 1.0]]  # b is parked on a's last waypoint
+    import yaml
+
+    (rec.run_dir / "scenario.yaml").write_text(
+        yaml.safe_dump(dict(rec.scenario, robots=robots), sort_keys=False))
+    summary = json.loads((rec.run_dir / "summary.json").read_text())
+    summary["robots"]["a"]["status"] = "timed_out"
+    (rec.run_dir / "summary.json").write_text(json.dumps(summary))
+    reasons = robot_reasons(RunRecording(rec.run_dir))
+    assert reasons["a"] == ("still driving when the run ended at t = 1 s (the duration); 1 of 2 "
+                            "waypoints reached, 0.30 m from waypoint 2 (2, 1); b stands on that "
+                            "waypoint (two robots cannot share a goal)")
+    assert "stands on" not in reasons["c"]  # c's own goal is clear

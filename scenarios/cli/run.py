@@ -59,6 +59,10 @@ def register(app: typer.Typer) -> None:
             too_many = frames_problem(loaded.duration, fps or loaded.render.fps)
             if too_many:
                 raise UserError(f"--video/--frames (--fps or render.fps): {too_many}")
+        from robotarena.scenarios.suspicious import warning_lines
+
+        for line in warning_lines(loaded):
+            typer.echo(line, err=True)
         target = out if out is not None else default_run_dir(loaded.name)
         result = run_scenario(loaded, target, model=model, force=force, progress=progress)
         run_info = result.summary["run"]

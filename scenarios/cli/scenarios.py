@@ -45,12 +45,16 @@ def register(app: typer.Typer) -> None:
             typer.Option("--set", help="Override a field: key=value, e.g. defaults.mass=2."),
         ] = None,
     ) -> None:
-        """Check SCENARIO (schema and physical checks); print a one-line summary."""
+        """Check SCENARIO (schema and physical checks); print a one-line summary and a
+        warning line for each legal but suspicious setup (exit status 0)."""
         from robotarena.scenarios.controllers import python_names
         from robotarena.scenarios.loader import load_scenario
+        from robotarena.scenarios.suspicious import warning_lines
 
         loaded = load_scenario(scenario, list(set_ or []))
         typer.echo(f"ok: {summary_line(loaded)}")
+        for line in warning_lines(loaded):
+            typer.echo(line, err=True)
         for name in python_names(loaded):
             typer.echo(f"note: controller {name!r} is a name: only Python can give it "
                        f"(run_scenario(..., controllers={{{name!r}: ...}})); "

@@ -73,6 +73,16 @@ def _progress(rec: RunRecording, name: str, t: float) -> int:
                and e.t <= t + 1e-9)  # fmt: skip
 
 
+def _on_goal(scene: _Scene, name: str, goal: tuple[float, float], t: float) -> str:
+    """``; X stands on that waypoint (...)`` when other robots block ``goal`` at ``t``."""
+    r = scene.radius.get(name, 0.15)
+    on_goal = [o for _, o in scene.others_near(name, goal, t, 2 * r)]
+    if not on_goal:
+        return ""
+    return f"; {', '.join(on_goal)} stand{'s' if len(on_goal) == 1 else ''} on " \
+           "that waypoint (two robots cannot share a goal)"  # fmt: skip
+
+
 def _stall_reason(scene: _Scene, name: str, t: float) -> str:
     rec = scene.rec
     entry = _entry(rec, name)
@@ -91,12 +101,9 @@ def _stall_reason(scene: _Scene, name: str, t: float) -> str:
     if touching:
         text += "; touching " + ", ".join(touching)
     if k < len(path):
-        r = scene.radius.get(name, 0.15)
-        on_goal = [o for _, o in scene.others_near(name, goal, t, 2 * r)]
+        on_goal = _on_goal(scene, name, goal, t)
         if on_goal:
-            text += f"; {', '.join(on_goal)} stand{'s' if len(on_goal) == 1 else ''} on " \
-                    "that waypoint (two robots cannot share a goal)"  # fmt: skip
-            return text
+            return text + on_goal
     if not touching:
         near = scene.others_near(name, here, t, NEAR)
         if near:
@@ -124,6 +131,7 @@ def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> str:
         gap = math.hypot(here[0] - float(goal[0]), here[1] - float(goal[1]))
         why += f"; {k} of {len(path)} waypoints reached, {gap:.2f} m from waypoint {k + 1} " \
                f"{_xy(goal)}"  # fmt: skip
+        why += _on_goal(scene, name, (float(goal[0]), float(goal[1])), end)
     return why
 
 
