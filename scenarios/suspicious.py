@@ -103,12 +103,15 @@ def _too_short(placed: list[Placed], duration: float) -> list[Problem]:
     names = [chosen[int(i)][1].robot.name for i in late]
     w = chosen[worst][1]
     key = "speed_profile.v_max" if w.robot.control.mode == "speed_profile" else "motion.v_max"
-    return [Problem(
-        "duration",
-        f"{duration:g} s is too short for {robots_text(names)} to reach the last waypoint "
-        f"even at full speed, so they will time out: e.g. {w.robot.name!r} has "
-        f"{length[worst]:.4g} m to drive at control.{key} = {speed[worst]:g} m/s, at least "
-        f"{need[worst]:.4g} s")]
+    drive = (f"{length[worst]:.4g} m to drive at control.{key} = {speed[worst]:g} m/s, at "
+             f"least {need[worst]:.4g} s")
+    if len(names) == 1:
+        text = (f"is too short for robot {names[0]!r} to reach its last waypoint even at full "
+                f"speed: it has {drive}, so it will time out")
+    else:
+        text = (f"is too short for {robots_text(names)} to reach their last waypoints even at "
+                f"full speed, so they will time out: the farthest, {w.robot.name!r}, has {drive}")
+    return [Problem("duration", f"{duration:g} s {text}")]
 
 
 def _cruise(p: Placed) -> float:

@@ -116,7 +116,9 @@ def test_the_run_command_refuses_them_with_exit_2_and_touches_nothing(
         code, _, err = run_cli(["run", scenario_arg, "--duration", "0.1", "--out", out,
                                 "--force", "--no-progress"], monkeypatch, capsys)
         assert code == 2, err
-        assert err.startswith("error: ") and out in err and why in err
+        # the scenario's own warnings (0.1 s is too short for its path) may come first
+        lines = [line for line in err.splitlines() if not line.startswith("warning: ")]
+        assert lines[0].startswith("error: ") and out in err and why in err
         assert "Traceback" not in err
     assert _snapshot(tmp_path) == before
 

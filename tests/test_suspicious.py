@@ -68,8 +68,8 @@ def test_a_path_too_long_for_the_duration() -> None:
     data["robots"][0]["path"] = [[2.0, 3.0], [3.5, 1.5]]  # 2 * 2.12 m
     (found,) = messages(data)
     assert found.startswith("duration: 1.9 s is too short for 2 robots ('a', 'b')")
-    assert "e.g. 'a' has 4.243 m to drive at control.motion.v_max = 1.5 m/s, at least 2.822 s"\
-        in found
+    assert ("the farthest, 'a', has 4.243 m to drive at control.motion.v_max = 1.5 m/s, "
+            "at least 2.822 s") in found
     assert messages({**data, "duration": 2.9}) == []
 
 

@@ -59,11 +59,13 @@ def register(app: typer.Typer) -> None:
             too_many = frames_problem(loaded.duration, fps or loaded.render.fps)
             if too_many:
                 raise UserError(f"--video/--frames (--fps or render.fps): {too_many}")
+        from robotarena.scenarios.run.outdir import check_target, source_files
         from robotarena.scenarios.suspicious import warning_lines
 
+        target = out if out is not None else default_run_dir(loaded.name)
+        check_target(target, force=force, protect=source_files(loaded))  # errors first
         for line in warning_lines(loaded):
             typer.echo(line, err=True)
-        target = out if out is not None else default_run_dir(loaded.name)
         result = run_scenario(loaded, target, model=model, force=force, progress=progress)
         run_info = result.summary["run"]
         typer.echo(f"{result.status}: {loaded.name} on {model}, {run_info['sim_time']:.3f} s "
