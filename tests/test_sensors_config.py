@@ -108,5 +108,5 @@ def test_every_sensor_field_says_what_it_is_with_its_unit() -> None:
     for field in fields:
         assert field.description and "(" in field.description, field
     schema = load_scenario(scenario({"lidar": {}})).model_json_schema()
-    assert "rad, in (0, 2 pi]" in schema["$defs"]["LidarConfig"]["properties"]["fov"][
-        "description"]
+    fov = schema["$defs"]["LidarConfig"]["properties"]["fov"]
+    assert "in (0, 2 pi]" in fov["description"] and fov["unit"] == "rad"
