@@ -19,7 +19,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from multiprocessing.context import BaseContext
 from typing import TypeVar
 
@@ -47,6 +47,19 @@ def worker_context() -> BaseContext:
     return multiprocessing.get_context()
 
 
+
+def submit_and_wait(pool: Executor, fn: Callable[[T], R], queue: list[T],
+                    running: dict[Future[R], T], workers: int) -> set[Future[R]]:
+    """Start tasks from the end of ``queue`` until ``workers`` are in ``running`` (future ->
+    task), then wait for the first to finish; the finished futures (still in ``running``).
+    Keeping no queue beyond the busy workers means an interruption leaves nothing
+    half-started."""
+    while queue and len(running) < workers:
+        task = queue.pop()
+        running[pool.submit(fn, task)] = task
+    done, _ = wait(running, return_when=FIRST_COMPLETED)
+    return done
+
 def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
               on_done: Callable[[T, Future[R]], None]) -> bool:
     """Call ``fn(task)`` for every task on ``workers`` processes, in the order given.
@@ -66,10 +79,7 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
     stopped = False
     try:
         while queue or running:
-            while queue and len(running) < workers:
-                task = queue.pop()
-                running[pool.submit(fn, task)] = task
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            done = submit_and_wait(pool, fn, queue, running, workers)
             for fut in done:
                 on_done(running.pop(fut), fut)
         return False

@@ -16,11 +16,12 @@ import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.pool import submit_and_wait
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.sweep.worker import (
     RunOutcome,
@@ -122,10 +123,7 @@ def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> 
 
     try:
         while queue or running:
-            while queue and len(running) < workers:
-                task = queue.pop()
-                running[pool.submit(execute_local_run, task)] = task
-            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            done = submit_and_wait(pool, execute_local_run, queue, running, workers)
             broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
             if broken:
                 done, _ = wait(running)  # every future in flight fails with the pool
