@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import os
+import re
 import secrets
 import signal
 import sys
@@ -160,22 +161,77 @@ def run_local(tasks: Sequence[RunTask], workers: int, on_outcome: OnOutcome) -> 
                     child.join(timeout=STOP_WAIT)
 
 
+SCHEDULER_FORMS = ("tcp://HOST:PORT (or plain HOST:PORT); tls://, ws://, wss:// and ucx:// "
+                   "take HOST:PORT too; inproc:// only names a cluster in this process")
+"""What ``--scheduler`` accepts, as the error messages say it."""
+
+_HOST_PORT = re.compile(r"^(?:\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_.-]+):(\d{1,5})$")
+_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_scheduler_address(address: str) -> None:
+    """Raise UserError unless ``address`` has a form Dask can connect to.
+
+    Checked before any ``Client`` is made, so a typo is named as such rather than
+    reported as a scheduler that did not answer in time.
+    """
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme == "inproc" and rest:
+        return
+    problem = None
+    if scheme not in _SCHEMES:
+        problem = f"unknown scheme '{scheme}://'"
+    elif (match := _HOST_PORT.match(rest)) is None:
+        problem = ("no port number" if ":" not in rest.lstrip("[").split("]")[-1]
+                   else "not HOST:PORT after the scheme")
+    elif not 0 < int(match.group(1)) < 65536:
+        problem = f"port {int(match.group(1))} is outside 1-65535"
+    if problem is not None:
+        raise UserError(f"--scheduler {address!r} is not a scheduler address ({problem}); "
+                        f"expected {SCHEDULER_FORMS}")
+
+
 def connect_scheduler(address: str, timeout: float) -> Any:
-    """A ``distributed.Client`` connected to ``address``; UserError if that fails in time."""
+    """A ``distributed.Client`` connected to ``address``; UserError if that fails in time.
+
+    ``timeout`` is in seconds. A Client whose start failed is shut down here: left to
+    the garbage collector it tries to close a connection that never opened and prints
+    a traceback after the error message.
+    """
+    check_scheduler_address(address)
+    if not timeout > 0:
+        raise UserError(f"--scheduler-timeout must be > 0 s, got {timeout!r}")
     try:
         from distributed import Client
     except ImportError:
         raise UserError(f"--scheduler needs Dask's 'distributed' package, which is not "
                         f"installed; install it with: {INSTALL_HINT}") from None
-    if not timeout > 0:
-        raise UserError(f"--scheduler-timeout must be > 0 s, got {timeout!r}")
     try:
         return Client(address, timeout=timeout, set_as_default=False)
     except Exception as exc:
+        _discard_half_made(exc, Client)
         detail = " ".join(str(exc).split()) or type(exc).__name__
         raise UserError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
-                        f"({detail}); check the address (tcp://HOST:PORT) and that "
-                        "`dask scheduler` is running there") from None
+                        f"({detail}); check that `dask scheduler` is running there and "
+                        f"that this machine can reach it") from None
+
+
+def _discard_half_made(exc: BaseException, client_type: type) -> None:
+    """Stop the event loop of the Client whose constructor raised ``exc`` and mark it closed.
+
+    The constructor's frames in the traceback are the only reference to it. Marked
+    closed, its ``__del__`` has nothing to do; its loop thread is stopped here.
+    """
+    tb = exc.__traceback__
+    while tb is not None:
+        client: Any = tb.tb_frame.f_locals.get("self")
+        tb = tb.tb_next
+        if isinstance(client, client_type) and client.status != "closed":
+            with contextlib.suppress(Exception):
+                client._loop_runner.stop()
+            client.status = "closed"
 
 
 def worker_count(client: Any) -> int:
