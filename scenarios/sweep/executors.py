@@ -218,7 +218,7 @@ def connect_scheduler(address: str, timeout: float) -> Any:
                         f"that this machine can reach it") from None
 
 
-def _discard_half_made(exc: BaseException, client_type: type) -> None:
+def _discard_half_made(exc: BaseException, client_type: Any) -> None:
     """Stop the event loop of the Client whose constructor raised ``exc`` and mark it closed.
 
     The constructor's frames in the traceback are the only reference to it. Marked
