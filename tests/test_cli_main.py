@@ -65,3 +65,42 @@ def test_every_help_text_survives_the_help_renderer() -> None:
         assert not [t for t in texts if tag.search(t)], name
         shown = runner.invoke(app, [name, "--help"], env={"COLUMNS": "200"}).output
         assert "Usage:" in shown and not re.search(r"\w \.|\w ,", shown), (name, shown)
+
+
+def _help(args: list[str], columns: int) -> str:
+    from typer.testing import CliRunner
+
+    from robotarena.scenarios.cli.main import app
+
+    return CliRunner().invoke(app, args, env={"COLUMNS": str(columns)}).output
+
+
+def test_every_command_summary_is_one_whole_sentence() -> None:
+    """The command list shows each command's short help: one line ending with '.'."""
+    import typer
+
+    from robotarena.scenarios.cli.main import app
+
+    group = typer.main.get_command(app)
+    assert isinstance(group, typer.core.TyperGroup)
+    for name, command in group.commands.items():
+        summary = command.short_help or ""
+        assert "\n" not in summary and summary[:1].isupper() and summary.endswith("."), name
+
+
+def test_the_command_list_wraps_only_at_the_terminal_edge() -> None:
+    """A summary row continues on the next line only when its next word did not fit."""
+    shown = _help(["--help"], 80).splitlines()
+    start = shown.index(next(line for line in shown if "Commands" in line))
+    rows = [line[1:-1].rstrip() for line in shown[start + 1:] if line.startswith("│")]
+    for before, after in zip(rows, rows[1:], strict=False):
+        if after[:10].strip():  # a new command starts here
+            continue
+        next_word = after.split()[0]
+        assert len(before) + 1 + len(next_word) > 77, (before, after)  # 1 + 76 + 1 wide
+
+
+@pytest.mark.parametrize("command", ["run", "compare", "validate", "schema", "render", "report",
+                                     "sweep", "bench"])
+def test_no_help_text_is_cut_short_at_80_columns(command: str) -> None:
+    assert "…" not in _help([command, "--help"], 80)

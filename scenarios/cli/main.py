@@ -8,6 +8,7 @@ turns :class:`~robotarena.scenarios.errors.UserError` into exit status 2.
 from __future__ import annotations
 
 import importlib
+import inspect
 import sys
 
 import typer
@@ -23,7 +24,6 @@ app = typer.Typer(
 )
 
 
-
 @app.callback()
 def _root() -> None:
     """Physics-engine-backed multi-robot 2D simulator (pymunk + the slides' controllers)."""
@@ -34,6 +34,21 @@ COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "scenarios", "render", "sw
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"robotarena.scenarios.cli.{_name}").register(app)
+
+
+def one_line_summary(doc: str | None) -> str:
+    """The first paragraph of a command's docstring as one line.
+
+    rich keeps the docstring's hard line breaks in the ``robotarena --help`` command
+    list, which then breaks sentences mid-way; joined, rich wraps them to the terminal.
+    """
+    first = inspect.cleandoc(doc or "").split("\n\n")[0]
+    return " ".join(first.split())
+
+
+for _info in app.registered_commands:
+    if _info.short_help is None:
+        _info.short_help = one_line_summary(_info.help or inspect.getdoc(_info.callback))
 
 
 def main() -> None:

@@ -12,7 +12,7 @@ MAX_LISTED = 10
 
 GRID_HELP = (
     "A swept field: key=v1,v2,... with key a --set path (defaults.mass, "
-    "robots[0].control.polar.kp_linear) and each value YAML, read like a --set value. "
+    "robots[0].mass) and each value YAML, read like a --set value. "
     "Commas inside [...], {...} or quotes do not split, so lists need no escaping: "
     "arena.size=[2,2],[3,3]. Repeat --grid for more fields; the runs are the cartesian "
     "product."
