@@ -51,3 +51,47 @@ def test_the_pure_pursuit_table_is_what_its_script_measures(
     shown = [[cell.strip() for cell in row.split("|")[2:5]] for row in table]
     assert len(measured) == len(shown) == 4
     assert measured == shown
+
+
+def test_the_scenario_paragraph_names_every_built_in() -> None:
+    from robotarena.scenarios.loader import builtin_names
+
+    text = README.read_text(encoding="utf-8")
+    start = text.index("SCENARIO is a built-in name")
+    paragraph = text[start:text.index(") or a YAML file", start)]
+    assert [n for n in builtin_names() if f"`{n}`" not in paragraph] == []
+
+
+def commands_block() -> dict[str, str]:
+    """Each command's lines in the README's "## Commands" block (continuations joined)."""
+    text = README.read_text(encoding="utf-8")
+    start = text.index("\n## Commands\n")
+    block = text[start:text.index("\nSCENARIO is a built-in name", start)]
+    lines: dict[str, str] = {}
+    command = ""
+    for line in block.splitlines():
+        if line.startswith("    robotarena "):
+            command = line.split()[1]
+            lines[command] = ""
+        if command and line.startswith("    "):
+            lines[command] += " " + line.split("#")[0]
+    return lines
+
+
+def test_the_commands_block_shows_every_option_of_every_command() -> None:
+    """Each option in a command's --help (either side of a --x/--no-x pair) is in the block."""
+    import typer
+
+    from robotarena.scenarios.cli.main import app
+
+    group = typer.main.get_command(app)
+    assert isinstance(group, typer.core.TyperGroup)
+    shown = commands_block()
+    assert sorted(shown) == sorted(group.commands)
+    for name, command in group.commands.items():
+        options = [p for p in command.params if p.param_type_name == "option"]
+        assert options or name == "list", name
+        missing = [p.opts[0] for p in options
+                   if not any(re.search(rf"(?<![\w-]){re.escape(o)}(?![\w-])", shown[name])
+                              for o in p.opts + p.secondary_opts)]
+        assert missing == [], name
