@@ -54,8 +54,9 @@ TRAJECTORY_FIELDS = _fields(
     FieldDoc("torque", "N m", "commanded torque about the vertical axis after the max_torque "
              "limit, the input of Iz dw/dt = torque - beta w; held for the control period"),
     FieldDoc("target_x", "m", "x of the point the controller tracks: the virtual robot on the "
-             "current path segment (mode trajectory) or the current waypoint (speed_profile); "
-             "a finished robot keeps its last target"),
+             "current path segment (mode trajectory, and mode custom when compute() returns "
+             "no target), the current waypoint (speed_profile), or the target_x a custom "
+             "controller returned; a finished robot keeps its last target"),
     FieldDoc("target_y", "m", "y of the tracked point (see target_x)"),
 )
 """Columns of ``trajectory.parquet``: one row per robot per record tick."""
