@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
 
 
@@ -27,7 +28,8 @@ def register(app: typer.Typer) -> None:
         dt: Annotated[str, typer.Option(
             "--dt", help="Comma-separated physics steps, s.")] = "2e-3,1e-3,5e-4,2.5e-4",
         out: Annotated[Path | None, typer.Option(
-            "--out", help="Directory to write (default runs/compare-<scenario>-<time>).")] = None,
+            "--out", parser=out_path,
+            help="Directory to write (default runs/compare-<scenario>-<time>).")] = None,
         duration: Annotated[float | None, typer.Option(
             help="Override the scenario's duration, s.")] = None,
         force: Annotated[bool, typer.Option(

@@ -1,12 +1,26 @@
-"""Options several commands share: ``--duration`` as an override blamed on itself."""
+"""Options several commands share: ``--duration`` as an override blamed on itself, and
+``--out`` read as the user typed it."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 
 from robotarena.scenarios.errors import UserError
+
+
+def out_path(text: str) -> Path:
+    """``--out TEXT`` as a Path; UserError for an empty TEXT.
+
+    ``Path("")`` is ``Path(".")``, so past this point an empty ``--out`` would be reported
+    as ``--out '.'``, which the user never wrote.
+    """
+    if not text:
+        raise UserError("--out '' is not allowed: give a directory or file by name "
+                        "(e.g. --out runs/crossing), not an empty path")
+    return Path(text)
 
 
 def with_duration(overrides: Sequence[str], duration: float | None) -> list[str]:

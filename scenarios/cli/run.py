@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.limits import frames_problem
 
@@ -26,7 +27,8 @@ def register(app: typer.Typer) -> None:
     @app.command("run")
     def run(
         scenario: Annotated[str, typer.Argument(help="Built-in name or YAML path.")],
-        out: Annotated[Path | None, typer.Option("--out", help="Run directory to write.")] = None,
+        out: Annotated[Path | None, typer.Option("--out", parser=out_path,
+                                                            help="Run directory to write.")] = None,
         model: Annotated[str, typer.Option(help="engine (pymunk) or analytic (Cart2D).")] = (
             "engine"),
         duration: Annotated[float | None, typer.Option(help="Override the duration, s.")] = None,

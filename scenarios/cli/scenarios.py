@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
 
 if TYPE_CHECKING:
@@ -64,7 +65,8 @@ def register(app: typer.Typer) -> None:
     @app.command("schema")
     def schema(
         out: Annotated[
-            Path | None, typer.Option("--out", help="Write the JSON Schema (or guide) here.")
+            Path | None, typer.Option("--out", parser=out_path,
+                                        help="Write the JSON Schema (or guide) here.")
         ] = None,
         markdown: Annotated[
             bool, typer.Option("--markdown", help="The format guide (docs/SCENARIOS.md) in "

@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
+
 MAX_LISTED = 10
 """Failed or diverged runs named on stderr after a sweep (the table has them all)."""
 
@@ -36,8 +38,9 @@ def register(app: typer.Typer) -> None:
         scheduler_timeout: Annotated[float, typer.Option(
             help="Seconds to wait for the scheduler before giving up.")] = 10.0,
         out: Annotated[Path | None, typer.Option(
-            "--out", help="Sweep directory (default: sweeps/<scenario name>); re-running "
-                          "into the same directory resumes.")] = None,
+            "--out", parser=out_path,
+            help="Sweep directory (default: sweeps/<scenario name>); re-running into the "
+                 "same directory resumes.")] = None,
         duration: Annotated[float | None, typer.Option(
             help="Override every run's duration, s.")] = None,
         set_: Annotated[list[str] | None, typer.Option(
