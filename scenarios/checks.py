@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -333,15 +334,21 @@ def check_sensors(placed: list[Placed], defaults: Any,
             groups.setdefault(key, []).append(p)
     for (controller, _), members in groups.items():
         carriers = [p for p in members if p.robot.sensors.lidar is not None]
-        models = {_lidar_model(p.robot.sensors.lidar) for p in carriers}
+        models = Counter(_lidar_model(p.robot.sensors.lidar) for p in carriers)
         if len(models) > 1:
-            shown = ", ".join(f"{p.robot.name!r}: {_describe(_lidar_model(p.robot.sensors.lidar))}"
-                              for p in carriers[:4])
+            # the lidar most of them share is the rule; name the first robot off it
+            common = models.most_common(1)[0][0]
+            like = next(p for p in carriers if _lidar_model(p.robot.sensors.lidar) == common)
+            odd = next(p for p in carriers if _lidar_model(p.robot.sensors.lidar) != common)
+            others = models[common] - 1
             problems.append(Problem(
-                f"{carriers[0].source}.sensors.lidar",
+                f"{odd.source}.sensors.lidar",
                 f"robots driven by one controller ({controller}) see one scan array, so their "
-                f"lidars need the same rays and fov (robots without one get NaN rows); got "
-                f"{shown}"))
+                f"lidars need the same rays and fov (robots without one get NaN rows); robot "
+                f"{odd.robot.name!r} has {_describe(_lidar_model(odd.robot.sensors.lidar))} "
+                f"but {like.robot.name!r}"
+                + (f" (and {others} more)" if others else "")
+                + f" has {_describe(common)}"))
     if (render.lidar or render.odometry) and not record_sensors:
         drawn = "render.lidar" if render.lidar else "render.odometry"
         problems.append(Problem(drawn, "frames draw the recorded sensors: set record: "

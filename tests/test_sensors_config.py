@@ -44,6 +44,12 @@ def _mixed_lidars(raw: dict[str, Any]) -> None:
     raw["robots"][1]["sensors"] = {"lidar": {"rays": 16}}
 
 
+def _one_lidar_unlike_the_others(raw: dict[str, Any]) -> None:
+    for robot in raw["robots"]:
+        robot["sensors"] = {"lidar": {"rays": 32}}
+    raw["robots"][0]["sensors"] = {"lidar": {"rays": 16}}
+
+
 def _range_below_inherited_min_range(raw: dict[str, Any]) -> None:
     raw["defaults"]["sensors"] = {"lidar": {"min_range": 2.0, "range": 3.0}}
     raw["robots"][1]["sensors"] = {"lidar": {"range": 1.5}}
@@ -64,7 +70,9 @@ def _drawn_not_recorded(raw: dict[str, Any]) -> None:
     (_lidar(noise_std=-0.01), "defaults.sensors.lidar.noise_std", ">= 0"),
     (_lidar(rate=120), "defaults.sensors.lidar.rate", "up to 100 Hz"),
     (_robot_odometry_rate, "robots[2].sensors.odometry.rate", "up to 100 Hz"),
-    (_mixed_lidars, "robots[0].sensors.lidar", "same rays and fov"),
+    (_mixed_lidars, "robots[1].sensors.lidar", "same rays and fov"),
+    (_one_lidar_unlike_the_others, "robots[0].sensors.lidar", "has 16 rays over 6.28319 rad "
+     "but 'b' (and 1 more) has 32 rays"),
     (_drawn_not_recorded, "render.lidar", "record: {sensors: true}"),
 ])
 def test_bad_sensor_configuration_exits_2_naming_the_field(
