@@ -140,6 +140,7 @@ def base_dir_of(label: str) -> Path:
 def scenario_from_dict(
     raw: dict[str, Any], label: str = "<scenario>", overrides: Sequence[str] = (), *,
     base_dir: Path | None = None, sources: Mapping[str, str] | None = None,
+    set_by: str = "--set",
 ) -> Scenario:
     """Validate plain data into a resolved Scenario (``raw`` is kept as its ``source``).
 
@@ -149,7 +150,9 @@ def scenario_from_dict(
     controller file read is kept with the scenario (``controller_sources``); ``sources``
     (path -> text) supplies files that need not exist here (a sweep task carries them).
     ScenarioError lines read ``<label>: <field path>: <message>``; a problem under a key
-    that one of ``overrides`` (``key=value`` texts) set says so.
+    that one of ``overrides`` (``key=value`` texts) set says so: ``(from SET_BY
+    key=value)``, ``set_by`` being how the caller's user gave it (``--set`` on the command
+    line, ``the override`` from Python).
     """
     from pydantic import ValidationError
 
@@ -177,7 +180,7 @@ def scenario_from_dict(
     lines = []
     for path, message in items:
         origin = [text for key, text in set_keys if _under(path, key)]
-        note = f" (from --set {origin[-1]})" if origin else ""
+        note = f" (from {set_by} {origin[-1]})" if origin else ""
         lines.append(f"{label}: {path}: {message}{note}")
     raise ScenarioError("\n".join(lines))
 
@@ -193,7 +196,8 @@ Overrides = Sequence[str] | Mapping[str, Any]
 """``key=value`` texts as on the command line, or a ``{key: value}`` mapping of plain data."""
 
 
-def _overridden(raw: dict[str, Any], label: str, overrides: Overrides) -> Scenario:
+def _overridden(raw: dict[str, Any], label: str, overrides: Overrides,
+                set_by: str) -> Scenario:
     from robotarena.scenarios.overrides import apply_overrides, apply_values
 
     if isinstance(overrides, Mapping):
@@ -202,10 +206,11 @@ def _overridden(raw: dict[str, Any], label: str, overrides: Overrides) -> Scenar
     else:
         data = apply_overrides(raw, overrides, label=label) if overrides else raw
         texts = list(overrides)
-    return scenario_from_dict(data, label, texts)
+    return scenario_from_dict(data, label, texts, set_by=set_by)
 
 
-def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides = ()) -> Scenario:
+def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides = (), *,
+                  set_by: str = "the override") -> Scenario:
     """Load, override, validate and resolve a scenario.
 
     ``source`` is a built-in name (``"crossing"``), a YAML path, or the scenario as a
@@ -213,13 +218,15 @@ def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides =
     ``robots[0].path=[[1,1]]``) or a ``{key: value}`` mapping, applied before validation,
     so their errors read like errors in the file. The result has groups expanded and every
     default filled in (units SI: m, kg, s, rad); ``scenario.to_yaml()`` reproduces it.
-    Raises :class:`~robotarena.scenarios.errors.ScenarioError` naming the field.
+    Raises :class:`~robotarena.scenarios.errors.ScenarioError` naming the field, and
+    ``(from the override key=value)`` when an override set it (the command line passes
+    ``set_by="--set"``).
     """
     if isinstance(source, Mapping):
         raw, label = copy.deepcopy(dict(source)), "<scenario>"
     else:
         raw, label = read_raw(source)
-    return _overridden(raw, label, overrides)
+    return _overridden(raw, label, overrides, set_by)
 
 
 def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
@@ -231,7 +238,7 @@ def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
     """
     source = scenario.source
     raw, label = source if source is not None else (scenario.resolved_dict(), "<scenario>")
-    return _overridden(raw, label, overrides)
+    return _overridden(raw, label, overrides, "the override")
 
 
 def check_override_key(scenario_source: str | Path, key: str) -> None:

@@ -39,7 +39,8 @@ def test_with_overrides_acts_on_the_source_like_set() -> None:
     assert len(base.robots_resolved()) == 8  # the original is untouched
     with pytest.raises(ScenarioError, match="did you mean 'mass'"):
         ra.with_overrides(base, {"defaults.mas": 2})
-    with pytest.raises(ScenarioError, match=r"defaults\.mass"):
+    with pytest.raises(ScenarioError, match=r"defaults\.mass: .* \(from the override "
+                                            r"defaults\.mass=-1\.0\)$"):
         ra.with_overrides(base, {"defaults.mass": -1.0})
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from cli_support import run_cli
 
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.loader import check_override_key, load_scenario, read_raw
@@ -108,7 +109,9 @@ def test_unknown_key_paths(text: str, expected: list[str]) -> None:
         assert part in message
 
 
-def test_override_values_are_validated_like_the_file(write_scenario: Writer) -> None:
+def test_override_values_are_validated_like_the_file(
+        write_scenario: Writer, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
     path = write_scenario(RAW)
     scenario = load_scenario(path, ["defaults.mass=2", "robots[0].path=[[1, 1], [3, 1]]"])
     robots = scenario.robots_resolved()
@@ -117,8 +120,11 @@ def test_override_values_are_validated_like_the_file(write_scenario: Writer) -> 
         load_scenario(path, ["robots[0].control.polar.kp_linear=-1"])
     assert str(info.value) == (
         f"{path}: robots[0].control.polar.kp_linear: must be >= 0.0, got -1 "
-        "(from --set robots[0].control.polar.kp_linear=-1)"
+        "(from the override robots[0].control.polar.kp_linear=-1)"
     )
+    code, _, err = run_cli(["validate", str(path), "--set", "defaults.mass=-2"],
+                           monkeypatch, capsys)
+    assert code == 2 and err.rstrip().endswith("(from --set defaults.mass=-2)")
     with pytest.raises(ScenarioError, match=r"robots\[0\]\.path\[0\]: waypoint .* outside"):
         load_scenario(path, ["robots[0].path=[[9, 9]]"])
     with pytest.raises(ScenarioError, match=r"defaults.mass: must be a number, got 'heavy'"):

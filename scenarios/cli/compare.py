@@ -62,7 +62,7 @@ def register(app: typer.Typer) -> None:
 
         overrides = with_duration([], duration)
         with blame_duration(duration):
-            loaded = load_scenario(scenario, overrides)
+            loaded = load_scenario(scenario, overrides, set_by="--set")
         target = out if out is not None else default_compare_dir(loaded.name)
         protect = source_files(loaded)
         check_target(target, force=force, protect=protect)

@@ -56,7 +56,7 @@ def register(app: typer.Typer) -> None:
 
             check_fps(fps)
         with blame_duration(duration):
-            loaded = load_scenario(scenario, overrides)
+            loaded = load_scenario(scenario, overrides, set_by="--set")
         if video or frames:  # refuse a video of millions of frames before running
             too_many = frames_problem(loaded.duration, fps or loaded.render.fps)
             if too_many:

@@ -52,7 +52,7 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.suspicious import warning_lines
 
-        loaded = load_scenario(scenario, list(set_ or []))
+        loaded = load_scenario(scenario, list(set_ or []), set_by="--set")
         typer.echo(f"ok: {summary_line(loaded)}")
         for line in warning_lines(loaded):
             typer.echo(line, err=True)
