@@ -60,3 +60,16 @@ def test_frames_are_the_runs_own_size_with_the_legend(tmp_path: Path) -> None:
     img = np.asarray(Image.open(tmp_path / "f.png").convert("RGB"))
     assert img.shape == (240, 300, 3)  # not rescaled: the look of the frames and the video
     assert np.any(np.all(img[150:] == parse_color(SAMPLE_COLOR), axis=-1))  # the key's robot
+
+
+def test_the_video_note_says_where_the_video_is(tmp_path: Path) -> None:
+    from robotarena.scenarios.report.snapshots import video_html
+
+    run_dir = tmp_path / "runs" / "r1"
+    run_dir.mkdir(parents=True)
+    (run_dir / "animation.mp4").write_bytes(b"\0")
+    beside = video_html(run_dir, run_dir / "report.html")
+    assert 'src="animation.mp4"' in beside and "beside this report" in beside
+    elsewhere = video_html(run_dir, tmp_path / "pages" / "r1.html")
+    assert 'src="../runs/r1/animation.mp4"' in elsewhere
+    assert "beside" not in elsewhere and f"run directory {run_dir}" in elsewhere

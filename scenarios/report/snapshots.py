@@ -92,10 +92,17 @@ def video_html(run_dir: Path, report: Path) -> str:
     if video is None:
         return ('<p class="note">No video in this run directory; <code>robotarena render '
                 f"{escape(str(run_dir))}</code> writes one, and the next report shows it.</p>")
-    src = quote(Path(os.path.relpath(video.resolve(), report.resolve().parent)).as_posix())
-    note = (f'<p class="note">{escape(video.name)}, beside this report '
-            f'(<a href="{src}">open</a>): it is linked, not embedded, so copy it along '
-            "with report.html.</p>")  # fmt: skip
+    relative = Path(os.path.relpath(video.resolve(), report.resolve().parent)).as_posix()
+    src = quote(relative)
+    if video.resolve().parent == report.resolve().parent:
+        note = (f'<p class="note">{escape(video.name)}, beside this report '
+                f'(<a href="{src}">open</a>): it is linked, not embedded, so copy it along '
+                f"with {escape(report.name)}.</p>")  # fmt: skip
+    else:
+        note = (f'<p class="note">{escape(video.name)} of the run directory '
+                f'{escape(str(run_dir))} (<a href="{src}">open</a>), linked from this page '
+                f"as {escape(relative)}: it is not embedded, so move the page and the run "
+                "directory together, or the link breaks.</p>")  # fmt: skip
     if video.suffix == ".gif":
         return f'<figure><img class="video" alt="the run as a GIF" src="{src}"></figure>{note}'
     return (f'<video class="video" controls muted preload="metadata" src="{src}">'
