@@ -21,6 +21,21 @@ def default_run_dir(name: str) -> Path:
     return Path("runs") / f"{name}-{time.strftime('%Y%m%d-%H%M%S')}"
 
 
+def stale_note(folder: Path) -> str:
+    """What a stale ``.NAME.partial-PID`` folder holds, judged from its contents.
+
+    With ``summary.json`` the run finished and only its rename onto --out failed (another
+    run took the name first); without, its process died mid-run.
+    """
+    if (folder / "summary.json").is_file():
+        what = ("a complete run (summary.json is there) that was not renamed onto its "
+                "--out, most likely because another run took that name first")
+    else:
+        what = ("an unfinished run (no summary.json) whose process is gone (killed or "
+                "crashed)")
+    return f"{folder} holds the data of {what}; it is kept: look at it, then rename or remove it"
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``run`` command to ``app``."""
 
@@ -49,7 +64,7 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.cli.options import blame_duration, with_duration
 
         overrides = with_duration(set_ or [], duration)
-        if video and video_format not in ("mp4", "gif"):
+        if video_format not in ("mp4", "gif"):  # checked with or without --video
             raise UserError(f"--video-format {video_format!r} is not one of mp4, gif")
         if fps is not None:
             from robotarena.scenarios.report.frames import check_fps
@@ -76,9 +91,7 @@ def register(app: typer.Typer) -> None:
         if result.message:
             typer.echo(result.message, err=True)
         for stale in result.stale:
-            typer.echo(f"note: {stale} holds the data of an unfinished run whose process is "
-                       "gone (killed?); it is kept: look at it, then rename or remove it",
-                       err=True)
+            typer.echo(f"note: {stale_note(stale)}", err=True)
         if video or frames:
             from robotarena.scenarios.api import render_run
             from robotarena.scenarios.report.frames import written_lines
