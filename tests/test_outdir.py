@@ -17,6 +17,7 @@ from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.outdir import (
     MARKER,
     check_target,
+    foreign_entries,
     output_kind,
     stale_partials,
     write_marker,
@@ -177,3 +178,55 @@ def test_stale_partial_folders_are_reported_and_kept(
     assert f"note: {stale} holds the data of an unfinished run" in err
     assert str(alive) not in err
     assert (stale / "trajectory.parquet").read_bytes() == b"PAR1"
+
+
+def test_force_never_deletes_user_files_inside_a_run_or_compare_directory(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.chdir(tmp_path)
+    for command in (["run", "seed_trajectory", "--no-progress"],
+                    ["compare", "seed_trajectory", "--dt", "2e-3"]):
+        out = tmp_path / command[0]
+        args = [*command, "--duration", "0.1", "--out", str(out)]
+        assert run_cli(args, monkeypatch, capsys)[0] == 0
+        (out / "mynotes.txt").write_text("mine")
+        (out / "analysis").mkdir()
+        (out / "analysis" / "plot.py").write_text("mine")
+        before = _snapshot(out)
+        code, _, err = run_cli([*args, "--force"], monkeypatch, capsys)
+        assert code == 2, err
+        assert ("holds what robotarena did not write there: analysis/, mynotes.txt; it never "
+                "replaces such a directory, even with --force") in err
+        assert _snapshot(out) == before
+        (out / "mynotes.txt").unlink()
+        assert run_cli([*args, "--force"], monkeypatch, capsys)[0] == 2  # analysis/ is left
+        (out / "analysis" / "plot.py").unlink()
+        (out / "analysis").rmdir()
+        assert run_cli([*args, "--force"], monkeypatch, capsys)[0] == 0
+
+
+def test_what_robotarena_writes_in_a_run_directory_is_its_own_and_nothing_else(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "run"
+    assert run_cli(["run", "seed_trajectory", "--duration", "0.1", "--out", str(out),
+                    "--no-progress", "--video"], monkeypatch, capsys)[0] == 0
+    for args in (["render", str(out), "--format", "gif", "--frames", "--no-progress"],
+                 ["report", str(out)]):
+        assert run_cli(args, monkeypatch, capsys)[0] == 0
+    names = {p.name for p in out.iterdir()}
+    assert {"animation.mp4", "animation.gif", "frames", "report.html"} <= names
+    assert foreign_entries(out, "run") == []
+    parts = out / "sensors.parquet"  # a run cut short leaves a folder of parts
+    parts.mkdir()
+    (parts / "part-000000.parquet").write_bytes(b"PAR1")
+    (parts / ".part-000001.parquet").write_bytes(b"PA")
+    (out / ".trajectory.parquet.merged").write_bytes(b"PAR1")
+    check_target(out, force=True)
+    (out / "frames" / "notes.txt").write_text("mine")
+    (parts / "mine.csv").write_text("mine")
+    (out / "events.csv").rename(out / "kept.csv")
+    (out / "events.csv").symlink_to(out / "kept.csv")
+    assert foreign_entries(out, "run") == ["events.csv", "frames/notes.txt", "kept.csv",
+                                           "sensors.parquet/mine.csv"]
+    assert foreign_entries(out, "compare")[:2] == ["animation.gif", "animation.mp4"]

@@ -7,11 +7,13 @@ knows that a directory is one robotarena may replace. The rules for ``--out``:
 
 - a new path, or an empty directory, is written (its parent is created);
 - an existing run or compare directory (one with the marker, or a run directory written
-  before markers existed) is replaced only with ``--force``;
+  before markers existed) is replaced only with ``--force``, and only if it holds nothing
+  but what robotarena writes in one of its kind (:func:`foreign_entries`);
 - never replaced, with or without ``--force``: ``.``, ``..`` and ``""``; the current
   directory or one of its parents; a symbolic link; a file, device, FIFO or socket; a
-  directory holding anything robotarena did not write (no marker); a sweep directory; a
-  directory that holds the scenario file being run.
+  directory without the marker; a run or compare directory holding anything else (a
+  user's notes, a folder of scripts: the refusal names the first few); a sweep directory;
+  a directory that holds the scenario file being run.
 
 A run is written under ``.<name>.partial-<pid>`` beside the target (the marker goes in
 first) and renamed onto it at the end. The rename is exclusive: if another process put
@@ -42,11 +44,34 @@ MARKER = ".robotarena"
 REPLACEABLE_KINDS = ("run", "compare")
 """Kinds of output directory that ``--force`` may replace (a sweep directory never is)."""
 
-LEGACY_RUN_ENTRIES = frozenset({"scenario.yaml", "summary.json", "trajectory.parquet",
-                                "events.csv", "frames", "animation.mp4", "animation.gif",
-                                "report.html"})
-"""What a run directory written before markers existed may hold (and nothing else)."""
+RUN_FILES = frozenset({"scenario.yaml", "summary.json", "events.csv", "animation.mp4",
+                       "animation.gif", "report.html"})
+"""Plain files robotarena writes in a run directory (``run``, ``render``, ``report``)."""
 
+PARQUET_NAMES = frozenset({"trajectory.parquet", "sensors.parquet"})
+"""A run's Parquet outputs: one file, or while (or if) the run is cut short a folder of
+``part-NNNNNN.parquet`` files (see :mod:`robotarena.world.recorder`)."""
+
+COMPARE_FILES = frozenset({"compare.json", "paths.png", "error_vs_time.png",
+                           "convergence.png", "report.html"})
+"""Plain files ``compare`` (and ``report`` of a compare directory) write."""
+
+FRAMES_DIR = "frames"
+FRAME_RE = re.compile(r"^frame_\d{6,}\.png$")
+PART_RE = re.compile(r"^\.?part-\d{6,}\.parquet$")  # hidden while being written
+LEFTOVER_RE = re.compile(r"^\.(?:(?:trajectory|sensors)\.parquet\.(?:merged|parts)"
+                         r"|report\.html\.[^/]*\.tmp)$")
+"""What a run cut short may leave: a Parquet merge in progress, a report being written."""
+
+def data_names(kind: str) -> frozenset[str]:
+    """The names in an output directory of ``kind`` that a report written there must not
+    take (all robotarena writes there but ``report.html``)."""
+    files = RUN_FILES | PARQUET_NAMES | {FRAMES_DIR} if kind == "run" else COMPARE_FILES
+    return (files | {MARKER}) - {"report.html"}
+
+
+FOREIGN_LISTED = 5
+"""Entries robotarena did not write that a refusal names (then how many more)."""
 PARTIAL_RE = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)$")
 MARKER_MAX_BYTES = 4096
 
@@ -79,16 +104,69 @@ def read_marker(directory: Path) -> dict[str, object] | None:
     return data
 
 
+def _regular(path: Path) -> bool:
+    try:
+        return stat.S_ISREG(os.lstat(path).st_mode)
+    except OSError:
+        return False
+
+
+def _real_dir(path: Path) -> bool:
+    try:
+        return stat.S_ISDIR(os.lstat(path).st_mode)
+    except OSError:
+        return False
+
+
+def _foreign_in(folder: Path, pattern: re.Pattern[str], prefix: str) -> list[str]:
+    """Entries of ``folder`` that are not regular files named like ``pattern``."""
+    try:
+        entries = sorted(folder.iterdir())
+    except OSError:
+        return [prefix]
+    return [f"{prefix}/{p.name}" for p in entries
+            if not (pattern.match(p.name) and _regular(p))]
+
+
+def foreign_entries(directory: Path, kind: str) -> list[str]:
+    """What in ``directory`` robotarena does not write in an output directory of ``kind``
+    (``run`` or ``compare``), as paths relative to it, sorted; empty if it wrote it all.
+
+    A run directory may hold :data:`RUN_FILES`, :data:`PARQUET_NAMES` (files or folders of
+    parts) and ``frames/`` of ``frame_NNNNNN.png``; a compare directory
+    :data:`COMPARE_FILES`; both the marker and what a command cut short leaves
+    (:data:`LEFTOVER_RE`). Files must be regular files (a symbolic link is foreign) and
+    folders real folders.
+    """
+    files = RUN_FILES if kind == "run" else COMPARE_FILES
+    found: list[str] = []
+    for entry in sorted(directory.iterdir()):
+        name = entry.name
+        if name == MARKER or name in files or LEFTOVER_RE.match(name):
+            if _regular(entry) or name.endswith(".parts") and _real_dir(entry):
+                continue
+        elif kind == "run" and name in PARQUET_NAMES:
+            if _regular(entry):
+                continue
+            if _real_dir(entry):
+                found += _foreign_in(entry, PART_RE, name)
+                continue
+        elif kind == "run" and name == FRAMES_DIR and _real_dir(entry):
+            found += _foreign_in(entry, FRAME_RE, name)
+            continue
+        found.append(name + ("/" if _real_dir(entry) else ""))
+    return found
+
+
 def _is_legacy_run(directory: Path) -> bool:
     """A run directory written before markers: only run files, and robotarena's summary."""
     try:
-        names = {p.name for p in directory.iterdir()}
         summary = json.loads((directory / "summary.json").read_text(encoding="utf-8"))
         versions = summary["run"]["versions"]
+        foreign = foreign_entries(directory, "run")
     except (OSError, ValueError, KeyError, TypeError):
         return False
-    return names <= LEGACY_RUN_ENTRIES and isinstance(versions, dict) and (
-        "robotarena" in versions)
+    return not foreign and isinstance(versions, dict) and "robotarena" in versions
 
 
 def output_kind(directory: Path) -> str | None:
@@ -164,6 +242,13 @@ def check_target(out: Path, *, force: bool, protect: Sequence[Path] = ()) -> Non
     if kind not in REPLACEABLE_KINDS:
         raise UserError(f"--out {text} is a robotarena {kind} directory; run and compare "
                         "never replace one: choose another --out")
+    foreign = foreign_entries(out, kind)
+    if foreign:
+        more = len(foreign) - FOREIGN_LISTED
+        listed = ", ".join(foreign[:FOREIGN_LISTED]) + (f" and {more} more" if more > 0 else "")
+        raise UserError(f"--out {text} is a robotarena {kind} directory but also holds what "
+                        f"robotarena did not write there: {listed}; it never replaces such a "
+                        "directory, even with --force: move them out or choose another --out")
     if not force:
         raise UserError(f"--out {text} is an existing robotarena {kind} directory; use "
                         "--force to replace it or --out to choose another")
