@@ -181,3 +181,39 @@ def test_report_shows_the_runs_video_beside_it(tmp_path: Path, name: str) -> Non
     assert f'{tag} ' in html and f'src="{name}"' in html
     elsewhere = video_html(run_dir, tmp_path / "pages" / "r.html")
     assert f'src="../run/{name}"' in elsewhere  # relative to where the page is written
+
+
+def test_report_out_replaces_only_its_own_pages_never_the_runs_files(
+        report: tuple[Path, str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    from robotarena.scenarios.report import html
+
+    run_dir = report[0].parent
+    mine = tmp_path / "base.yaml"
+    mine.write_text("name: mine\n")
+    data = {p: p.read_bytes() for p in run_dir.iterdir()}
+    for target, why in [(run_dir / "summary.json", "is one of the files of"),
+                        (run_dir / "sensors.parquet", "is one of the files of"),
+                        (mine, "exists and is not a report robotarena wrote")]:
+        code, _, err = run_cli(["report", str(run_dir), "--out", str(target)], monkeypatch,
+                               capsys)
+        assert code == 2 and why in err and str(target) in err, err
+    assert mine.read_text() == "name: mine\n" and not (run_dir / "sensors.parquet").exists()
+    assert {p: p.read_bytes() for p in run_dir.iterdir()} == data
+    old = tmp_path / "old.html"  # a page written before the generator tag is still its own
+    old.write_text(report[1].replace(html.GENERATOR_META + "\n", ""))
+    assert write_report(run_dir, old).read_text() == report[1]
+    monkeypatch.setattr(html.os, "replace", _full_disk)
+    with pytest.raises(UserError, match="No space left"):
+        write_report(run_dir, old)
+    assert old.read_text() == report[1]  # never half-written, and no temporary file left
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["base.yaml", "old.html"]
+
+
+def _full_disk(*_: object) -> None:
+    import errno
+    import os
+
+    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))

@@ -18,6 +18,7 @@ from typing import Any
 from robotarena.scenarios.compare.table import COMPARISON_MEANINGS, ORDER_MEANING
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.report.html import image, page, table, write_page
+from robotarena.scenarios.run.outdir import data_names
 
 PLOT_CAPTIONS = {
     "paths.png": "x-y paths of both models (and the continuous-time reference)",
@@ -110,4 +111,5 @@ def write_compare_report(directory: Path, out: Path | None = None) -> Path:
     """Write the report of the compare output in ``directory`` (default ``report.html`` there)."""
     directory = Path(directory)
     html = compare_report_html(directory)
-    return write_page(Path(out) if out is not None else directory / "report.html", html)
+    target = Path(out) if out is not None else directory / "report.html"
+    return write_page(target, html, directory, data_names("compare"))

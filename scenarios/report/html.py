@@ -8,12 +8,22 @@ mailed as one file; only a run's video is linked (it lives beside the report).
 from __future__ import annotations
 
 import base64
+import contextlib
 import math
-from collections.abc import Sequence
+import os
+import stat
+import tempfile
+from collections.abc import Collection, Sequence
 from html import escape
 from pathlib import Path
 
 from robotarena.scenarios.errors import UserError
+
+GENERATOR_META = '<meta name="generator" content="robotarena">'
+"""What :func:`page` puts in every page's head: how a later write knows the page is its own."""
+
+_HEAD = '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+_HEAD_BYTES = 16384  # how much of an existing file is read to recognise a page
 
 CSS = """
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
@@ -79,17 +89,68 @@ def swatch(color: str, name: str) -> str:
 
 def page(title: str, body: str) -> str:
     """A complete HTML5 document."""
-    return ("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-            f"<title>{escape(title)}</title>\n<style>{CSS}</style>\n</head>\n<body>\n{body}\n"
-            "</body>\n</html>\n")
+    return (f"{_HEAD}{GENERATOR_META}\n<title>{escape(title)}</title>\n<style>{CSS}</style>\n"
+            f"</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
-def write_page(target: Path, html: str) -> Path:
-    """Write ``html`` to ``target`` (creating its folder); a UserError naming it on failure."""
-    target = Path(target)
+def is_own_page(path: Path) -> bool:
+    """Whether the regular file ``path`` is a page robotarena wrote: the generator meta tag
+    of :func:`page`, or (pages written before it) the same head and style sheet."""
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(html, encoding="utf-8")
+        with open(path, "rb") as handle:
+            head = handle.read(_HEAD_BYTES).decode("utf-8", errors="replace")
+    except OSError:
+        return False
+    if not head.startswith(_HEAD):
+        return False
+    return GENERATOR_META in head or f"<style>{CSS}</style>" in head
+
+
+def write_page(target: Path, html: str, run_dir: Path | None = None,
+               reserved: Collection[str] = ()) -> Path:
+    """Write ``html`` to ``target`` (creating its folder) through a temporary file renamed
+    onto it, so it is never half-written; a UserError naming it on failure.
+
+    An existing ``target`` is replaced only if it is a page robotarena wrote
+    (:func:`is_own_page`); a name in ``reserved`` inside ``run_dir`` (the directory's own
+    data files) is refused whether or not it exists.
+    """
+    target = Path(target)
+    if (run_dir is not None and target.name in reserved
+            and target.resolve().parent == Path(run_dir).resolve()):
+        raise UserError(f"--out {target} is one of the files of {run_dir}; a report never "
+                        "replaces them: choose another --out (e.g. report.html)")
+    try:
+        info = os.lstat(target)
+    except FileNotFoundError:
+        info = None
     except OSError as exc:
         raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
+    if info is not None and not (stat.S_ISREG(info.st_mode) and is_own_page(target)):
+        raise UserError(f"--out {target} exists and is not a report robotarena wrote; it "
+                        "replaces only its own pages: choose a new file or remove it first")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
+                                        dir=target.parent)
+    except OSError as exc:
+        raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(html)
+        os.chmod(name, 0o644 & ~_umask())
+        os.replace(name, target)
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+        if isinstance(exc, OSError):
+            raise UserError(f"cannot write the report to {target}: "
+                            f"{exc.strerror or exc}") from None
+        raise
     return target
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

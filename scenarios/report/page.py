@@ -21,6 +21,7 @@ from typing import Any
 from robotarena.scenarios.report.html import image, page, swatch, table, write_page
 from robotarena.scenarios.report.snapshots import report_frames, video_html
 from robotarena.scenarios.report.status import robot_reasons
+from robotarena.scenarios.run.outdir import data_names
 from robotarena.scenarios.run.recording import RunRecording
 from robotarena.world.render_style import parse_color, to_hex
 
@@ -40,7 +41,8 @@ def write_report(run_dir: Path, out: Path | None = None) -> Path:
     """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``)."""
     run_dir = Path(run_dir)
     target = Path(out) if out is not None else run_dir / "report.html"
-    return write_page(target, run_report_html(RunRecording(run_dir), target))
+    return write_page(target, run_report_html(RunRecording(run_dir), target), run_dir,
+                      data_names("run"))
 
 
 def _get(mapping: Any, *keys: str) -> Any:
