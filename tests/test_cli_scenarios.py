@@ -166,3 +166,20 @@ def test_console_script_exit_status(write_scenario: Writer) -> None:
     result = subprocess.run([str(exe), "validate", str(path)], capture_output=True, text=True,
                             check=False)
     assert result.returncode == 2 and "overlap at the start" in result.stderr
+
+
+@pytest.mark.parametrize("markdown", [[], ["--markdown"]])
+def test_schema_out_replaces_only_a_schema_or_guide_it_wrote(
+        markdown: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    mine = tmp_path / "notes.md"
+    for text in ("# my notes\n", '{"title": "not robotarena"}\n'):
+        mine.write_text(text)
+        code, _, err = run_cli(["schema", *markdown, "--out", str(mine)], monkeypatch, capsys)
+        assert code == 2 and f"--out {mine} exists and is not a schema or guide" in err
+        assert mine.read_text() == text
+    own = tmp_path / "own.txt"
+    for kind in ([], ["--markdown"], markdown):  # its own schema or guide is replaced
+        assert run_cli(["schema", *kind, "--out", str(own)], monkeypatch, capsys)[0] == 0
+    expected, _ = run_cli(["schema", *markdown], monkeypatch, capsys)[1:]
+    assert own.read_text() == expected and sorted(tmp_path.iterdir()) == [mine, own]
