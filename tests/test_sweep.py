@@ -179,9 +179,36 @@ def test_resume_skips_finished_runs_and_redoes_unfinished(tiny: Path, tmp_path: 
         assert after[name] == mtimes[name]
     assert json.loads((unfinished / "summary.json").read_text())["run"]["status"] != (
         "interrupted")
-    # a changed fixed override changes every run's scenario, so nothing is reused
-    changed = sweep(tiny, out, overrides=["duration=3.0"])
-    assert (changed.skipped, changed.ran) == (0, 4)
+
+
+def test_a_different_sweep_into_an_existing_one_is_refused_even_with_force(
+        local_sweep: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    before = {p: p.read_bytes() for p in sorted(local_sweep.rglob("*")) if p.is_file()}
+    other = tmp_path / "other.yaml"
+    other.write_text(yaml.safe_dump({**TINY, "name": "other"}), encoding="utf-8")
+    manifest = local_sweep / "sweep.json"
+    for scenario, grid, extra, differs in [
+            (None, ["--grid", "defaults.mass=1"], [], "grid"),
+            (None, GRID_ARGS, ["--duration", "3"], "overrides"),
+            (None, GRID_ARGS, ["--model", "analytic"], "model"),
+            (None, GRID_ARGS, ["--repeat", "2"], "repeat"),
+            (other, GRID_ARGS, [], "scenario")]:
+        for force in ([], ["--force"]):
+            code, err = cli(["sweep", str(scenario or _tiny_of(local_sweep)), *grid, *extra,
+                             *force, "--out", str(local_sweep), "--no-progress"],
+                            monkeypatch, capsys)
+            assert code == 2, err
+            assert f"holds a different sweep ({manifest}: {differs} " in err
+            assert "--force" in err and "Traceback" not in err
+    assert {p: p.read_bytes() for p in sorted(local_sweep.rglob("*")) if p.is_file()} == before
+
+
+GRID_ARGS = [arg for g in GRID for arg in ("--grid", g)]
+
+
+def _tiny_of(sweep_dir: Path) -> str:
+    return str(json.loads((sweep_dir / "sweep.json").read_text())["scenario"])
 
 
 def test_force_reruns_every_finished_run_and_stale_partials_are_cleaned(

@@ -4,12 +4,13 @@
 Dask scheduler cannot be reached), then executes the runs that are not already finished
 in ``DIR/runs/<run_id>/``, on local processes or a Dask cluster, and writes
 ``DIR/results.parquet``, ``DIR/results.csv``, ``DIR/sweep.html`` and ``DIR/sweep.json``
-(what was swept). Re-running the same sweep into the same directory resumes it; Ctrl-C
-stops it with the table of what finished written.
+(what was swept). Re-running the same sweep (scenario, grid, repeat, overrides and model
+as in ``sweep.json``) into the same directory resumes it; a different one is refused, even
+with ``--force``; Ctrl-C stops it with the table of what finished written.
 
 Layout of the sweep directory::
 
-    DIR/sweep.json         scenario, grid, repeat and fixed overrides of the last sweep
+    DIR/sweep.json         scenario, grid, repeat, fixed overrides and model of the sweep
     DIR/results.parquet    one row per run (columns: see sweep_results)
     DIR/results.csv        the same table as CSV
     DIR/sweep.html         table and plots of each metric against each swept parameter
@@ -148,6 +149,42 @@ def check_out_dir(out: Path) -> None:
         raise UserError(f"cannot create --out {out}: {parent} is not writable")
 
 
+SAME_SWEEP_KEYS = ("scenario", "grid", "repeat", "overrides", "model")
+"""What ``sweep.json`` must agree on for a sweep into an existing one to resume it."""
+
+
+def _same_value(key: str, old: object, new: object) -> bool:
+    if key == "scenario" and isinstance(old, str) and isinstance(new, str):
+        return old == new or Path(old).resolve() == Path(new).resolve()
+    return old == new
+
+
+def check_same_sweep(out: Path, manifest: dict[str, Any]) -> None:
+    """An existing sweep directory ``out`` is resumed only by the same sweep: its
+    :data:`MANIFEST` must agree on :data:`SAME_SWEEP_KEYS`; else a UserError naming it and
+    what differs (``--force`` does not lift this: it reruns a sweep's own runs)."""
+    path = out / MANIFEST
+    if not out.is_dir() or not any(out.iterdir()):
+        return
+    try:
+        old = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        old = None
+    if not isinstance(old, dict):
+        runs = out / "runs"
+        if not (runs.is_dir() and any(runs.iterdir())):
+            return  # a sweep stopped before its manifest was written: nothing to replace
+        raise UserError(f"--out {out} holds sweep runs but no readable {path}, so robotarena "
+                        "cannot tell whether this is the same sweep: choose another --out")
+    differ = [f"{key} {old.get(key)!r} there, {manifest[key]!r} now"
+              for key in SAME_SWEEP_KEYS if not _same_value(key, old.get(key), manifest[key])]
+    if differ:
+        raise UserError(f"--out {out} holds a different sweep ({path}: " + "; ".join(differ)
+                        + "); a sweep into an existing one only resumes the same sweep, and "
+                        "--force (which reruns its finished runs) does not change that: "
+                        "choose another --out")
+
+
 def _manifest(config: SweepConfig, plan: SweepPlan) -> dict[str, Any]:
     return {"scenario": plan.label, "name": plan.name, "grid": list(config.grid),
             "repeat": config.repeat, "overrides": list(config.overrides),
@@ -212,6 +249,8 @@ def run_sweep(config: SweepConfig) -> SweepResult:
         raise UserError(str(exc)) from None
     target = config.out if config.out is not None else Path("sweeps") / plan.name
     check_out_dir(target)
+    manifest_data = _manifest(config, plan)
+    check_same_sweep(target, manifest_data)
     if config.scheduler is not None and config.workers is not None:
         raise UserError("--workers is for local runs; with --scheduler the Dask cluster's "
                         "workers decide how many runs go at once")
@@ -230,7 +269,7 @@ def run_sweep(config: SweepConfig) -> SweepResult:
             runs_dir.mkdir(parents=True, exist_ok=True)
             if read_marker(out) is None:
                 write_marker(out, "sweep")
-            manifest = json.dumps(_manifest(config, plan), indent=2) + "\n"
+            manifest = json.dumps(manifest_data, indent=2) + "\n"
             (out / MANIFEST).write_text(manifest, encoding="utf-8")
         except OSError as exc:
             raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
