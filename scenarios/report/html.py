@@ -18,6 +18,7 @@ from html import escape
 from pathlib import Path
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.run.outdir import lstat_or_none
 
 GENERATOR_META = '<meta name="generator" content="robotarena">'
 """What :func:`page` puts in every page's head: how a later write knows the page is its own."""
@@ -120,12 +121,7 @@ def write_page(target: Path, html: str, run_dir: Path | None = None,
             and target.resolve().parent == Path(run_dir).resolve()):
         raise UserError(f"--out {target} is one of the files of {run_dir}; a report never "
                         "replaces them: choose another --out (e.g. report.html)")
-    try:
-        info = os.lstat(target)
-    except FileNotFoundError:
-        info = None
-    except OSError as exc:
-        raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
+    info = lstat_or_none(target, f"cannot write the report to {target}")
     if info is not None and not (stat.S_ISREG(info.st_mode) and is_own_page(target)):
         raise UserError(f"--out {target} exists and is not a report robotarena wrote; it "
                         "replaces only its own pages: choose a new file or remove it first")

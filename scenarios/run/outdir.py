@@ -104,6 +104,17 @@ def read_marker(directory: Path) -> dict[str, object] | None:
     return data
 
 
+def lstat_or_none(path: Path, problem: str) -> os.stat_result | None:
+    """``os.lstat(path)``, None if nothing is there; any other failure is a UserError
+    ``problem: why``."""
+    try:
+        return os.lstat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise UserError(f"{problem}: {exc.strerror or exc}") from None
+
+
 def _regular(path: Path) -> bool:
     try:
         return stat.S_ISREG(os.lstat(path).st_mode)
@@ -211,12 +222,7 @@ def check_target(out: Path, *, force: bool, protect: Sequence[Path] = ()) -> Non
     if out.name in ("", ".", ".."):
         raise UserError(f"--out {text!r} is not allowed: give a directory by name "
                         "(e.g. runs/crossing), not '.', '..' or an empty path")
-    try:
-        info = os.lstat(out)
-    except FileNotFoundError:
-        info = None
-    except OSError as exc:
-        raise UserError(f"--out {text}: cannot look at it: {exc.strerror or exc}") from None
+    info = lstat_or_none(out, f"--out {text}: cannot look at it")
     if info is not None and stat.S_ISLNK(info.st_mode):
         raise UserError(f"--out {text} is a symbolic link; robotarena never replaces a link "
                         "(or what it points to): give the real directory")
