@@ -303,14 +303,18 @@ def test_a_diverged_run_makes_the_sweep_exit_3_and_a_full_disk_exit_1(
         Path(where).write_bytes(b"PAR1 half a table")
         raise OSError(errno.ENOSPC, "No space left on device")
 
-    # the finished run is reused, so nothing but the tables is written (and they fail)
-    monkeypatch.setattr(results.pq, "write_table", full_disk)
+    # a sweep of the good run alone (its own --out: a different sweep is refused there),
+    # then again: the finished run is reused, so nothing but the tables is written (and
+    # they fail)
     args[args.index("--grid") + 1] = "defaults.control.linear_speed.kp=10"
+    args[args.index("--out") + 1] = str(tmp_path / "good")
+    assert run()[0] == 0
+    monkeypatch.setattr(results.pq, "write_table", full_disk)
     code, out, err = run()
     assert code == 1
     assert "error: cannot write the sweep's tables" in err and "No space left" in err
     assert "Traceback" not in err
-    assert not list((tmp_path / "sweep").glob(".results*"))  # no half-written table
+    assert not list((tmp_path / "good").glob(".results*"))  # no half-written table
     assert "sweep: 1/1 runs recorded" in out and "1 already finished, reused" in out
 
 
