@@ -7,6 +7,7 @@ from typing import Annotated
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.report.options import FORMATS, check_format, check_fps, parse_size
 
 
@@ -35,7 +36,7 @@ def register(app: typer.Typer) -> None:
             "--to", help="End at this simulated time, s."
         )] = None,
         out: Annotated[Path | None, typer.Option(
-            "--out", help="Directory for the output (default: RUN_DIR)."
+            "--out", parser=out_path, help="Directory for the output (default: RUN_DIR)."
         )] = None,
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     ) -> None:
@@ -58,7 +59,7 @@ def register(app: typer.Typer) -> None:
             help="Run directory (or a `robotarena compare` output directory)."
         )],
         out: Annotated[Path | None, typer.Option(
-            "--out", help="HTML file to write (default: RUN_DIR/report.html)."
+            "--out", parser=out_path, help="HTML file to write (default: RUN_DIR/report.html)."
         )] = None,
     ) -> None:
         """Write report.html for RUN_DIR: plots and frames embedded, its video linked beside."""
