@@ -73,6 +73,25 @@ def test_from_to_narrow_the_span(pair: Path, tmp_path: Path) -> None:
     assert len(list((tmp_path / "frames").glob("*.png"))) == 5  # stale frames were removed
 
 
+def test_render_replaces_nothing_robotarena_did_not_write(pair: Path, tmp_path: Path) -> None:
+    mine = tmp_path / "mine"
+    (mine / "frames").mkdir(parents=True)
+    (mine / "frames" / "frame_000000.png").write_bytes(b"my own picture")
+    (mine / "animation.gif").write_bytes(b"my own gif")
+    for fmt in ("png", "gif"):
+        with pytest.raises(UserError, match="is not a directory robotarena wrote"):
+            run(pair, fmt=fmt, fps=10, out_dir=mine)
+    assert (mine / "frames" / "frame_000000.png").read_bytes() == b"my own picture"
+    assert (mine / "animation.gif").read_bytes() == b"my own gif"
+    assert sorted(p.name for p in mine.iterdir()) == ["animation.gif", "frames"]
+    assert len(run(pair, fmt="mp4", fps=10, out_dir=mine)) == 1  # nothing of the user's in the way
+    assert not (mine / ".robotarena").exists()  # a user's folder is not claimed
+    fresh = tmp_path / "renders"
+    assert len(run(pair, fmt="png", fps=10, out_dir=fresh)) == 10
+    assert len(run(pair, fmt="png", fps=5, out_dir=fresh)) == 5  # its own rendering, replaced
+    assert len(list((fresh / "frames").glob("*.png"))) == 5
+
+
 def test_two_renders_are_pixel_identical(pair: Path, tmp_path: Path) -> None:
     a = run(pair, fmt="png", fps=10, out_dir=tmp_path / "a")
     b = run(pair, fmt="png", fps=10, out_dir=tmp_path / "b")

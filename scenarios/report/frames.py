@@ -37,6 +37,7 @@ from robotarena.scenarios.report.writers import (
     PngFrameWriter,
     RGBFrame,
 )
+from robotarena.scenarios.run.outdir import output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
@@ -54,6 +55,33 @@ def writable_dir(path: Path) -> Path:
     except OSError as exc:
         raise UserError(f"cannot write output to {path}: {exc.strerror or exc}") from None
     return path
+
+
+def render_targets(out: Path, fmt: str, frames: bool) -> list[Path]:
+    """The paths ``render_run`` writes in ``out``: the video file and/or the ``frames/``
+    folder (whose old ``frame_*.png`` it replaces)."""
+    targets = [out / "frames"] if fmt == "png" or frames else []
+    return targets + ([out / f"animation.{fmt}"] if fmt != "png" else [])
+
+
+def claim_render_dir(out: Path, targets: Sequence[Path]) -> bool:
+    """Check that rendering into ``out`` replaces nothing robotarena did not write.
+
+    A robotarena output directory (a run's, a comparison's, an earlier rendering's: it has
+    the marker) may be rendered into again. Elsewhere a target that already exists is a
+    UserError naming it: robotarena cannot tell it wrote it. Returns True when ``out`` is new
+    or empty, so the caller marks it as a rendering's once it is written.
+    """
+    if not out.is_dir() or not any(out.iterdir()):
+        return True
+    if output_kind(out) is not None:
+        return False
+    clash = [t for t in targets if t.exists() or t.is_symlink()]
+    if clash:
+        raise UserError(f"--out {out}: {clash[0]} exists and {out} is not a directory robotarena "
+                        "wrote, so it is not replaced; choose a new or empty --out, or move "
+                        f"{clash[0].name} away")
+    return False
 
 
 def _make_writers(out: Path, fmt: str, frames: bool, fps: float) -> list[FrameWriter]:
@@ -198,7 +226,14 @@ def render_run(
         renderer = Renderer(recording.scene(), style)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    out = writable_dir(Path(out_dir) if out_dir is not None else Path(run_dir))
+    out = Path(out_dir) if out_dir is not None else Path(run_dir)
+    fresh = claim_render_dir(out, render_targets(out, fmt, frames))
+    out = writable_dir(out)
+    if fresh:
+        try:
+            write_marker(out, "render")
+        except OSError as exc:
+            raise UserError(f"cannot write output to {out}: {exc.strerror or exc}") from None
     writers = _make_writers(out, fmt, frames, style.fps)
 
     def draw(k: int) -> RGBFrame:
