@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.errors import ScenarioError
+from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.limits import MAX_FILE_BYTES
 from robotarena.scenarios.yamlio import YamlError, parse_yaml
 
@@ -222,11 +223,12 @@ def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides =
     ``(from the override key=value)`` when an override set it (the command line passes
     ``set_by="--set"``).
     """
-    if isinstance(source, Mapping):
-        raw, label = copy.deepcopy(dict(source)), "<scenario>"
-    else:
-        raw, label = read_raw(source)
-    return _overridden(raw, label, overrides, set_by)
+    with gc_paused():  # millions of objects, few cycles: see robotarena.scenarios.gcpause
+        if isinstance(source, Mapping):
+            raw, label = copy.deepcopy(dict(source)), "<scenario>"
+        else:
+            raw, label = read_raw(source)
+        return _overridden(raw, label, overrides, set_by)
 
 
 def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
@@ -237,8 +239,9 @@ def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
     scenario was loaded from (its defaults and groups), not on the resolved robots.
     """
     source = scenario.source
-    raw, label = source if source is not None else (scenario.resolved_dict(), "<scenario>")
-    return _overridden(raw, label, overrides, "the override")
+    with gc_paused():
+        raw, label = source if source is not None else (scenario.resolved_dict(), "<scenario>")
+        return _overridden(raw, label, overrides, "the override")
 
 
 def check_override_key(scenario_source: str | Path, key: str) -> None:

@@ -25,6 +25,7 @@ import numpy as np
 
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.gcpause import gc_frozen, gc_paused
 from robotarena.scenarios.run.bank import ControllerError
 from robotarena.scenarios.run.digests import file_digests
 from robotarena.scenarios.run.outdir import (
@@ -266,7 +267,8 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         raise UserError(str(exc)) from None
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
-        (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
+        with gc_paused():
+            (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
         rec = _Recorders(TrajectoryRecorder(tmp / "trajectory.parquet", sim.names),
                          EventRecorder(tmp / "events.csv", sim.dt))
         if scenario.record.sensors:
@@ -282,7 +284,9 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     wall0 = time.perf_counter()
     recorded_step = -1
     recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
-    with stop_on_signals(flag):  # until the directory is in place: a second Ctrl-C waits
+    # until the directory is in place a second Ctrl-C waits; the set-up's objects stay
+    # out of the collector's walks while the loop runs
+    with stop_on_signals(flag), gc_frozen():
         try:
             _record(rec, sim)
             recorded_step = 0
@@ -327,11 +331,12 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
             robot_status[sim.diverged_index] = "diverged"
         status = run_status(robot_status, stopped)
         wall = time.perf_counter() - wall0
-        summary = _summary(sim, status, wall, robot_status, message)
-        summary["files"] = file_digests(tmp)  # render and report check what they read
+        with gc_paused():
+            summary = _summary(sim, status, wall, robot_status, message)
+            summary["files"] = file_digests(tmp)  # render and report check what they read
+            text = json.dumps(summary, indent=2) + "\n"
         try:
-            (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
-                                              encoding="utf-8")
+            (tmp / "summary.json").write_text(text, encoding="utf-8")
             finish_out_dir(tmp, out, force)
         except OSError as exc:
             raise UserError(f"run {status}, but finishing {out} failed "

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from robotarena.control import Path2D
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
@@ -80,6 +81,7 @@ class Simulation:
     Raises ValueError (naming the robot and field) for a controller that cannot be built.
     """
 
+    @gc_paused()  # 10,000 robots: tens of thousands of engine objects at once
     def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None,
                  controllers: Mapping[str, object] | None = None) -> None:
         self.scenario = scenario

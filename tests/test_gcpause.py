@@ -1,0 +1,58 @@
+"""gc_paused and gc_frozen: the cyclic collector off or frozen inside a block, restored after."""
+
+from __future__ import annotations
+
+import gc
+
+import pytest
+
+from robotarena.scenarios.gcpause import gc_frozen, gc_paused
+
+
+def test_paused_inside_restored_after_even_when_nested_or_raising() -> None:
+    assert gc.isenabled()
+    with gc_paused():
+        assert not gc.isenabled()
+        with gc_paused():
+            assert not gc.isenabled()
+        assert not gc.isenabled()  # the inner block leaves the outer one paused
+    assert gc.isenabled()
+    with pytest.raises(KeyError), gc_paused():
+        raise KeyError("x")
+    assert gc.isenabled()
+
+
+def test_a_collector_that_was_off_stays_off() -> None:
+    gc.disable()
+    try:
+        with gc_paused():
+            pass
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
+@gc_paused()
+def _decorated() -> bool:
+    return gc.isenabled()
+
+
+def test_as_a_decorator() -> None:
+    assert _decorated() is False and _decorated() is False
+    assert gc.isenabled()
+
+
+def test_frozen_inside_thawed_after_unless_frozen_before() -> None:
+    assert gc.get_freeze_count() == 0
+    kept = [object() for _ in range(10)]  # noqa: F841 - alive at entry
+    with gc_frozen():
+        assert gc.get_freeze_count() > 0
+    assert gc.get_freeze_count() == 0
+    gc.freeze()
+    try:
+        before = gc.get_freeze_count()
+        with gc_frozen():
+            pass
+        assert gc.get_freeze_count() == before  # someone else's freeze is left alone
+    finally:
+        gc.unfreeze()
