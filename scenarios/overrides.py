@@ -162,7 +162,10 @@ def check_key(raw: dict[str, Any], key: str, label: str = "<scenario>") -> list[
     return parts
 
 
-def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: str) -> None:
+def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: str,
+            own: set[int]) -> None:
+    """Set ``parts`` of ``data`` to ``value``; every list or mapping on the way whose id is
+    not in ``own`` (the containers ``data`` owns) is copied first and its copy owned."""
     node: Any = data
     for i, part in enumerate(parts[:-1]):
         nxt = parts[i + 1]
@@ -173,6 +176,7 @@ def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: s
                     where = format_path(parts[: i + 1])
                     raise ValueError(f"{where} is not set, so it has no [{nxt}]")
                 child = node[part] = {}
+                own.add(id(child))
         elif isinstance(node, list) and isinstance(part, int):
             child = node[part]
         else:
@@ -182,6 +186,9 @@ def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: s
                 f"cannot set {text!r}: {format_path(parts[: i + 1])} is {short(child)}, "
                 "not a mapping or list"
             )
+        if id(child) not in own:  # shared with the caller's data: copy before changing
+            child = node[part] = dict(child) if isinstance(child, dict) else list(child)
+            own.add(id(child))
         node = child
     last = parts[-1]
     if isinstance(node, dict) and isinstance(last, str):
@@ -235,13 +242,16 @@ def apply_values(
 
 def _set_all(raw: dict[str, Any], parsed: Sequence[tuple[str, list[PathPart], Any]],
              label: str, origin: str) -> dict[str, Any]:
-    data = copy.deepcopy(raw)
+    # copy on write: only the lists and mappings on an override's path are copied, the
+    # rest is shared with ``raw`` (a deep copy of a 10,000-robot file took 0.5-0.7 s)
+    data = dict(raw)
+    own = {id(data)}
     for text, parts, value in parsed:
         problem = key_problem(data, parts)
         if problem is not None:
             raise ScenarioError(f"{label}: {origin}{text}: {problem}")
         try:
-            _assign(data, parts, value, text)
+            _assign(data, parts, value, text, own)
         except ValueError as exc:
             raise ScenarioError(f"{label}: {origin}{text}: {exc}") from None
     return data

@@ -82,6 +82,20 @@ def test_apply_overrides_copies_and_creates_missing_mappings() -> None:
     assert out["arena"]["size"] == [6, 4.0] and out["duration"] == 3
 
 
+def test_apply_overrides_copies_only_what_it_changes() -> None:
+    shared = {"polar": {"kp_linear": 2.0}}
+    raw = copy.deepcopy(RAW)
+    raw["robots"][0]["control"] = shared
+    raw["robots"].append({"name": "b", "start": [1.0, 1.0, 0.0], "control": shared})
+    before = copy.deepcopy(raw)
+    out = apply_overrides(raw, ["robots[0].control.polar.kp_linear=1.5", "robots[0].mass=2"])
+    assert raw == before and shared == {"polar": {"kp_linear": 2.0}}
+    assert out["robots"][0]["control"] == {"polar": {"kp_linear": 1.5}}
+    assert out["robots"][0]["mass"] == 2
+    assert out["robots"][2]["control"] == {"polar": {"kp_linear": 2.0}}  # the alias's other use
+    assert out["robots"][1] is raw["robots"][1] and out["arena"] is raw["arena"]  # not copied
+
+
 def test_overrides_apply_in_order() -> None:
     out = apply_overrides(RAW, ["defaults={mass: 2}", "defaults.radius=0.2", "defaults.mass=3"])
     assert out["defaults"] == {"mass": 3, "radius": 0.2}
