@@ -199,3 +199,30 @@ def test_sigkill_leaves_a_partial_folder_that_reads_to_the_last_part(tmp_path: P
     assert t[0] == 0.0 and t[-1] >= 4.0 and np.allclose(np.diff(t), 0.05)
     text = (partial / "events.csv").read_text()
     assert text.startswith("t,kind,robot,other,impulse\n") and text.endswith("\n")
+
+
+def test_columns_from_buffers_equal_pa_array() -> None:
+    import pyarrow as pa
+
+    names = ["a", "bé", "", "robot_0003"]
+    column = recorder_module.string_column(names, 3)
+    assert column.equals(pa.array(names * 3, type=pa.string()))
+    assert recorder_module.string_column([], 5).equals(pa.array([], type=pa.string()))
+    values = np.array([[0.5, np.nan, -np.inf], [1e-300, 2.0, 3.0]])
+    floats = recorder_module.float_column(values[:, 1])  # a strided view
+    expected = pa.array(values[:, 1])
+    assert floats.type == expected.type and floats.null_count == expected.null_count == 0
+    assert floats.to_numpy().tobytes() == expected.to_numpy().tobytes()  # NaN included
+
+
+def test_a_run_does_not_import_pandas(tmp_path: Path) -> None:
+    # pa.array and pq.read_table import pandas when it is installed: 0.5 s of start-up
+    code = ("import sys\n"
+            "from robotarena.scenarios.loader import load_scenario\n"
+            "from robotarena.scenarios.run.runner import run_scenario\n"
+            f"scenario = load_scenario('seed_trajectory', ['duration=0.05'])\n"
+            f"run_scenario(scenario, {str(tmp_path / 'r')!r})\n"
+            "assert 'pandas' not in sys.modules, 'pandas was imported'\n")
+    done = subprocess.run([ROBOTARENA[0], "-c", code], capture_output=True, text=True,
+                          check=False)
+    assert done.returncode == 0, done.stderr[-800:]

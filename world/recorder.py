@@ -48,7 +48,34 @@ EVENT_COLUMNS = tuple(EVENT_FIELDS)
 """Header of ``events.csv``."""
 
 __all__ = ["EVENT_COLUMNS", "EVENT_KINDS", "SCHEMA", "TRAJECTORY_COLUMNS",
-           "EventRecorder", "TrajectoryRecorder"]
+           "EventRecorder", "TrajectoryRecorder", "float_column", "string_column"]
+
+
+def string_column(names: Sequence[str], repeat: int = 1) -> pa.Array:
+    """``names`` repeated ``repeat`` times as an Arrow string array, built from its buffers.
+
+    Equal to ``pa.array(list(names) * repeat, type=pa.string())``; ``pa.array`` imports
+    pandas whenever it is installed (half a second of every run's start-up, measured), so
+    the recorders build their columns from buffers.
+    """
+    data = [name.encode("utf-8") for name in names]
+    lengths = np.tile(np.fromiter(map(len, data), dtype=np.int64, count=len(data)), repeat)
+    ends = np.cumsum(lengths)
+    if ends.size and ends[-1] >= 2**31:  # beyond 32-bit offsets: let pyarrow chunk it
+        return pa.array(list(names) * repeat, type=pa.string())
+    offsets = np.zeros(lengths.size + 1, dtype=np.int32)
+    offsets[1:] = ends
+    return pa.StringArray.from_buffers(int(lengths.size), pa.py_buffer(offsets),
+                                       pa.py_buffer(b"".join(data) * repeat))
+
+
+def float_column(values: NDArray[np.float64]) -> pa.Array:
+    """A float64 array (1-d) as an Arrow float64 array on the same numbers, NaN kept as NaN.
+
+    Equal to ``pa.array(values)``, which imports pandas whenever it is installed.
+    """
+    data = np.ascontiguousarray(values, dtype=np.float64).reshape(-1)
+    return pa.Array.from_buffers(pa.float64(), int(data.size), [None, pa.py_buffer(data)])
 
 
 def _field(name: str, kind: pa.DataType) -> pa.Field:
@@ -141,7 +168,8 @@ class PartedParquet:
             pending: list[pa.Table] = []
             rows = 0
             for part in parts:
-                table = pq.read_table(part)
+                with pq.ParquetFile(part) as source:  # read_table imports pandas
+                    table = source.read()
                 pending.append(pa.Table.from_arrays(table.columns, schema=self.schema))
                 rows += table.num_rows
                 while rows >= group:
@@ -185,7 +213,7 @@ class TrajectoryRecorder(PartedParquet):
         self._buf = np.zeros((self.ticks_per_part, len(TRAJECTORY_COLUMNS), self.n))
         self._fill = 0
         self._names = list(names)
-        self._names_full = pa.array(self._names * self.ticks_per_part, type=pa.string())
+        self._names_full = string_column(self._names, self.ticks_per_part)
 
     def record(self, t: float, columns: Sequence[NDArray[np.float64]]) -> None:
         """Buffer one tick: ``columns`` are the arrays after ``t`` in TRAJECTORY_COLUMNS order.
@@ -208,7 +236,7 @@ class TrajectoryRecorder(PartedParquet):
         block = self._buf[:ticks]
         arrays: list[pa.Array] = []
         for index, name in enumerate(TRAJECTORY_COLUMNS):
-            arrays.append(pa.array(block[:, index, :].reshape(-1)))
+            arrays.append(float_column(block[:, index, :]))
             if name == "t":
                 arrays.append(self._names_full.slice(0, ticks * self.n))
         return pa.Table.from_arrays(arrays, schema=SCHEMA)

@@ -20,7 +20,7 @@ import pyarrow as pa
 from numpy.typing import NDArray
 
 from robotarena.world.data_dictionary import SENSOR_FIELDS, field_metadata, schema_metadata
-from robotarena.world.recorder import FLUSH_BYTES, FLUSH_SECONDS, PartedParquet
+from robotarena.world.recorder import FLUSH_BYTES, FLUSH_SECONDS, PartedParquet, string_column
 
 FloatArray = NDArray[np.float64]
 
@@ -95,7 +95,7 @@ class SensorRecorder(PartedParquet):
         ranges = pa.ListArray.from_arrays(pa.array(offsets), values,
                                           mask=pa.array(~valid))
         arrays = [pa.array(np.repeat(self._times, n)),
-                  pa.array(self.names * ticks, type=pa.string()),
+                  string_column(self.names, ticks),
                   *(pa.array(poses[:, k]) for k in range(6)),
                   pa.array(np.tile(self._angles[:, 0], ticks)),
                   pa.array(np.tile(self._angles[:, 1], ticks)),
