@@ -88,8 +88,18 @@ class ResolvedRobot:
             values[name] = value
         return values
 
-    def to_entry(self) -> dict[str, Any]:
-        """The robot as a plain, complete ``robots`` entry (JSON/YAML types)."""
+    def to_entry(self, dumps: dict[int, Any] | None = None) -> dict[str, Any]:
+        """The robot as a plain, complete ``robots`` entry (JSON/YAML types).
+
+        With ``dumps`` (id of a model -> its plain data, filled as it goes), robots that
+        share a control or sensors model (a group's members) share its plain data too: for
+        writing many robots at once, never for data that anyone may change.
+        """
+        if dumps is None:
+            control = self.control.model_dump(mode="json")
+            sensors = self.sensors.model_dump(mode="json")
+        else:
+            control, sensors = _dumped(self.control, dumps), _dumped(self.sensors, dumps)
         return {
             "name": self.name,
             "start": list(self.start),
@@ -102,9 +112,17 @@ class ResolvedRobot:
             "grip": self.grip,
             "max_force": None if math.isinf(self.max_force) else self.max_force,
             "max_torque": None if math.isinf(self.max_torque) else self.max_torque,
-            "control": self.control.model_dump(mode="json"),
-            "sensors": self.sensors.model_dump(mode="json"),
+            "control": control,
+            "sensors": sensors,
         }
+
+
+def _dumped(model: BaseModel, dumps: dict[int, Any]) -> Any:
+    """``model.model_dump(mode="json")``, once per model object (``dumps`` keeps them)."""
+    data = dumps.get(id(model))
+    if data is None:
+        data = dumps[id(model)] = model.model_dump(mode="json")
+    return data
 
 
 def _complete(model: BaseModel) -> bool:

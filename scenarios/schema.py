@@ -198,8 +198,12 @@ class Scenario(StrictModel):
 
     def resolved_dict(self) -> dict[str, Any]:
         """The scenario as plain data with every default filled in and groups expanded."""
+        return self._plain(None)
+
+    def _plain(self, dumps: dict[int, Any] | None) -> dict[str, Any]:
+        # dumps: see ResolvedRobot.to_entry (robots sharing a model share its plain data)
         data = self.model_dump(mode="json", exclude={"robots"})
-        data["robots"] = [robot.to_entry() for robot in self.robots_resolved()]
+        data["robots"] = [robot.to_entry(dumps) for robot in self.robots_resolved()]
         ordered = {key: data[key] for key in type(self).model_fields}
         return ordered
 
@@ -231,7 +235,8 @@ class Scenario(StrictModel):
 
     def to_yaml(self) -> str:
         """The resolved scenario as YAML; loading it gives an equal, resolved Scenario."""
-        return dump_scenario(self.resolved_dict())
+        # the robots of a group share their control and sensors data (written, then dropped)
+        return dump_scenario(self._plain({}))
 
 
 def _entry_index(source: str) -> int:

@@ -89,6 +89,7 @@ class _EntryWriter:
     def __init__(self) -> None:
         self.resolver = yaml.resolver.Resolver()
         self.blocks: dict[tuple[str, str], str] = {}
+        self.block_ids: dict[tuple[str, int], str] = {}  # the same, by the mapping's id
         self.lines: dict[tuple[str, str], str] = {}
 
     def entry(self, robot: Any) -> str:
@@ -130,12 +131,17 @@ class _EntryWriter:
 
     def block(self, key: str, value: dict[str, Any]) -> str:
         # nested mappings (control, sensors, params) are few and repeat: PyYAML writes
-        # each distinct one once, at the place it has in an entry
+        # each distinct one once, at the place it has in an entry; entries that share one
+        # mapping object (a group's) find it by its id (every entry stays alive meanwhile)
+        text = self.block_ids.get((key, id(value)))
+        if text is not None:
+            return text
         cache_key = (key, repr(value))
         text = self.blocks.get(cache_key)
         if text is None:
             text = "  " + dump_yaml([{key: value}])[2:]
             self.blocks[cache_key] = text
+        self.block_ids[(key, id(value))] = text
         return text
 
     def flow_list(self, value: list[Any]) -> str | None:

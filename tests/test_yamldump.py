@@ -60,3 +60,37 @@ points = st.lists(st.lists(numbers, min_size=2, max_size=2), max_size=8)
 def test_random_entries_match(robots: list[dict[str, Any]]) -> None:
     data = {"name": "random", "dt": 0.001, "robots": robots, "record": {"rate": 10.0}}
     assert dump_scenario(data) == dump_yaml(data)
+
+
+@pytest.mark.parametrize("name", ["crossing", "swarm", "warehouse_lidar", "swap_avoid"])
+def test_to_yaml_with_shared_blocks_is_the_plain_dump(name: str) -> None:
+    # to_yaml lets a group's robots share their control and sensors data (and the writer
+    # finds a shared mapping by its id): the text must be that of unshared data
+    scenario = load_scenario(name)
+    assert scenario.to_yaml() == dump_scenario(scenario.resolved_dict())
+
+
+def test_groups_with_different_control_keep_their_own_blocks() -> None:
+    group = {"layout": {"type": "grid", "region": [[1.0, 1.0], [5.0, 5.0]]},
+             "goals": {"type": "mirror", "axis": "x"}}
+    scenario = load_scenario({
+        "name": "two", "arena": {"size": [12.0, 6.0]},
+        "robots": [
+            {"group": "a", "count": 4, **group, "control": {"polar": {"kp_linear": 1.0}}},
+            {"name": "solo", "start": [9.0, 5.0, 0.0], "path": [[10.0, 5.0]]},
+            {"group": "b", "count": 4, **group, "layout": {"type": "grid",
+                                                          "region": [[1.0, 5.2], [5.0, 5.8]]},
+             "control": {"polar": {"kp_linear": 3.0}}, "sensors": {"neighbours": {"k": 2}}},
+        ],
+    })
+    text = scenario.to_yaml()
+    assert text == dump_scenario(scenario.resolved_dict())
+    assert load_scenario(_written(text)) == scenario
+
+
+def _written(text: str) -> dict[str, Any]:
+    from robotarena.scenarios.yamlio import parse_yaml
+
+    data = parse_yaml(text)
+    assert isinstance(data, dict)
+    return data
