@@ -40,8 +40,9 @@ import pymunk
 import pymunk.batch as batch
 from numpy.typing import ArrayLike, NDArray
 
+from robotarena.robots.bodies import ROBOT_COLLISION_TYPE, build_cylinders
 from robotarena.robots.cart2d import SCALAR_MAX, Trig
-from robotarena.robots.spec import GRAVITY, RobotSpec
+from robotarena.robots.spec import RobotSpec
 
 FloatArray = NDArray[np.float64]
 
@@ -51,10 +52,6 @@ _WRITE = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
 _RAIL_WRITE = batch.BodyFields.ANGLE
 _READ_STRIDE = 6   # angle, x, y, vx, vy, w
 _WRITE_STRIDE = 3  # fx, fy, torque
-_GROOVE_HALF_LENGTH = 1.0e4  # m; the rail only fixes a direction, its extent must not clamp
-
-ROBOT_COLLISION_TYPE = 1
-"""pymunk collision type of robot shapes."""
 
 
 
@@ -153,34 +150,11 @@ class EngineCylinders:
         self.b = np.array([s.linear_friction for s in self.specs])
         self.beta = np.array([s.angular_friction for s in self.specs])
         self.moment = 0.5 * self.mass * self.radius * self.radius
-        self.bodies: list[pymunk.Body] = []
-        self.shapes: list[pymunk.Circle] = []
-        self.rails: list[pymunk.Body] = []
-        self.joints: list[pymunk.GrooveJoint] = []
         self._rail_space = pymunk.Space()
-        for spec, (x, y, th) in zip(self.specs, pose, strict=True):
-            body = pymunk.Body(spec.mass, spec.moment)
-            body.position = (float(x), float(y))
-            body.angle = float(th)
-            shape = pymunk.Circle(body, spec.radius)
-            shape.friction = contact_friction
-            shape.elasticity = 0.0
-            shape.collision_type = ROBOT_COLLISION_TYPE
-            space.add(body, shape)
-            self.bodies.append(body)
-            self.shapes.append(shape)
-        for spec, body, th in zip(self.specs, self.bodies, pose[:, 2], strict=True):
-            rail = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-            rail.angle = float(th)
-            joint = pymunk.GrooveJoint(rail, body, (-_GROOVE_HALF_LENGTH, 0.0),
-                                       (_GROOVE_HALF_LENGTH, 0.0), (0.0, 0.0))
-            joint.max_bias = 0.0
-            joint.max_force = spec.grip * spec.mass * GRAVITY
-            joint.collide_bodies = False
-            self._rail_space.add(rail)
-            space.add(joint)
-            self.rails.append(rail)
-            self.joints.append(joint)
+        self.bodies, self.shapes, self.rails, self.joints = build_cylinders(
+            space, self._rail_space, self.specs, pose.tolist(), contact_friction)
+        self._ids = [body.id for body in self.bodies]
+        self._rail_ids = [rail.id for rail in self.rails]
         self._buf = batch.Buffer()
         self._write_buf = batch.Buffer()
         self._write = np.zeros(0)
@@ -194,7 +168,7 @@ class EngineCylinders:
         self._unpack = struct.Struct(f"{_READ_STRIDE * self.n}d")
         self._pack_forces = struct.Struct(f"{_WRITE_STRIDE * self.n}d")
         self._pack_rails = struct.Struct(f"{self.n}d")
-        self.body_ids = np.array([b.id for b in self.bodies], dtype=np.uint64)
+        self.body_ids = np.array(self._ids, dtype=np.uint64)
         self._factors_dt = 0.0
         self._factors: SpeedFactors | None = None  # all robots' (arrays), set per dt
         self._robot_factors: list[SpeedFactors] = []  # each robot's (floats)
@@ -209,11 +183,10 @@ class EngineCylinders:
         buf = batch.Buffer()
         batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, buf)
         ids = np.frombuffer(buf.int_buf(), dtype=np.uintp).copy()
-        expected = [b.id for b in self.bodies]
         buf.clear()
         batch.get_space_bodies(self._rail_space, batch.BodyFields.BODY_ID, buf)
         rail_ids = np.frombuffer(buf.int_buf(), dtype=np.uintp)
-        if list(ids[: self.n]) != expected or list(rail_ids) != [r.id for r in self.rails]:
+        if ids[: self.n].tolist() != self._ids or rail_ids.tolist() != self._rail_ids:
             raise RuntimeError("EngineCylinders: the robots must be the first non-static "
                                "bodies added to the space, the rails the only ones of "
                                "the rail space")

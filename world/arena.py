@@ -118,7 +118,7 @@ class Arena:
         self._add_walls()
         for index, obstacle in enumerate(self.obstacles):
             self._add_obstacle(index, obstacle)
-        ids = [b.id for b in self.robots.bodies] + list(self._static_codes)
+        ids = self.robots.body_ids.tolist() + list(self._static_codes)
         codes = list(range(self.n)) + list(self._static_codes.values())
         order = np.argsort(np.array(ids, dtype=np.uint64), kind="stable")
         self._id_sorted = np.array(ids, dtype=np.uint64)[order]
