@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from robotarena.world import raycast
 from robotarena.world.lidar_rays import TWO_PI, RayHits, Rays
@@ -229,6 +228,8 @@ def _robots(hits: RayHits, x: FloatArray, y: FloatArray, radius: FloatArray,
     each sensor's robot, which it never sees."""
     if x.size == 0:
         return
+    from scipy.spatial import cKDTree  # here: a run without lidars need not import scipy
+
     rays = hits.rays
     reach = float(rays.max_range.max(initial=0.0)) * _REACH + float(radius.max())
     robots = cKDTree(np.column_stack([x, y]))

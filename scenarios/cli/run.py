@@ -60,8 +60,10 @@ def register(app: typer.Typer) -> None:
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
     ) -> None:
         """Run SCENARIO and write trajectory, events, summary and the resolved scenario."""
-        from robotarena.scenarios.api import load_scenario, run_scenario
+        # not through api, which imports the renderer and the report too
         from robotarena.scenarios.cli.options import blame_duration, with_duration
+        from robotarena.scenarios.loader import load_scenario
+        from robotarena.scenarios.run.runner import run_scenario
 
         overrides = with_duration(set_ or [], duration)
         if video_format not in ("mp4", "gif"):  # checked with or without --video
