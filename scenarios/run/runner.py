@@ -9,7 +9,6 @@ is lost; robots still under way when a run is interrupted or fails get that stat
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import platform
@@ -28,6 +27,7 @@ from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.gcpause import gc_frozen, gc_paused
 from robotarena.scenarios.run.bank import ControllerError
 from robotarena.scenarios.run.digests import file_digests
+from robotarena.scenarios.run.jsontext import dumps_indented
 from robotarena.scenarios.run.outdir import (
     finish_out_dir,
     prepare_out_dir,
@@ -334,7 +334,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         with gc_paused():
             summary = _summary(sim, status, wall, robot_status, message)
             summary["files"] = file_digests(tmp)  # render and report check what they read
-            text = json.dumps(summary, indent=2) + "\n"
+            text = dumps_indented(summary) + "\n"  # json.dumps(indent=2), faster
         try:
             (tmp / "summary.json").write_text(text, encoding="utf-8")
             finish_out_dir(tmp, out, force)
