@@ -31,10 +31,10 @@ def build_cylinders(
     ``rail_space``, and the grip joints, added to ``space``; ``pose`` holds ``(x, y,
     theta)`` per robot (m, m, rad), ``contact_friction`` is the circles' Coulomb friction.
 
-    Created one robot at a time, the rails after all robots (the creation and add order fix
-    the engine's ids and contact order, so determinism); each space gets one ``add`` of
-    everything in that order (pymunk adds the bodies before the shapes either way).
-    Elasticity stays pymunk's default 0.
+    Created one robot at a time, the rails after all robots; each space gets one ``add``
+    of everything in that order (pymunk adds the bodies before the shapes either way), so
+    the engine holds them in the same order as when they were added one by one (the order
+    fixes the contact order, so determinism). Elasticity stays pymunk's default 0.
     """
     bodies: list[pymunk.Body] = []
     shapes: list[pymunk.Circle] = []

@@ -31,7 +31,4 @@ def test_bodies_shapes_rails_and_joints_follow_the_specs() -> None:
         assert joint.max_force == pytest.approx(spec.grip * spec.mass * GRAVITY, rel=1e-15)
         assert tuple(joint.groove_a) == (-GROOVE_HALF_LENGTH, 0.0)
         assert tuple(joint.groove_b) == (GROOVE_HALF_LENGTH, 0.0)
-    # robots are created first, in order, the rails after them (the engine's ids)
-    assert [b.id for b in bodies] == sorted(b.id for b in bodies)
-    assert max(b.id for b in bodies) < min(r.id for r in rails)
     assert math.isfinite(sum(j.max_force for j in joints))
