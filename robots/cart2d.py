@@ -15,7 +15,7 @@ theta in rad counter-clockwise from +x, v in m/s along the heading, w in rad/s.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -84,19 +84,35 @@ def cart2d_step(
     >>> float(s2.x[0]), float(s2.v[0])
     (0.1, 0.9)
     """
-    f = np.asarray(force, dtype=np.float64)
-    t = np.asarray(torque, dtype=np.float64)
     n = state.x.size
     if n > SCALAR_MAX:
+        f = np.asarray(force, dtype=np.float64)
+        t = np.asarray(torque, dtype=np.float64)
         return CartState(*cart2d_update(*state, f, t, dt, mass, b, beta, Iz))
+    params = list(zip(*(per_robot_floats(a, n) for a in (mass, b, beta, Iz)), strict=True))
+    return cart2d_step_floats([per_robot_floats(a, n) for a in state],
+                              per_robot_floats(force, n), per_robot_floats(torque, n), dt,
+                              params)[0]
+
+
+def cart2d_step_floats(state: Sequence[list[float]], force: list[float], torque: list[float],
+                       dt: float, params: Sequence[tuple[float, float, float, float]]
+                       ) -> tuple[CartState, list[list[float]]]:
+    """:func:`cart2d_step` on Python floats, robot by robot (N <= :data:`SCALAR_MAX`).
+
+    ``state`` holds the lists x, y, theta, v, w (m, m, rad, m/s, rad/s), ``force`` (N) and
+    ``torque`` (N m) one float per robot, ``params`` each robot's ``(M, b, beta, Iz)``.
+    Returns the new state as arrays and as the same five lists (the next call's input).
+    """
     out: list[float] = []
-    columns = (_floats(a, n) for a in (*state, f, t, mass, b, beta, Iz))
-    for x, y, theta, v, w, fi, ti, m, bi, be, iz in zip(*columns, strict=True):
-        out += cart2d_update(x, y, theta, v, w, fi, ti, dt, m, bi, be, iz, math.cos, math.sin)
-    return CartState(*np.array(out).reshape(n, 5).T)
+    cos, sin = math.cos, math.sin
+    for x, y, theta, v, w, fi, ti, (m, bi, be, iz) in zip(*state, force, torque, params,
+                                                           strict=True):
+        out += cart2d_update(x, y, theta, v, w, fi, ti, dt, m, bi, be, iz, cos, sin)
+    return CartState(*np.array(out).reshape(-1, 5).T), [out[k::5] for k in range(5)]
 
 
-def _floats(values: ArrayLike, n: int) -> list[float]:
+def per_robot_floats(values: ArrayLike, n: int) -> list[float]:
     """``values`` as n floats (a scalar is repeated)."""
     array = np.asarray(values, dtype=np.float64)
     return (array if array.shape == (n,) else np.broadcast_to(array, (n,))).tolist()

@@ -22,7 +22,13 @@ import pymunk
 import pymunk.batch as batch
 from numpy.typing import ArrayLike, NDArray
 
-from robotarena.robots.cart2d import CartState, cart2d_step
+from robotarena.robots.cart2d import (
+    SCALAR_MAX,
+    CartState,
+    cart2d_step,
+    cart2d_step_floats,
+    per_robot_floats,
+)
 from robotarena.robots.engine import EngineCylinders
 from robotarena.robots.spec import RobotSpec
 from robotarena.world.contacts import (
@@ -267,6 +273,13 @@ class AnalyticWorld:
                                zeros.copy(), zeros.copy())
         self.contacts = Contacts.empty()
         self.lateral_speed = zeros.copy()
+        # up to SCALAR_MAX robots: each robot's (M, b, beta, Iz) and the state as lists,
+        # kept from step to step (for the state object they were taken from: a new state
+        # is re-read; the state arrays are not to be written in place)
+        self._params = list(zip(self.mass.tolist(), self.b.tolist(), self.beta.tolist(),
+                                self.moment.tolist(), strict=True))
+        self._lists: list[list[float]] = []
+        self._lists_of: CartState | None = None
 
     @property
     def x(self) -> FloatArray:
@@ -298,8 +311,17 @@ class AnalyticWorld:
         """Advance Cart2D by ``dt`` s (external forces have no meaning here and are refused)."""
         if external_force is not None:
             raise ValueError("AnalyticWorld has no external forces; use the engine Arena")
-        self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b, self.beta,
-                                 self.moment)
+        n = self.n
+        if n > SCALAR_MAX:
+            self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b,
+                                     self.beta, self.moment)
+            return
+        if self._lists_of is not self.state:  # first step, or the state was replaced
+            self._lists = [a.tolist() for a in self.state]
+        self.state, self._lists = cart2d_step_floats(
+            self._lists, per_robot_floats(force, n), per_robot_floats(torque, n), dt,
+            self._params)
+        self._lists_of = self.state
 
     def contact_changes(self) -> ContactEvents:
         """Nothing ever touches in the analytic world."""
