@@ -183,6 +183,9 @@ class StraightLine2DMotion:
         self._scalar = self._scalar_params
         self._vr: VirtualRobot | None = None
         self._n = 0
+        self._segments: list[tuple[float, ...]] | None = None
+        """Per robot ``(1/distance, end x, end y, dx, dy)`` as floats for evaluate_floats,
+        taken from the arrays on first use after each start_motion."""
 
     @property
     def virtual_robot(self) -> VirtualRobot:
@@ -235,6 +238,7 @@ class StraightLine2DMotion:
         self.heading[sel] = np.arctan2(dy, dx)
         self.distance[sel] = dist
         self._inv[sel] = 1.0 / np.where(dist > 0.0, dist, 1.0)
+        self._segments = None  # the segments changed: evaluate_floats re-reads them
         self._vr.restart(dist, None if isinstance(sel, slice) else sel)
 
     def evaluate_arrays(self, dt: float) -> tuple[FloatArray, FloatArray]:
@@ -256,11 +260,13 @@ class StraightLine2DMotion:
         caller."""
         vr = self.virtual_robot
         p, distance = vr.evaluate_floats(dt)
-        inv = self._inv.tolist()
-        (xe, ye), (dx, dy) = self._end.tolist(), self._delta.tolist()
+        segments = self._segments
+        if segments is None:  # once per start_motion: each robot's 1/distance, end, vector
+            self._segments = segments = list(zip(self._inv.tolist(), *self._end.tolist(),
+                                                 *self._delta.tolist(), strict=True))
         xt, yt = p[:], p[:]
-        for i, d in enumerate(distance):
-            xt[i], yt[i] = line_target(d, p[i], inv[i], (xe[i], ye[i]), (dx[i], dy[i]))
+        for i, (d, (inv, xe, ye, dx, dy)) in enumerate(zip(distance, segments, strict=True)):
+            xt[i], yt[i] = line_target(d, p[i], inv, (xe, ye), (dx, dy))
         return xt, yt
 
     def evaluate(self, dt: float) -> tuple[FloatOrArray, FloatOrArray]:

@@ -10,12 +10,13 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from robotarena.robots.cart2d import Cart2D, CartState, cart2d_step
-    from robotarena.robots.engine import EngineCart, EngineCylinders
+    from robotarena.robots.engine import EngineCylinders
+    from robotarena.robots.engine_cart import EngineCart
     from robotarena.robots.spec import GRAVITY, RobotSpec
     from robotarena.robots.system import RoboticSystem
 
 _HOME = {"Cart2D": "cart2d", "CartState": "cart2d", "cart2d_step": "cart2d",
-         "EngineCart": "engine", "EngineCylinders": "engine", "GRAVITY": "spec",
+         "EngineCart": "engine_cart", "EngineCylinders": "engine", "GRAVITY": "spec",
          "RobotSpec": "spec", "RoboticSystem": "system"}
 
 __all__ = ["Cart2D", "CartState", "EngineCart", "EngineCylinders", "GRAVITY", "RobotSpec",

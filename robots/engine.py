@@ -23,7 +23,8 @@ The rails live in a space of their own (``EngineCylinders._rail_space``) that is
 never stepped: a joint may join bodies of two spaces, the rails need no integration
 (their heading is set before every step), and so the robot space's batch read and
 force write cover the N robots only, while one batch write sets the N rail headings.
-State moves through ``pymunk.batch`` in one read and two writes per step.
+State moves through ``pymunk.batch`` in one read and two writes per step (a lone robot's
+writes go to its bodies: :data:`DIRECT_WRITE_MAX`).
 Units SI, world frame (x right, y up), theta counter-clockwise from +x.
 """
 
@@ -52,6 +53,10 @@ _WRITE = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
 _RAIL_WRITE = batch.BodyFields.ANGLE
 _READ_STRIDE = 6   # angle, x, y, vx, vy, w
 _WRITE_STRIDE = 3  # fx, fy, torque
+DIRECT_WRITE_MAX = 1
+"""Up to this many robots force, torque and rail heading are set on the bodies, not by the
+two batch writes (N = 1: 2.4 against 3.8 us; from N = 2 the batch wins; reads stay batched:
+one body's attributes cost as much as the batch read)."""
 
 
 
@@ -301,6 +306,8 @@ class EngineCylinders:
         self._speed_factors(dt)
         if self.scalar:
             self._apply_scalar(dt, f.tolist(), t.tolist(), None if ext is None else ext.tolist())
+            if n <= DIRECT_WRITE_MAX:
+                return  # written on the bodies
         else:
             self._apply_arrays(dt, f, t, ext)
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
@@ -325,7 +332,8 @@ class EngineCylinders:
 
     def _apply_scalar(self, dt: float, force: list[float], torque: list[float],
                       ext: list[list[float]] | None) -> None:
-        """:meth:`apply`'s arithmetic on floats, robot by robot, into the write buffers."""
+        """:meth:`apply`'s arithmetic on floats, robot by robot, into the write buffers (up to
+        :data:`DIRECT_WRITE_MAX` robots onto the bodies)."""
         values, factors = self._values, self._robot_factors
         rows: list[float] = []
         rails: list[float] = []
@@ -338,78 +346,15 @@ class EngineCylinders:
                 fy += ext[i][1]
             rows += (fx, fy, torque_z)
             rails.append(th1)
+        if self.n <= DIRECT_WRITE_MAX:  # what the batch writes would set
+            for i, (body, rail) in enumerate(zip(self.bodies, self.rails, strict=True)):
+                body.force = (rows[3 * i], rows[3 * i + 1])
+                body.torque = rows[3 * i + 2]
+                rail.angle = rails[i]
+            return
         self._pack_forces.pack_into(self._write_view, 0, *rows)  # the robots' rows come first
         self._pack_rails.pack_into(self._rail_view, 0, *rails)
 
 
-class EngineCart:
-    """One engine cylinder alone in an empty space, with the Cart2D interface.
-
-    A drop-in replacement for :class:`~robotarena.robots.cart2d.Cart2D` in the
-    slides' examples: ``evaluate(dt, force, torque)``, ``x``, ``y``, ``theta``,
-    ``v`` (heading speed), ``w``, ``get_pose()``, ``get_speed()``.
-    """
-
-    def __init__(self, _mass: float, _radius: float, _lin_friction: float,
-                 _ang_friction: float, grip: float = 0.8,
-                 pose: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
-        self.space = pymunk.Space()
-        self.space.gravity = (0.0, 0.0)
-        spec = RobotSpec(float(_mass), float(_radius), float(_lin_friction),
-                         float(_ang_friction), grip=float(grip))
-        self.robots = EngineCylinders(self.space, [spec], [pose])
-        self.M = spec.mass
-        self.b = spec.linear_friction
-        self.beta = spec.angular_friction
-        self.Iz = spec.moment
-
-    def evaluate(self, delta_t: float, _force: float, _torque: float,
-                 external_force: tuple[float, float] | None = None) -> None:
-        """Advance one step of ``delta_t`` s under force (N) and torque (N m)."""
-        ext = None if external_force is None else np.asarray([external_force], dtype=float)
-        self.robots.apply(delta_t, np.array([_force], dtype=float),
-                          np.array([_torque], dtype=float), ext)
-        self.space.step(delta_t)
-        self.robots.refresh()
-
-    @property
-    def x(self) -> float:
-        """Position x, m."""
-        return float(self.robots.x[0])
-
-    @property
-    def y(self) -> float:
-        """Position y, m."""
-        return float(self.robots.y[0])
-
-    @property
-    def theta(self) -> float:
-        """Heading, rad."""
-        return float(self.robots.theta[0])
-
-    @property
-    def v(self) -> float:
-        """Speed along the heading, m/s."""
-        return float(self.robots.heading_speed[0])
-
-    @property
-    def w(self) -> float:
-        """Turn rate, rad/s."""
-        return float(self.robots.w[0])
-
-    @property
-    def lateral_speed(self) -> float:
-        """Sideways speed, m/s."""
-        return float(self.robots.lateral_speed[0])
-
-    def get_pose(self) -> tuple[float, float, float]:
-        """``(x, y, theta)`` in m, m, rad."""
-        return (self.x, self.y, self.theta)
-
-    def get_speed(self) -> tuple[float, float]:
-        """``(v, w)`` in m/s, rad/s."""
-        return (self.v, self.w)
-
-
-__all__ = ["EngineCart", "EngineCylinders", "ROBOT_COLLISION_TYPE", "SCALAR_MAX", "SpeedFactors",
-           "drive", "heading_speed"]
+__all__ = ["DIRECT_WRITE_MAX", "EngineCylinders", "ROBOT_COLLISION_TYPE", "SCALAR_MAX",
+           "SpeedFactors", "drive", "heading_speed"]

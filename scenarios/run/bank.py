@@ -176,8 +176,7 @@ class ControlBank:
         self._max_torque: list[float] = self.max_torque.tolist()
         self.target_x = starts[:, 0].copy()
         self.target_y = starts[:, 1].copy()
-        self.v_target = np.zeros(n)
-        self.w_target = np.zeros(n)
+        self._speed_targets: tuple[Any, Any] = (np.zeros(n), np.zeros(n))
         self.groups = list(groups)
         rows = [g.view.rows for g in self.groups]
         covered = np.sort(np.concatenate(rows)) if rows else np.zeros(0, dtype=np.int64)
@@ -189,6 +188,16 @@ class ControlBank:
         self.arena = arena
         self.seed = seed
         self._reset_done = False
+
+    @property
+    def v_target(self) -> FloatArray:
+        """The speed loops' last heading-speed targets, m/s, (N,) (0 for done robots)."""
+        return np.asarray(self._speed_targets[0], dtype=np.float64)
+
+    @property
+    def w_target(self) -> FloatArray:
+        """The speed loops' last turn-rate targets, rad/s, (N,) (0 for done robots)."""
+        return np.asarray(self._speed_targets[1], dtype=np.float64)
 
     @property
     def status(self) -> NDArray[np.int8]:
@@ -261,7 +270,7 @@ class ControlBank:
             force = np.where(use, wrench_force, force)
             torque = np.where(use, wrench_torque, torque)
         self.target_x, self.target_y = xt, yt
-        self.v_target, self.w_target = v_t, w_t
+        self._speed_targets = (v_t, w_t)
         if self._limit_force:
             force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
         if self._limit_torque:
@@ -290,7 +299,7 @@ class ControlBank:
             torque = [fmin(fmax(t, -m), m) for t, m in zip(torque, self._max_torque,
                                                               strict=True)]
         self.target_x, self.target_y = xt, yt
-        self.v_target, self.w_target = np.array(vt), np.array(wt)
+        self._speed_targets = (vt, wt)  # lists: arrays only when read
         return np.array(force), np.array(torque)
 
     def _dispatch(self, xt: FloatArray, yt: FloatArray, v: FloatArray, w: FloatArray
