@@ -37,7 +37,7 @@ from robotarena.scenarios.report.writers import (
     PngFrameWriter,
     RGBFrame,
 )
-from robotarena.scenarios.run.outdir import output_kind, write_marker
+from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
@@ -60,7 +60,7 @@ def writable_dir(path: Path) -> Path:
 def render_targets(out: Path, fmt: str, frames: bool) -> list[Path]:
     """The paths ``render_run`` writes in ``out``: the video file and/or the ``frames/``
     folder (whose old ``frame_*.png`` it replaces)."""
-    targets = [out / "frames"] if fmt == "png" or frames else []
+    targets = [out / FRAMES_DIR] if fmt == "png" or frames else []
     return targets + ([out / f"animation.{fmt}"] if fmt != "png" else [])
 
 
@@ -76,7 +76,7 @@ def claim_render_dir(out: Path, targets: Sequence[Path]) -> bool:
         return True
     if output_kind(out) is not None:
         return False
-    clash = [t for t in targets if t.exists() or t.is_symlink()]
+    clash = [t for t in targets if lstat_or_none(t, f"cannot write output to {t}") is not None]
     if clash:
         raise UserError(f"--out {out}: {clash[0]} exists and {out} is not a directory robotarena "
                         "wrote, so it is not replaced; choose a new or empty --out, or move "
@@ -84,17 +84,20 @@ def claim_render_dir(out: Path, targets: Sequence[Path]) -> bool:
     return False
 
 
-def _make_writers(out: Path, fmt: str, frames: bool, fps: float) -> list[FrameWriter]:
+def _make_writers(targets: Sequence[Path], fps: float) -> list[FrameWriter]:
+    """One writer per path of :func:`render_targets`: PNG frames into the folder, the video
+    by its suffix."""
     writers: list[FrameWriter] = []
     try:
-        if fmt == "png" or frames:
-            writers.append(PngFrameWriter(out / "frames"))
-        if fmt == "mp4":
-            writers.append(Mp4Writer(out / "animation.mp4", fps))
-        elif fmt == "gif":
-            writers.append(GifWriter(out / "animation.gif", fps))
+        for target in targets:
+            if target.suffix == ".mp4":
+                writers.append(Mp4Writer(target, fps))
+            elif target.suffix == ".gif":
+                writers.append(GifWriter(target, fps))
+            else:
+                writers.append(PngFrameWriter(target))
     except OSError as exc:
-        raise UserError(f"cannot write output to {out}: {exc}") from None
+        raise UserError(f"cannot write output to {target.parent}: {exc}") from None
     return writers
 
 
@@ -227,14 +230,15 @@ def render_run(
     except ValueError as exc:
         raise UserError(str(exc)) from None
     out = Path(out_dir) if out_dir is not None else Path(run_dir)
-    fresh = claim_render_dir(out, render_targets(out, fmt, frames))
+    targets = render_targets(out, fmt, frames)
+    fresh = claim_render_dir(out, targets)
     out = writable_dir(out)
     if fresh:
         try:
             write_marker(out, "render")
         except OSError as exc:
             raise UserError(f"cannot write output to {out}: {exc.strerror or exc}") from None
-    writers = _make_writers(out, fmt, frames, style.fps)
+    writers = _make_writers(targets, style.fps)
 
     def draw(k: int) -> RGBFrame:
         state = recording.frame_state(float(times[k]), style.trail, style.flash)
@@ -245,8 +249,8 @@ def render_run(
                         label=f"rendering {times.size} frames")  # fmt: skip
     written = [p for w in writers for p in w.paths]
     if progress:
-        targets = ", ".join(str(w.target) for w in writers)
-        typer.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {targets}",
+        where = ", ".join(str(path) for path in targets)
+        typer.echo(f"{times.size} frames at {style.fps:g} fps ({rate:.0f} frames/s) -> {where}",
                    err=True)  # fmt: skip
     return written
 
@@ -322,6 +326,6 @@ def render_benchmark(
         return renderer.rgb()
 
     with tempfile.TemporaryDirectory() as tmp:
-        writers = _make_writers(Path(tmp), fmt, False, fps)
+        writers = _make_writers(render_targets(Path(tmp), fmt, False), fps)
         return write_frames(draw, frames, writers, progress=False)
 
