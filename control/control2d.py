@@ -254,16 +254,22 @@ class StraightLine2DMotion:
         self.target_rows = target
         return target[0], target[1]
 
+    def segments(self) -> list[tuple[float, ...]]:
+        """Per robot ``(1/distance, end x, end y, dx, dy)`` (1/m, m, m, m, m) as floats: the
+        operands of :func:`line_target` on one robot's floats (kept until start_motion)."""
+        segments = self._segments
+        if segments is None:  # once per start_motion
+            self._segments = segments = list(zip(self._inv.tolist(), *self._end.tolist(),
+                                                 *self._delta.tolist(), strict=True))
+        return segments
+
     def evaluate_floats(self, dt: float) -> tuple[list[float], list[float]]:
         """The targets ``(xt, yt)`` (m) as lists of floats, robot by robot (N <=
         SCALAR_MAX): the same :func:`line_target`, bitwise; ``target_rows`` is left to the
         caller."""
         vr = self.virtual_robot
         p, distance = vr.evaluate_floats(dt)
-        segments = self._segments
-        if segments is None:  # once per start_motion: each robot's 1/distance, end, vector
-            self._segments = segments = list(zip(self._inv.tolist(), *self._end.tolist(),
-                                                 *self._delta.tolist(), strict=True))
+        segments = self.segments()
         xt, yt = p[:], p[:]
         for i, (d, (inv, xe, ye, dx, dy)) in enumerate(zip(distance, segments, strict=True)):
             xt[i], yt[i] = line_target(d, p[i], inv, (xe, ye), (dx, dy))

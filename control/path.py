@@ -217,17 +217,23 @@ class Path2D:
             self.trajectory.start_motion(here, here, mask=stalled)
         return xt, yt
 
-    def _advance_floats(self, dt: float, x: list[float], y: list[float]
-                        ) -> tuple[FloatArray, FloatArray, BoolArray, BoolArray]:
-        """The segment motion and :func:`progress_law` on Python floats, robot by robot
-        (N <= SCALAR_MAX; bitwise the array path): targets, reached and stalled flags."""
+    def float_params(self, dt: float) -> tuple[list[float], ...]:
+        """``(threshold, progress_distance, stall_timeout)`` per robot as floats (m, m, s):
+        the operands of :func:`progress_law` on one robot's floats (cached per ``dt``)."""
         n = self.n
         if self._float_params_for != (dt, n):
             self._float_params = (as_floats(self._threshold, n),
                                   as_floats(self._progress_distance, n),
                                   as_floats(self._stall_timeout, n))
             self._float_params_for = (dt, n)
-        threshold, progress_distance, stall_timeout = self._float_params
+        return self._float_params
+
+    def _advance_floats(self, dt: float, x: list[float], y: list[float]
+                        ) -> tuple[FloatArray, FloatArray, BoolArray, BoolArray]:
+        """The segment motion and :func:`progress_law` on Python floats, robot by robot
+        (N <= SCALAR_MAX; bitwise the array path): targets, reached and stalled flags."""
+        n = self.n
+        threshold, progress_distance, stall_timeout = self.float_params(dt)
         xs, ys = self.trajectory.evaluate_floats(dt)
         gx, gy = self._gx.tolist(), self._gy.tolist()
         best, timer = self._best.tolist(), self._timer.tolist()

@@ -52,6 +52,16 @@ def pid_law(e: Any, prev: Any, integral: Any, unsat: Any, kp: Any, ki_dt: Any, k
     return u, integral
 
 
+def pid_float(e: float, prev: float, integral: float, unsat: bool | None, kp: float,
+              ki_dt: float, kd: float, saturation: float, dt: float, integrating: bool,
+              derivative: bool, u_plus_integral: bool = False) -> tuple[float, float, float]:
+    """One robot's PIDSat step on floats: ``(output, unclamped output, new integral)``,
+    :func:`pid_law` then the clamp to ``+-saturation`` (``np.minimum``/``np.maximum``'s
+    rounding and NaN, as the array path); output == unclamped where not saturated."""
+    u, integral = pid_law(e, prev, integral, unsat, kp, ki_dt, kd, dt, integrating,
+                          derivative, u_plus_integral)
+    return fmax(fmin(u, saturation), -saturation), u, integral
+
 
 class PIDSat:
     """PID with output saturation and optional anti-windup (units follow the loop).
@@ -103,7 +113,7 @@ class PIDSat:
         self._dt: FloatArray = const(math.nan)
         self._dt_for = math.nan  # the dt that _ki_dt and _dt hold
         self._float_params_for = (math.nan, 0)
-        self._float_params: tuple[list[float], ...] = ()
+        self._float_params: tuple[Any, ...] = ()
         self._allocate(self._n)
 
     def _allocate(self, n: int) -> None:
@@ -200,35 +210,52 @@ class PIDSat:
         self._scalar_out = False
         return self._floats(errors, False)
 
-    def _floats(self, errors: list[float], u_plus_integral: bool) -> list[float]:
-        """The step on Python floats, robot by robot (N <= SCALAR_MAX): the same
-        :func:`pid_law` as the array path, so bitwise the same outputs and state."""
+    def float_operands(self, dt: float) -> tuple[Any, ...]:
+        """The step ``dt`` (s) on one robot's floats: ``(kp, kd, saturation, ki * dt)`` as
+        lists (one float per robot), then ``dt``, ``integrating``, ``derivative`` and
+        ``antiwindup in use`` (the flags of :func:`pid_law`); cached per dt."""
+        self._set_dt(dt)
         n = self._n
         if self._float_params_for != (self._dt_for, n):  # once per dt and robot count
             self._float_params = (as_floats(self._kp, n), as_floats(self._kd, n),
-                                  as_floats(self._saturation, n), as_floats(self._ki_dt, n))
+                                  as_floats(self._saturation, n), as_floats(self._ki_dt, n),
+                                  self._dt_for, self._integrating, self._derivative,
+                                  self._integrating and self.antiwindup)
             self._float_params_for = (self._dt_for, n)
-        kp, kd, sat, ki_dt = self._float_params
-        dt = self._dt_for
+        return self._float_params
+
+    def float_state(self) -> tuple[list[float], list[float], list[bool] | None]:
+        """``(integral, previous error, not-saturated flags or None)`` as lists (N <=
+        SCALAR_MAX): the state that :func:`pid_float` steps, robot by robot."""
         aw = self._integrating and self.antiwindup
-        integrating, derivative = self._integrating, self._derivative
-        integral, prev = self._integral, self._prev_error
         unsat = self._unsat if aw and self._unsat is not None else None
         if aw and unsat is None:
             unsat = self._unsaturated.tolist()
-        new_integral, out, raw, flags = [0.0] * n, [0.0] * n, [0.0] * n, [True] * n
-        for i in range(n):
-            u, new_integral[i] = pid_law(errors[i], prev[i], integral[i],
-                                         unsat[i] if unsat is not None else None, kp[i],
-                                         ki_dt[i], kd[i], dt, integrating, derivative,
-                                         u_plus_integral)
-            o = fmax(fmin(u, sat[i]), -sat[i])
-            out[i], raw[i], flags[i] = o, u, o == u
-        self._integral, self._prev_error = new_integral, list(errors)
-        if aw:
+        return self._integral, self._prev_error, unsat
+
+    def set_float_state(self, integral: list[float], errors: list[float], raw: list[float],
+                        flags: list[bool]) -> None:
+        """Keep one float step's state: new integrals, the errors, unclamped outputs and
+        their not-saturated flags (lists, one per robot)."""
+        self._integral, self._prev_error = integral, errors
+        if self._integrating and self.antiwindup:
             self._unsat = flags
         else:
             self._unsat, self._raw = None, raw
+
+    def _floats(self, errors: list[float], u_plus_integral: bool) -> list[float]:
+        """The step on Python floats, robot by robot (N <= SCALAR_MAX): the same
+        :func:`pid_law` as the array path, so bitwise the same outputs and state."""
+        kp, kd, sat, ki_dt, dt, integrating, derivative, _ = self.float_operands(self._dt_for)
+        integral, prev, unsat = self.float_state()
+        n = self._n
+        new_integral, out, raw, flags = [0.0] * n, [0.0] * n, [0.0] * n, [True] * n
+        for i in range(n):
+            out[i], raw[i], new_integral[i] = pid_float(
+                errors[i], prev[i], integral[i], unsat[i] if unsat is not None else None,
+                kp[i], ki_dt[i], kd[i], sat[i], dt, integrating, derivative, u_plus_integral)
+            flags[i] = out[i] == raw[i]
+        self.set_float_state(new_integral, list(errors), raw, flags)
         return out
 
     def _resize(self, e: FloatArray) -> None:

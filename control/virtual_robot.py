@@ -155,9 +155,9 @@ class VirtualRobot:
                                                  self._v_max, self._two_decel, self._dt)
         self._pending = (v, *pending)
 
-    def evaluate_floats(self, dt: float) -> tuple[list[float], list[float]]:
-        """:meth:`evaluate` on Python floats, robot by robot (N <= SCALAR_MAX; the same
-        :func:`profile_law`, bitwise); returns the new positions and the distances (m)."""
+    def float_params(self, dt: float) -> tuple[list[float], ...]:
+        """``(accel * dt, v_max, 2 * decel)`` per robot as floats for the step ``dt`` (s):
+        the operands of :func:`profile_law` on one robot's floats (cached per dt)."""
         if dt != self._dt_for:
             check_dt(dt)
             self._accel_dt, self._dt, self._dt_for = operand(self.accel * dt), const(dt), dt
@@ -166,7 +166,13 @@ class VirtualRobot:
             self._float_params = (as_floats(self._accel_dt, n), as_floats(self._v_max, n),
                                   as_floats(self._two_decel, n))
             self._float_params_for = (dt, n)
-        accel_dt, v_max, two_decel = self._float_params
+        return self._float_params
+
+    def evaluate_floats(self, dt: float) -> tuple[list[float], list[float]]:
+        """:meth:`evaluate` on Python floats, robot by robot (N <= SCALAR_MAX; the same
+        :func:`profile_law`, bitwise); returns the new positions and the distances (m)."""
+        n = self._p.shape[0]
+        accel_dt, v_max, two_decel = self.float_params(dt)
         p, v, distance = self._p.tolist(), self._v.tolist(), self.distance.tolist()
         p_new, v_out, capped, brake, v_new = p[:], v[:], v[:], v[:], v[:]
         for i in range(n):

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import struct
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,6 +58,12 @@ DIRECT_WRITE_MAX = 1
 two batch writes (N = 1: 2.4 against 3.8 us; from N = 2 the batch wins; reads stay batched:
 one body's attributes cost as much as the batch read)."""
 
+
+# the property setters themselves: pymunk's bodies route ``body.x = ...`` through a
+# Python-level __setattr__ first, which doubles the cost of a write (0.45 against 1 us)
+_set_force: Callable[[pymunk.Body, tuple[float, float]], None] = pymunk.Body.force.fset  # type: ignore[attr-defined]
+_set_torque: Callable[[pymunk.Body, float], None] = pymunk.Body.torque.fset  # type: ignore[attr-defined]
+_set_angle: Callable[[pymunk.Body, float], None] = pymunk.Body.angle.fset  # type: ignore[attr-defined]
 
 
 @dataclass(frozen=True)
@@ -124,7 +130,9 @@ class EngineCylinders:
     write assumes exactly the N rails (even reading its ``static_body`` would add a row).
 
     State (after :meth:`refresh`): ``theta``, ``x``, ``y``, ``vx``, ``vy``, ``w``,
-    ``cos_theta``, ``sin_theta``, ``heading_speed``, arrays (N,) in rad, m, m/s, rad/s.
+    ``cos_theta``, ``sin_theta``, ``heading_speed``, arrays (N,) in rad, m, m/s, rad/s
+    (on the scalar path made from the floats when first read; :meth:`floats` gives the
+    pose and speeds as lists without making them).
     ``scalar`` (True up to :data:`SCALAR_MAX` robots) says whether the step's arithmetic
     runs on floats, robot by robot, or on arrays; either gives the same numbers, and
     state moves through ``pymunk.batch`` either way (one read, two writes per step).
@@ -178,6 +186,7 @@ class EngineCylinders:
         self._factors: SpeedFactors | None = None  # all robots' (arrays), set per dt
         self._robot_factors: list[SpeedFactors] = []  # each robot's (floats)
         self._values: list[float] = []  # scalar path: the state, 9 floats per robot
+        self._state: tuple[FloatArray, ...] | None = None  # the state arrays, once made
         self._trig_ahead: tuple[FloatArray, FloatArray] | None = None  # cos, sin of th1
         self._check_layout()
         self.refresh()
@@ -219,22 +228,77 @@ class EngineCylinders:
         if len(raw) != self._rows * _READ_STRIDE * 8:  # bytes of float64
             self._sync_rows()
         if self.scalar:
-            state = self._refresh_scalar(self._unpack.unpack_from(raw))
+            self._refresh_scalar(self._unpack.unpack_from(raw))
         else:
             values = np.frombuffer(raw, dtype=np.float64)
-            state = self._refresh_arrays(values[: self.n * _READ_STRIDE])
-        (self.theta, self.x, self.y, self.vx, self.vy, self.w, self.cos_theta,
-         self.sin_theta, self._heading_speed) = state
+            self._state = tuple(self._refresh_arrays(values[: self.n * _READ_STRIDE]))
 
-    def _refresh_scalar(self, values: Sequence[float]) -> FloatArray:
-        """The state rows (9, N) from the read values (6 floats per robot), robot by robot."""
+    def _refresh_scalar(self, values: Sequence[float]) -> None:
+        """The state as floats (9 per robot) from the read values (6 per robot), robot by
+        robot; the state arrays are made from them when first read."""
         out: list[float] = []
         for i in range(self.n):
             th, x, y, vx, vy, w = values[_READ_STRIDE * i:_READ_STRIDE * (i + 1)]
             c, s = math.cos(th), math.sin(th)
             out += (th, x, y, vx, vy, w, c, s, heading_speed(vx, vy, c, s))
         self._values = out
-        return np.array(out).reshape(self.n, 9).T
+        self._state = None
+
+    def _arrays(self) -> tuple[FloatArray, ...]:
+        """The 9 state arrays (N,) of the last refresh (made once from the floats)."""
+        state = self._state
+        if state is None:
+            state = self._state = tuple(np.array(self._values).reshape(self.n, 9).T)
+        return state
+
+    def floats(self) -> tuple[list[float], list[float], list[float], list[float], list[float]]:
+        """The state of the last refresh as lists of floats (N <= SCALAR_MAX): ``x``, ``y``
+        (m), ``theta`` (rad), heading speed (m/s), turn rate (rad/s), one per robot."""
+        if not self.scalar:
+            return (self.x.tolist(), self.y.tolist(), self.theta.tolist(),
+                    self.heading_speed.tolist(), self.w.tolist())
+        values = self._values
+        return values[1::9], values[2::9], values[0::9], values[8::9], values[5::9]
+
+    @property
+    def theta(self) -> FloatArray:
+        """Heading, rad, (N,)."""
+        return self._arrays()[0]
+
+    @property
+    def x(self) -> FloatArray:
+        """x, m, (N,)."""
+        return self._arrays()[1]
+
+    @property
+    def y(self) -> FloatArray:
+        """y, m, (N,)."""
+        return self._arrays()[2]
+
+    @property
+    def vx(self) -> FloatArray:
+        """Velocity along x, m/s, (N,)."""
+        return self._arrays()[3]
+
+    @property
+    def vy(self) -> FloatArray:
+        """Velocity along y, m/s, (N,)."""
+        return self._arrays()[4]
+
+    @property
+    def w(self) -> FloatArray:
+        """Turn rate, rad/s, (N,)."""
+        return self._arrays()[5]
+
+    @property
+    def cos_theta(self) -> FloatArray:
+        """cos(theta), (N,)."""
+        return self._arrays()[6]
+
+    @property
+    def sin_theta(self) -> FloatArray:
+        """sin(theta), (N,)."""
+        return self._arrays()[7]
 
     def _refresh_arrays(self, raw: FloatArray) -> FloatArray:
         """The state rows (9, N) from the read values, as arrays of all robots."""
@@ -258,7 +322,7 @@ class EngineCylinders:
     @property
     def heading_speed(self) -> FloatArray:
         """Speed along the heading, m/s (the slides' v)."""
-        return self._heading_speed
+        return self._arrays()[8]
 
     @property
     def lateral_speed(self) -> FloatArray:
@@ -348,9 +412,9 @@ class EngineCylinders:
             rails.append(th1)
         if self.n <= DIRECT_WRITE_MAX:  # what the batch writes would set
             for i, (body, rail) in enumerate(zip(self.bodies, self.rails, strict=True)):
-                body.force = (rows[3 * i], rows[3 * i + 1])
-                body.torque = rows[3 * i + 2]
-                rail.angle = rails[i]
+                _set_force(body, (rows[3 * i], rows[3 * i + 1]))
+                _set_torque(body, rows[3 * i + 2])
+                _set_angle(rail, rails[i])
             return
         self._pack_forces.pack_into(self._write_view, 0, *rows)  # the robots' rows come first
         self._pack_rails.pack_into(self._rail_view, 0, *rails)

@@ -195,6 +195,11 @@ class Arena:
         """Sideways speed (left of the heading), m/s."""
         return self.robots.lateral_speed
 
+    def floats(self) -> tuple[list[float], list[float], list[float], list[float], list[float]]:
+        """``x``, ``y`` (m), ``theta`` (rad), ``v`` (m/s), ``w`` (rad/s) as lists of floats,
+        one per robot (N <= SCALAR_MAX: the small-N paths read these, not the arrays)."""
+        return self.robots.floats()
+
     @property
     def contacts(self) -> Contacts:
         """Touching pairs after the last step (see :class:`Contacts`), built on first access."""
@@ -306,6 +311,15 @@ class AnalyticWorld:
         """Turn rate, rad/s."""
         return self.state.w
 
+    def floats(self) -> tuple[list[float], list[float], list[float], list[float], list[float]]:
+        """``x``, ``y`` (m), ``theta`` (rad), ``v`` (m/s), ``w`` (rad/s) as lists of floats,
+        one per robot (as :meth:`Arena.floats`)."""
+        if self._lists_of is not self.state:
+            self._lists = [a.tolist() for a in self.state]
+            self._lists_of = self.state
+        x, y, theta, v, w = self._lists
+        return x, y, theta, v, w
+
     def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
              external_force: ArrayLike | None = None) -> None:
         """Advance Cart2D by ``dt`` s (external forces have no meaning here and are refused)."""
@@ -316,10 +330,8 @@ class AnalyticWorld:
             self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b,
                                      self.beta, self.moment)
             return
-        if self._lists_of is not self.state:  # first step, or the state was replaced
-            self._lists = [a.tolist() for a in self.state]
         self.state, self._lists = cart2d_step_floats(
-            self._lists, per_robot_floats(force, n), per_robot_floats(torque, n), dt,
+            list(self.floats()), per_robot_floats(force, n), per_robot_floats(torque, n), dt,
             self._params)
         self._lists_of = self.state
 

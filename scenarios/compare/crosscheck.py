@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import normalize_angle
+from robotarena.control import SCALAR_MAX, normalize_angle
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.compare.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
@@ -135,9 +135,11 @@ def _poses(rows: FloatArray) -> Poses:
 
 
 def _snapshot(rows: FloatArray, k: int, world: Any) -> None:
-    rows[k, :, 0] = world.x
-    rows[k, :, 1] = world.y
-    rows[k, :, 2] = world.theta
+    x, y, theta, _, _ = world.floats() if world.n <= SCALAR_MAX else (
+        world.x, world.y, world.theta, None, None)
+    rows[k, :, 0] = x
+    rows[k, :, 1] = y
+    rows[k, :, 2] = theta
 
 
 def run_analytic(scenario: Any, dt: float, total: int

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fmax, fmin
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
+from robotarena.scenarios.run.lane import lane_for
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
 
 FloatArray = NDArray[np.float64]
@@ -188,6 +189,8 @@ class ControlBank:
         self.arena = arena
         self.seed = seed
         self._reset_done = False
+        self._lane = lane_for(self)
+        """The steady periods' float lane (:mod:`robotarena.scenarios.run.lane`), or None."""
 
     @property
     def v_target(self) -> FloatArray:
@@ -229,6 +232,11 @@ class ControlBank:
     def control(self, dt: float, t: float) -> tuple[FloatArray, FloatArray]:
         """Force (N) and torque (N m) for every robot from the world's state at time ``t``
         (s), for the control period ``dt`` (s)."""
+        lane = self._lane
+        if lane is not None and self._reset_done:
+            steady = lane.control(dt)
+            if steady is not None:
+                return steady
         if not self._reset_done:
             self.reset(dt)
         world = self.observations.world
@@ -257,7 +265,9 @@ class ControlBank:
         else:
             v_t, w_t, xt, yt, wrench = self._dispatch(xt, yt, v, w)
         if wrench is None and self.n <= SCALAR_MAX:
-            return self._speed_loops_floats(dt, xt, yt, v_t, w_t, v, w)
+            vt = v_t if type(v_t) is list else np.asarray(v_t, dtype=np.float64).tolist()
+            wt = w_t if type(w_t) is list else np.asarray(w_t, dtype=np.float64).tolist()
+            return self.close_loops(dt, xt, yt, vt, wt, v.tolist(), w.tolist())
         if not path.all_active:  # cached by the path until a status changes
             holding = ~path.active
             v_t = np.where(holding, 0.0, v_t)
@@ -277,22 +287,20 @@ class ControlBank:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
 
-    def _speed_loops_floats(self, dt: float, xt: FloatArray, yt: FloatArray, v_t: Any,
-                            w_t: Any, v: FloatArray, w: FloatArray
-                            ) -> tuple[FloatArray, FloatArray]:
-        """The hold, both speed loops and the limits of the array path below, on Python
-        floats robot by robot (N <= SCALAR_MAX): bitwise the same force and torque."""
-        vt = v_t if type(v_t) is list else np.asarray(v_t, dtype=np.float64).tolist()
-        wt = w_t if type(w_t) is list else np.asarray(w_t, dtype=np.float64).tolist()
+    def close_loops(self, dt: float, xt: FloatArray, yt: FloatArray, vt: list[float],
+                    wt: list[float], v: list[float], w: list[float]
+                    ) -> tuple[FloatArray, FloatArray]:
+        """The hold, both speed loops and the limits of the array path of :meth:`control`,
+        on Python floats robot by robot (N <= SCALAR_MAX): bitwise the same force (N) and
+        torque (N m) from the targets ``xt``, ``yt`` (m), speed targets ``vt``, ``wt``
+        (m/s, rad/s) and measured speeds ``v``, ``w``."""
         path = self.path
         if not path.all_active:
             active = path.active.tolist()
             vt = [a if on else 0.0 for a, on in zip(vt, active, strict=True)]
             wt = [a if on else 0.0 for a, on in zip(wt, active, strict=True)]
-        force = self.linear.evaluate_floats(
-            dt, [a - b for a, b in zip(vt, v.tolist(), strict=True)])
-        torque = self.angular.evaluate_floats(
-            dt, [a - b for a, b in zip(wt, w.tolist(), strict=True)])
+        force = self.linear.evaluate_floats(dt, [a - b for a, b in zip(vt, v, strict=True)])
+        torque = self.angular.evaluate_floats(dt, [a - b for a, b in zip(wt, w, strict=True)])
         if self._limit_force:
             force = [fmin(fmax(f, -m), m) for f, m in zip(force, self._max_force, strict=True)]
         if self._limit_torque:

@@ -16,6 +16,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
+Floats = FloatArray | list[float]
+"""Per-robot values (N,): an array, or a list of floats (the small-N paths)."""
 
 CHUNK_STEPS = 256
 """Steps buffered before the metrics are brought up to date."""
@@ -64,16 +66,17 @@ class MetricsTally:
             self._rows[0, 1] = y
         self._count = 0
 
-    def add(self, x: FloatArray, y: FloatArray, target_x: FloatArray, target_y: FloatArray,
-            v: FloatArray) -> None:
+    def add(self, x: Floats, y: Floats, target_x: Floats, target_y: Floats, v: Floats) -> None:
         """Count one step: positions (m), the controllers' targets (m) and heading speeds
-        (m/s) after it, arrays (N,). Up to :data:`BUFFER_MAX_ROBOTS` robots they are copied;
-        above, ``x`` and ``y`` are kept until the next step, so they must be fresh arrays
-        each step (the worlds' state arrays are)."""
+        (m/s) after it, arrays or lists (N,). Up to :data:`BUFFER_MAX_ROBOTS` robots they
+        are copied; above, ``x`` and ``y`` are kept until the next step, so they must be
+        fresh arrays each step (the worlds' state arrays are)."""
         if not self._buffered:
             px, py = self._prev
-            fold(self._metrics, px, py, x, y, target_x, target_y, v)
-            self._prev = (x, y)
+            xs, ys = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+            fold(self._metrics, px, py, xs, ys, np.asarray(target_x, dtype=np.float64),
+                 np.asarray(target_y, dtype=np.float64), np.asarray(v, dtype=np.float64))
+            self._prev = (xs, ys)
             return
         k = self._count + 1
         row = self._rows[k]

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import Path2D
+from robotarena.control import SCALAR_MAX, Path2D
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
@@ -40,8 +40,8 @@ from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
 FloatArray = NDArray[np.float64]
 
 MODELS = ("engine", "analytic")
-SMALL_FLEET = 8
-"""Up to this many robots the divergence screen runs on Python floats."""
+SMALL_FLEET = SCALAR_MAX
+"""Up to this many robots the divergence screen and the metrics read the world's floats."""
 
 
 @dataclass
@@ -208,6 +208,10 @@ class Simulation:
         """Accumulate path length, tracking error and peak speed from the new state (the
         arithmetic runs a chunk of steps at a time: see :class:`MetricsTally`)."""
         world = self.world
+        if self.n <= SMALL_FLEET:  # the floats, not the state arrays (made only when read)
+            x, y, _, v, _ = world.floats()
+            self._tally.add(x, y, self.bank.target_x, self.bank.target_y, v)
+            return
         self._tally.add(world.x, world.y, self.bank.target_x, self.bank.target_y, world.v)
 
     def contact_phase(self) -> ContactChange:
@@ -229,9 +233,9 @@ class Simulation:
         When it returns a message, :attr:`diverged_index` is that robot's index.
         """
         world = self.world
-        x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
-        if self._all_sound(x, y, th, v, w):
+        if self._all_sound():
             return None
+        x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
         total = x + y + th + v + w
         width, height = self.size
         r = self.radius
@@ -248,22 +252,22 @@ class Simulation:
             what = f"left the arena at ({x[index]:.4g}, {y[index]:.4g}) m"
         return f"robot {name!r}: {what} at step {self.steps} (t = {self.t:.6g} s)"
 
-    def _all_sound(self, x: FloatArray, y: FloatArray, th: FloatArray, v: FloatArray,
-                   w: FloatArray) -> bool:
+    def _all_sound(self) -> bool:
         """True when every robot is surely finite and inside (robot i is inside while
         -r_i <= x_i <= width + r_i, likewise y; these bounds use the smallest radius);
         False sends :meth:`divergence` to its robot-by-robot check."""
         low, high_x, high_y = self._inside
         if self.n == 0:
             return True
+        world = self.world
         if self.n > SMALL_FLEET:  # NaN fails every comparison
+            x, y, th, v, w = world.x, world.y, world.theta, world.v, world.w
             return bool(x.min() >= low and x.max() <= high_x and y.min() >= low
                         and y.max() <= high_y and math.isfinite(th.sum() + v.sum() + w.sum()))
         # a few robots: Python floats beat numpy's reductions (about 1.5 us a call); the
         # sum is finite only if every value is, and then min and max are well defined
-        xs, ys = x.tolist(), y.tolist()
-        if not math.isfinite(sum(xs) + sum(ys) + sum(th.tolist()) + sum(v.tolist())
-                             + sum(w.tolist())):
+        xs, ys, ths, vs, ws = world.floats()
+        if not math.isfinite(sum(xs) + sum(ys) + sum(ths) + sum(vs) + sum(ws)):
             return False
         return low <= min(xs) and max(xs) <= high_x and low <= min(ys) and max(ys) <= high_y
 
