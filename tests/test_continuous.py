@@ -136,3 +136,19 @@ def test_bad_input_is_refused(kwargs: dict[str, object], match: str) -> None:
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         integrate_zoh(**args)  # type: ignore[arg-type]
+
+
+def test_speed_recurrence_rounds_as_a_first_order_lfilter() -> None:
+    # the recurrence replaced scipy.signal.lfilter (an import of 0.4 s): same numbers, bitwise
+    from scipy.signal import lfilter
+
+    rng = np.random.default_rng(7)
+    decay = rng.uniform(0.5, 1.0, size=3)
+    start = rng.normal(size=3)
+    drive = rng.normal(size=(2000, 3)) * np.array([1e-6, 1.0, 30.0])
+    out = continuous._recurrence(decay, drive, start)
+    assert out.shape == (2001, 3)
+    assert np.array_equal(out[0], start)
+    for j in range(3):
+        ref, _ = lfilter([1.0], [1.0, -decay[j]], drive[:, j], zi=[decay[j] * start[j]])
+        assert np.array_equal(out[1:, j], ref)

@@ -35,11 +35,12 @@ Cost (measured, one robot): 20 000 intervals (5 s at ``dt = 2.5e-4``) take about
 from __future__ import annotations
 
 import math
+from functools import partial
+from itertools import accumulate
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
-from scipy.signal import lfilter
 
 from robotarena.robots.cart2d import CartState
 
@@ -115,13 +116,19 @@ def _check(dt: float, mass: FloatArray, b: FloatArray, beta: FloatArray, Iz: Flo
             raise ValueError(f"{name} must be finite and {need}, got {arr[bad][0]!r}")
 
 
+def _decayed(a: float, y: float, d: float) -> float:
+    """One step of :func:`_recurrence`: ``d + a y``."""
+    return d + a * y
+
+
 def _recurrence(decay: FloatArray, drive: FloatArray, start: FloatArray) -> FloatArray:
     """``y_{k+1} = decay y_k + drive_k`` for each column; returns y_0..y_K, shape (K+1, N)."""
     k, n = drive.shape
     out = np.empty((k + 1, n))
-    out[0] = start
-    for j in range(n):
-        out[1:, j], _ = lfilter([1.0], [1.0, -decay[j]], drive[:, j], zi=[decay[j] * start[j]])
+    for j, (a, y0) in enumerate(zip(decay.tolist(), start.tolist(), strict=True)):
+        # the rounding of scipy.signal.lfilter([1], [1, -a], ...) (tested), without the
+        # 0.4 s that importing scipy.signal costs every compare
+        out[:, j] = list(accumulate(drive[:, j].tolist(), partial(_decayed, a), initial=y0))
     return out
 
 
