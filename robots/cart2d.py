@@ -90,26 +90,26 @@ def cart2d_step(
         t = np.asarray(torque, dtype=np.float64)
         return CartState(*cart2d_update(*state, f, t, dt, mass, b, beta, Iz))
     params = list(zip(*(per_robot_floats(a, n) for a in (mass, b, beta, Iz)), strict=True))
-    return cart2d_step_floats([per_robot_floats(a, n) for a in state],
-                              per_robot_floats(force, n), per_robot_floats(torque, n), dt,
-                              params)[0]
+    return CartState(*np.array(cart2d_step_floats([per_robot_floats(a, n) for a in state],
+                                                  per_robot_floats(force, n),
+                                                  per_robot_floats(torque, n), dt, params)))
 
 
 def cart2d_step_floats(state: Sequence[list[float]], force: list[float], torque: list[float],
                        dt: float, params: Sequence[tuple[float, float, float, float]]
-                       ) -> tuple[CartState, list[list[float]]]:
+                       ) -> list[list[float]]:
     """:func:`cart2d_step` on Python floats, robot by robot (N <= :data:`SCALAR_MAX`).
 
     ``state`` holds the lists x, y, theta, v, w (m, m, rad, m/s, rad/s), ``force`` (N) and
     ``torque`` (N m) one float per robot, ``params`` each robot's ``(M, b, beta, Iz)``.
-    Returns the new state as arrays and as the same five lists (the next call's input).
+    Returns the new state as the same five lists (the next call's input).
     """
     out: list[float] = []
     cos, sin = math.cos, math.sin
     for x, y, theta, v, w, fi, ti, (m, bi, be, iz) in zip(*state, force, torque, params,
                                                            strict=True):
         out += cart2d_update(x, y, theta, v, w, fi, ti, dt, m, bi, be, iz, cos, sin)
-    return CartState(*np.array(out).reshape(-1, 5).T), [out[k::5] for k in range(5)]
+    return [out[k::5] for k in range(5)]
 
 
 def per_robot_floats(values: ArrayLike, n: int) -> list[float]:

@@ -274,17 +274,30 @@ class AnalyticWorld:
         self.beta = np.array([s.angular_friction for s in specs])
         self.moment = np.array([s.moment for s in specs])
         zeros = np.zeros(self.n)
-        self.state = CartState(pose[:, 0].copy(), pose[:, 1].copy(), pose[:, 2].copy(),
-                               zeros.copy(), zeros.copy())
         self.contacts = Contacts.empty()
         self.lateral_speed = zeros.copy()
-        # up to SCALAR_MAX robots: each robot's (M, b, beta, Iz) and the state as lists,
-        # kept from step to step (for the state object they were taken from: a new state
-        # is re-read; the state arrays are not to be written in place)
+        # up to SCALAR_MAX robots: each robot's (M, b, beta, Iz), and the state kept as
+        # lists from step to step, its arrays made only when read (the state arrays are
+        # not to be written in place; assigning ``state`` replaces both)
         self._params = list(zip(self.mass.tolist(), self.b.tolist(), self.beta.tolist(),
                                 self.moment.tolist(), strict=True))
-        self._lists: list[list[float]] = []
-        self._lists_of: CartState | None = None
+        self._lists: list[list[float]] | None = None
+        self._state: CartState | None = None
+        self.state = CartState(pose[:, 0].copy(), pose[:, 1].copy(), pose[:, 2].copy(),
+                               zeros.copy(), zeros.copy())
+
+    @property
+    def state(self) -> CartState:
+        """x, y (m), theta (rad), v (m/s), w (rad/s) of every robot, arrays (N,)."""
+        state = self._state
+        if state is None:
+            assert self._lists is not None
+            state = self._state = CartState(*np.array(self._lists))
+        return state
+
+    @state.setter
+    def state(self, value: CartState) -> None:
+        self._state, self._lists = value, None
 
     @property
     def x(self) -> FloatArray:
@@ -314,10 +327,10 @@ class AnalyticWorld:
     def floats(self) -> tuple[list[float], list[float], list[float], list[float], list[float]]:
         """``x``, ``y`` (m), ``theta`` (rad), ``v`` (m/s), ``w`` (rad/s) as lists of floats,
         one per robot (as :meth:`Arena.floats`)."""
-        if self._lists_of is not self.state:
-            self._lists = [a.tolist() for a in self.state]
-            self._lists_of = self.state
-        x, y, theta, v, w = self._lists
+        lists = self._lists
+        if lists is None:
+            lists = self._lists = [a.tolist() for a in self.state]
+        x, y, theta, v, w = lists
         return x, y, theta, v, w
 
     def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
@@ -330,10 +343,9 @@ class AnalyticWorld:
             self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b,
                                      self.beta, self.moment)
             return
-        self.state, self._lists = cart2d_step_floats(
-            list(self.floats()), per_robot_floats(force, n), per_robot_floats(torque, n), dt,
-            self._params)
-        self._lists_of = self.state
+        self._lists = cart2d_step_floats(list(self.floats()), per_robot_floats(force, n),
+                                         per_robot_floats(torque, n), dt, self._params)
+        self._state = None
 
     def contact_changes(self) -> ContactEvents:
         """Nothing ever touches in the analytic world."""
