@@ -65,6 +65,7 @@ class MetricsTally:
             self._rows[0, 0] = x
             self._rows[0, 1] = y
         self._count = 0
+        self._pending: list[float] = []  # the buffered steps' values, in row order
 
     def add(self, x: Floats, y: Floats, target_x: Floats, target_y: Floats, v: Floats) -> None:
         """Count one step: positions (m), the controllers' targets (m) and heading speeds
@@ -78,15 +79,15 @@ class MetricsTally:
                  np.asarray(target_y, dtype=np.float64), np.asarray(v, dtype=np.float64))
             self._prev = (xs, ys)
             return
-        k = self._count + 1
-        row = self._rows[k]
-        row[0] = x
-        row[1] = y
-        row[2] = target_x
-        row[3] = target_y
-        row[4] = v
-        self._count = k
-        if k == self._chunk:
+        # as Python floats until the flush: one conversion per chunk, not five per step
+        pending = self._pending
+        pending += x if isinstance(x, list) else x.tolist()
+        pending += y if isinstance(y, list) else y.tolist()
+        pending += target_x if isinstance(target_x, list) else target_x.tolist()
+        pending += target_y if isinstance(target_y, list) else target_y.tolist()
+        pending += v if isinstance(v, list) else v.tolist()
+        self._count += 1
+        if self._count == self._chunk:
             self.flush()
 
     @property
@@ -101,6 +102,8 @@ class MetricsTally:
         if k == 0:
             return
         rows = self._rows[:k + 1]
+        rows[1:] = np.array(self._pending).reshape(k, 5, -1)
+        self._pending = []
         fold(self._metrics, rows[:-1, 0], rows[:-1, 1], rows[1:, 0], rows[1:, 1], rows[1:, 2],
              rows[1:, 3], rows[1:, 4])
         self._rows[0, :2] = rows[k, :2]
