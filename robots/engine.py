@@ -24,7 +24,7 @@ never stepped: a joint may join bodies of two spaces, the rails need no integrat
 (their heading is set before every step), and so the robot space's batch read and
 force write cover the N robots only, while one batch write sets the N rail headings.
 State moves through ``pymunk.batch`` in one read and two writes per step (a lone robot's
-writes go to its bodies: :data:`DIRECT_WRITE_MAX`).
+state is read from and written to its bodies: :data:`DIRECT_WRITE_MAX`).
 Units SI, world frame (x right, y up), theta counter-clockwise from +x.
 """
 
@@ -54,9 +54,10 @@ _RAIL_WRITE = batch.BodyFields.ANGLE
 _READ_STRIDE = 6   # angle, x, y, vx, vy, w
 _WRITE_STRIDE = 3  # fx, fy, torque
 DIRECT_WRITE_MAX = 1
-"""Up to this many robots force, torque and rail heading are set on the bodies, not by the
-two batch writes (N = 1: 2.4 against 3.8 us; from N = 2 the batch wins; reads stay batched:
-one body's attributes cost as much as the batch read)."""
+"""Up to this many robots force, torque and rail heading are set on the bodies (through
+the property setters), not by the two batch writes (N = 1: 2.4 against 3.8 us; from N = 2
+the batch wins). A lone robot's state is also read from its body's attributes (5 against
+8 us for the batch read, measured inside a run's step)."""
 
 
 # the property setters themselves: pymunk's bodies route ``body.x = ...`` through a
@@ -112,6 +113,13 @@ def drive(theta: Any, vx: Any, vy: Any, w: Any, v: Any, force: Any, torque: Any,
     w1 = w * k.ang_keep + torque * dt / k.moment
     f_long = (v1 - heading_speed(vx, vy, c1, s1)) * k.mass_dt
     return th1, c1, s1, f_long * c1, f_long * s1, k.moment_dt * (w1 - w)
+
+
+def _one(value: ArrayLike) -> float:
+    """The float of a one-robot input (an array of one value, or a number)."""
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        return float(value.item())  # ValueError unless it holds exactly one value
+    return float(_per_robot(value, 1)[0])
 
 
 def _per_robot(values: ArrayLike, n: int) -> FloatArray:
@@ -219,8 +227,18 @@ class EngineCylinders:
     def refresh(self) -> None:
         """Read the state of every robot from the engine into the state arrays.
 
-        One batch read; the state arrays are fresh each call (earlier ones stay valid).
+        One batch read (a lone robot: its body's attributes, which cost less); the state
+        arrays are fresh each call (earlier ones stay valid).
         """
+        if self.n == 1:  # a lone robot's attributes cost less than the batch read
+            body = self.bodies[0]
+            th = body.angle
+            (x, y), (vx, vy) = body.position, body.velocity
+            c, s = math.cos(th), math.sin(th)
+            self._values = [th, x, y, vx, vy, body.angular_velocity, c, s,
+                            heading_speed(vx, vy, c, s)]
+            self._state = None
+            return
         buf = self._buf
         buf.clear()
         batch.get_space_bodies(self.space, _READ, buf)
@@ -363,6 +381,9 @@ class EngineCylinders:
             external_force: optional extra world-frame force (N, 2) in N (a push).
         """
         n = self.n
+        if n == 1 and external_force is None:
+            self._apply_one(dt, force, torque)
+            return
         f = _per_robot(force, n)
         t = _per_robot(torque, n)
         ext = (None if external_force is None
@@ -393,6 +414,17 @@ class EngineCylinders:
         if ext is not None:
             out[:n, 0] += ext[:, 0]
             out[:n, 1] += ext[:, 1]
+
+    def _apply_one(self, dt: float, force: ArrayLike, torque: ArrayLike) -> None:
+        """:meth:`_apply_scalar` for a lone robot without a push, onto its bodies."""
+        if dt != self._factors_dt:
+            self._speed_factors(dt)
+        th, _, _, vx, vy, w, _, _, v = self._values
+        th1, _, _, fx, fy, torque_z = drive(th, vx, vy, w, v, _one(force), _one(torque), dt,
+                                            self._robot_factors[0], math.cos, math.sin)
+        _set_force(self.bodies[0], (fx, fy))
+        _set_torque(self.bodies[0], torque_z)
+        _set_angle(self.rails[0], th1)
 
     def _apply_scalar(self, dt: float, force: list[float], torque: list[float],
                       ext: list[list[float]] | None) -> None:
