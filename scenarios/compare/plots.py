@@ -22,6 +22,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 from robotarena.scenarios.compare.crosscheck import COMPARISONS, CompareResult, DtRun  # noqa: E402
 
@@ -111,7 +112,11 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
             ax.semilogy(t, drawn, lw=1, label=f"dt = {run.dt:g} s")
         ax.set_title(_TITLES[key], fontsize=10)
         ax.set_ylabel("position error (m)")
-        ax.grid(True, which="both", alpha=0.3)
+        # errors span many decades: a labelled tick every few of them and no minor ticks
+        # (matplotlib's default places and measures hundreds, most of the figure's time)
+        ax.yaxis.set_major_locator(LogLocator(numticks=7))
+        ax.yaxis.set_minor_locator(NullLocator())
+        ax.grid(True, which="major", alpha=0.3)
         ax.legend(fontsize=7)
     for ax in axes[-1]:
         ax.set_xlabel("t (s)")
