@@ -32,7 +32,6 @@ from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from functools import partial
-from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 import numpy as np
@@ -44,8 +43,8 @@ from robotarena.scenarios.compare.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
-from robotarena.scenarios.run.runner import versions as run_versions
 from robotarena.scenarios.run.simulation import Simulation, build_world
+from robotarena.scenarios.run.versions import versions as run_versions
 
 FloatArray = NDArray[np.float64]
 
@@ -253,12 +252,7 @@ def run_dt(scenario: Any, dt: float) -> DtRun:
 
 def versions() -> dict[str, str]:
     """Versions of the pieces that decide the numbers (the run's, plus scipy)."""
-    out = run_versions()
-    try:
-        out["scipy"] = version("scipy")
-    except PackageNotFoundError:
-        out["scipy"] = "unknown"
-    return out
+    return run_versions("scipy")
 
 
 def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,

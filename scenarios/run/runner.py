@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 import os
-import platform
 import shutil
 import sys
 import time
@@ -37,6 +36,7 @@ from robotarena.scenarios.run.outdir import (
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
 from robotarena.scenarios.run.simulation import MODELS, Simulation
+from robotarena.scenarios.run.versions import versions
 from robotarena.world import partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
@@ -60,19 +60,6 @@ class RunResult:
     message: str = ""
     stale: list[Path] = field(default_factory=list)
     """``.partial`` folders beside ``run_dir`` left by runs whose process is gone."""
-
-
-def versions() -> dict[str, str]:
-    """Versions of the pieces that decide a run's numbers."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    out = {"python": platform.python_version()}
-    for dist in ("robotarena", "pymunk", "numpy", "pyarrow"):
-        try:
-            out[dist] = version(dist)
-        except PackageNotFoundError:
-            out[dist] = "unknown"
-    return out
 
 
 class Progress:
