@@ -89,7 +89,8 @@ class SteadyLane:
         self._best, self._timer = path._best.tolist(), path._timer.tolist()
         self._p, self._v = vr._p.tolist(), vr._v.tolist()
         self._distance = vr.distance.tolist()
-        self._segments = self.line.segments()
+        self._segments = [(inv, (xe, ye), (dx, dy))
+                          for inv, xe, ye, dx, dy in self.line.segments()]
         self._goal = list(zip(path._gx.tolist(), path._gy.tolist(), strict=True))
         self._active = path.active.tolist()
         self._all_active = path.all_active
@@ -121,8 +122,15 @@ class SteadyLane:
         world = bank.observations.world
         x, y, theta, v, w = world.floats()
         threshold, progress_distance, stall_timeout = self._path_params
+        accel_dt, v_max, two_decel = self._vr_params
         best, timer, active = self._best[:], self._timer[:], self._active
-        for i, (gx, gy) in enumerate(self._goal):
+        p, v_old, distance = self._p, self._v, self._distance
+        n = self.n
+        p_new, v_out, capped, brake, v_new = [0.0] * n, [0.0] * n, [0.0] * n, [0.0] * n, [0.0] * n
+        xt, yt, dx, dy = [0.0] * n, [0.0] * n, [0.0] * n, [0.0] * n
+        for i, ((gx, gy), (inv, end, delta)) in enumerate(zip(self._goal, self._segments,
+                                                               strict=True)):
+            # arrival and progress (Path2D), before anything is kept
             dist, reached, progress, timer[i] = progress_law(
                 x[i] - gx, y[i] - gy, best[i], timer[i], dt, threshold[i],
                 progress_distance[i], math.sqrt)
@@ -131,34 +139,28 @@ class SteadyLane:
             if (reached or timer[i] >= stall_timeout[i]) and active[i]:
                 self.unload()
                 return None
-        self._best, self._timer = best, timer
-        # the segment motion (StraightLine2DMotion.evaluate_floats)
-        accel_dt, v_max, two_decel = self._vr_params
-        p, v_old, distance = self._p, self._v, self._distance
-        p_new, v_out, capped, brake, v_new = p[:], p[:], p[:], p[:], p[:]
-        xt, yt = p[:], p[:]
-        for i, (inv, xe, ye, dx, dy) in enumerate(self._segments):
+            # the segment motion (StraightLine2DMotion.evaluate_floats)
             d = distance[i]
             p_new[i], v_out[i], capped[i], brake[i], v_new[i] = profile_law(
                 p[i], v_old[i], d, accel_dt[i], v_max[i], two_decel[i], dt, math.sqrt, fmin)
-            xt[i], yt[i] = line_target(d, p_new[i], inv, (xe, ye), (dx, dy))
+            xt[i], yt[i] = target_i = line_target(d, p_new[i], inv, end, delta)
+            dx[i], dy[i] = target_i[0] - x[i], target_i[1] - y[i]
+        self._best, self._timer = best, timer
         self._p, self._v, self._pending = p_new, v_out, (v_old, capped, brake, v_new)
         self._stepped = True
         target = np.array((xt, yt))
         self.line.target_rows = target
         path.reached = path.newly_completed = path.newly_stalled = path._no_flags
         path.any_reached = path.any_stalled = False
-        return self._loops(dt, target, xt, yt, x, y, theta, v, w)
+        return self._loops(target, dx, dy, theta, v, w)
 
-    def _loops(self, dt: float, target: FloatArray, xt: list[float], yt: list[float],
-               x: list[float], y: list[float], theta: list[float], v: list[float],
-               w: list[float]) -> tuple[FloatArray, FloatArray]:
-        """The polar controller (Polar2DController.evaluate_floats), the hold of done
-        robots and the speed loops with the limits (ControlBank.close_loops), robot by
-        robot; the four PIDSat loops' state stays in the lane's lists until unload."""
+    def _loops(self, target: FloatArray, dx: list[float], dy: list[float], theta: list[float],
+               v: list[float], w: list[float]) -> tuple[FloatArray, FloatArray]:
+        """The polar controller (Polar2DController.evaluate_floats) on the offsets ``dx``,
+        ``dy`` (m) to the targets ``target``, the hold of done robots and the speed loops
+        with the limits (ControlBank.close_loops), robot by robot; the four PIDSat loops'
+        state stays in the lane's lists until unload."""
         bank = self.bank
-        dx = [a - b for a, b in zip(xt, x, strict=True)]
-        dy = [a - b for a, b in zip(yt, y, strict=True)]
         bearing = np.arctan2(dy, dx).tolist()
         (i_d, i_h, i_v, i_w), (p_d, p_h, p_v, p_w) = self._integral, self._prev
         (u_d, u_h, u_v, u_w), (r_d, r_h, r_v, r_w) = self._unsat, self._raw
