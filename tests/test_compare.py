@@ -233,6 +233,21 @@ def test_worker_processes_give_the_serial_result() -> None:
         assert np.array_equal(a.force, b.force) and np.array_equal(a.torque, b.torque)
 
 
+def test_plots_drawn_in_worker_processes_are_the_serial_ones(tmp_path: Path) -> None:
+    from robotarena.scenarios.compare.plots import write_plots
+
+    result = compare_scenario(load_scenario("seed_trajectory", ["duration=0.5"]),
+                              [2e-3, 1e-3], workers=1)
+    (tmp_path / "serial").mkdir()
+    (tmp_path / "parallel").mkdir()
+    serial = write_plots(result, tmp_path / "serial", workers=1)
+    parallel = write_plots(result, tmp_path / "parallel", workers=2)
+    assert [p.name for p in serial] == [p.name for p in parallel] == [
+        "paths.png", "error_vs_time.png", "convergence.png"]
+    for a, b in zip(serial, parallel, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+
+
 def test_ctrl_c_stops_the_workers_and_writes_nothing(tmp_path: Path) -> None:
     out = tmp_path / "interrupted-compare"
     entry = "from robotarena.scenarios.cli.main import main; main()"

@@ -71,8 +71,8 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"dt = {run.dt:g} s: {run.steps} steps done", err=True)
 
         start = time.perf_counter()
-        result = compare_scenario(loaded, dts, on_dt=progress,
-                                  workers=workers if workers is not None else available_cores())
+        n_workers = workers if workers is not None else available_cores()
+        result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers)
         from robotarena.scenarios.compare.plots import write_plots
         from robotarena.scenarios.compare.report import write_compare_report
 
@@ -80,7 +80,7 @@ def register(app: typer.Typer) -> None:
         try:
             (tmp / "compare.json").write_text(json.dumps(result.report, indent=2) + "\n",
                                               encoding="utf-8")
-            written = [tmp / "compare.json", *write_plots(result, tmp)]
+            written = [tmp / "compare.json", *write_plots(result, tmp, n_workers)]
             written.append(write_compare_report(tmp))
             finish_out_dir(tmp, target, force)
         except UserError:

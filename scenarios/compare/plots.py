@@ -13,6 +13,8 @@
 from __future__ import annotations
 
 import math
+from concurrent.futures import Future
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -178,11 +180,31 @@ def plot_convergence(result: CompareResult, path: Path) -> None:
     plt.close(fig)
 
 
-def write_plots(result: CompareResult, out_dir: Path) -> list[Path]:
-    """Write the three PNGs into ``out_dir``; returns their paths."""
-    targets = [(plot_paths, out_dir / "paths.png"),
-               (plot_error_vs_time, out_dir / "error_vs_time.png"),
-               (plot_convergence, out_dir / "convergence.png")]
-    for plot, target in targets:
-        plot(result, target)
-    return [target for _, target in targets]
+PLOTS = {"paths.png": "plot_paths", "error_vs_time.png": "plot_error_vs_time",
+         "convergence.png": "plot_convergence"}
+"""Each PNG and the function that draws it."""
+
+
+def _draw(result: CompareResult, out_dir: Path, name: str) -> Path:
+    """Draw one PNG of :data:`PLOTS` into ``out_dir``; its path."""
+    target = out_dir / name
+    globals()[PLOTS[name]](result, target)
+    return target
+
+
+def write_plots(result: CompareResult, out_dir: Path, workers: int = 1) -> list[Path]:
+    """Write the three PNGs into ``out_dir``; returns their paths. With ``workers`` > 1
+    they are drawn in that many worker processes at once (each figure is the same)."""
+    names = list(PLOTS)
+    if workers <= 1:
+        return [_draw(result, out_dir, name) for name in names]
+    from robotarena.scenarios.run.pool import run_tasks
+
+    def done(name: str, fut: Future[Path]) -> None:
+        fut.result()  # a failed figure raises here
+
+    # the longest figure first, so two workers finish together
+    order = ["error_vs_time.png", "convergence.png", "paths.png"]
+    if run_tasks(partial(_draw, result, out_dir), order, min(workers, len(order)), done):
+        raise KeyboardInterrupt
+    return [out_dir / name for name in names]
