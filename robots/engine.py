@@ -128,6 +128,25 @@ def _per_robot(values: ArrayLike, n: int) -> FloatArray:
     return array if array.shape == (n,) else np.broadcast_to(array, (n,))
 
 
+STATE_ROWS = ("theta", "x", "y", "vx", "vy", "w", "cos_theta", "sin_theta", "heading_speed")
+"""The state arrays of :class:`EngineCylinders`, in the order of their rows."""
+
+
+class _StateRow:
+    """One state array of the scalar path, made (with the others) from the floats when first
+    read after a refresh. A non-data descriptor: on the array path ``refresh`` sets plain
+    instance attributes of the same names, which take precedence at no cost."""
+
+    def __init__(self, index: int, doc: str) -> None:
+        self.index = index
+        self.__doc__ = doc
+
+    def __get__(self, obj: EngineCylinders | None, owner: type | None = None) -> FloatArray:
+        if obj is None:
+            return self  # type: ignore[return-value]  # the class attribute (docs)
+        return obj._arrays()[self.index]
+
+
 class EngineCylinders:
     """N robots as pymunk cylinders in an existing space.
 
@@ -249,7 +268,9 @@ class EngineCylinders:
             self._refresh_scalar(self._unpack.unpack_from(raw))
         else:
             values = np.frombuffer(raw, dtype=np.float64)
-            self._state = tuple(self._refresh_arrays(values[: self.n * _READ_STRIDE]))
+            # plain attributes on the array path: they shadow the _StateRow descriptors
+            self.__dict__.update(zip(STATE_ROWS, self._refresh_arrays(
+                values[: self.n * _READ_STRIDE]), strict=True))
 
     def _refresh_scalar(self, values: Sequence[float]) -> None:
         """The state as floats (9 per robot) from the read values (6 per robot), robot by
@@ -261,6 +282,16 @@ class EngineCylinders:
             out += (th, x, y, vx, vy, w, c, s, heading_speed(vx, vy, c, s))
         self._values = out
         self._state = None
+
+    theta = _StateRow(0, "Heading, rad, (N,).")
+    x = _StateRow(1, "x, m, (N,).")
+    y = _StateRow(2, "y, m, (N,).")
+    vx = _StateRow(3, "Velocity along x, m/s, (N,).")
+    vy = _StateRow(4, "Velocity along y, m/s, (N,).")
+    w = _StateRow(5, "Turn rate, rad/s, (N,).")
+    cos_theta = _StateRow(6, "cos(theta), (N,).")
+    sin_theta = _StateRow(7, "sin(theta), (N,).")
+    heading_speed = _StateRow(8, "Speed along the heading, m/s (the slides' v), (N,).")
 
     def _arrays(self) -> tuple[FloatArray, ...]:
         """The 9 state arrays (N,) of the last refresh (made once from the floats)."""
@@ -277,46 +308,6 @@ class EngineCylinders:
                     self.heading_speed.tolist(), self.w.tolist())
         values = self._values
         return values[1::9], values[2::9], values[0::9], values[8::9], values[5::9]
-
-    @property
-    def theta(self) -> FloatArray:
-        """Heading, rad, (N,)."""
-        return self._arrays()[0]
-
-    @property
-    def x(self) -> FloatArray:
-        """x, m, (N,)."""
-        return self._arrays()[1]
-
-    @property
-    def y(self) -> FloatArray:
-        """y, m, (N,)."""
-        return self._arrays()[2]
-
-    @property
-    def vx(self) -> FloatArray:
-        """Velocity along x, m/s, (N,)."""
-        return self._arrays()[3]
-
-    @property
-    def vy(self) -> FloatArray:
-        """Velocity along y, m/s, (N,)."""
-        return self._arrays()[4]
-
-    @property
-    def w(self) -> FloatArray:
-        """Turn rate, rad/s, (N,)."""
-        return self._arrays()[5]
-
-    @property
-    def cos_theta(self) -> FloatArray:
-        """cos(theta), (N,)."""
-        return self._arrays()[6]
-
-    @property
-    def sin_theta(self) -> FloatArray:
-        """sin(theta), (N,)."""
-        return self._arrays()[7]
 
     def _refresh_arrays(self, raw: FloatArray) -> FloatArray:
         """The state rows (9, N) from the read values, as arrays of all robots."""
@@ -336,11 +327,6 @@ class EngineCylinders:
         self._trig_ahead = None
         state[8] = heading_speed(vx, vy, state[6], state[7])
         return state
-
-    @property
-    def heading_speed(self) -> FloatArray:
-        """Speed along the heading, m/s (the slides' v)."""
-        return self._arrays()[8]
 
     @property
     def lateral_speed(self) -> FloatArray:

@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control import SCALAR_MAX
+
 FloatArray = NDArray[np.float64]
 Floats = FloatArray | list[float]
 """Per-robot values (N,): an array, or a list of floats (the small-N paths)."""
@@ -65,7 +67,8 @@ class MetricsTally:
             self._rows[0, 0] = x
             self._rows[0, 1] = y
         self._count = 0
-        self._pending: list[float] = []  # the buffered steps' values, in row order
+        self._floats = n <= SCALAR_MAX
+        self._pending: list[float] = []  # those steps' values as floats, in row order
 
     def add(self, x: Floats, y: Floats, target_x: Floats, target_y: Floats, v: Floats) -> None:
         """Count one step: positions (m), the controllers' targets (m) and heading speeds
@@ -74,12 +77,24 @@ class MetricsTally:
         fresh arrays each step (the worlds' state arrays are)."""
         if not self._buffered:
             px, py = self._prev
-            xs, ys = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-            fold(self._metrics, px, py, xs, ys, np.asarray(target_x, dtype=np.float64),
-                 np.asarray(target_y, dtype=np.float64), np.asarray(v, dtype=np.float64))
+            xs, ys = _array(x), _array(y)
+            fold(self._metrics, px, py, xs, ys, _array(target_x), _array(target_y), _array(v))
             self._prev = (xs, ys)
             return
-        # as Python floats until the flush: one conversion per chunk, not five per step
+        if not self._floats:
+            k = self._count + 1
+            row = self._rows[k]
+            row[0] = x
+            row[1] = y
+            row[2] = target_x
+            row[3] = target_y
+            row[4] = v
+            self._count = k
+            if k == self._chunk:
+                self.flush()
+            return
+        # a few robots: as Python floats until the flush, one conversion per chunk (five
+        # row assignments a step cost more there; from about ten robots they cost less)
         pending = self._pending
         pending += x if isinstance(x, list) else x.tolist()
         pending += y if isinstance(y, list) else y.tolist()
@@ -102,12 +117,18 @@ class MetricsTally:
         if k == 0:
             return
         rows = self._rows[:k + 1]
-        rows[1:] = np.array(self._pending).reshape(k, 5, -1)
-        self._pending = []
+        if self._floats:
+            rows[1:] = np.array(self._pending).reshape(k, 5, -1)
+            self._pending = []
         fold(self._metrics, rows[:-1, 0], rows[:-1, 1], rows[1:, 0], rows[1:, 1], rows[1:, 2],
              rows[1:, 3], rows[1:, 4])
         self._rows[0, :2] = rows[k, :2]
         self._count = 0
+
+
+def _array(values: Floats) -> FloatArray:
+    """``values`` as an array (N,) (arrays as they are)."""
+    return values if isinstance(values, np.ndarray) else np.asarray(values, dtype=np.float64)
 
 
 def fold(m: Metrics, px: FloatArray, py: FloatArray, x: FloatArray, y: FloatArray,
