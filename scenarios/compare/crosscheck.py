@@ -133,12 +133,41 @@ def _poses(rows: FloatArray) -> Poses:
     return Poses(rows[:, :, 0].copy(), rows[:, :, 1].copy(), rows[:, :, 2].copy())
 
 
-def _snapshot(rows: FloatArray, k: int, world: Any) -> None:
-    x, y, theta, _, _ = world.floats() if world.n <= SCALAR_MAX else (
-        world.x, world.y, world.theta, None, None)
-    rows[k, :, 0] = x
-    rows[k, :, 1] = y
-    rows[k, :, 2] = theta
+class _Track:
+    """A world's poses after each step, (K+1, N): for a few robots kept as floats in one
+    list (one array made at the end: cheaper than three row copies a step), otherwise as
+    rows of an array of ``steps + 1`` poses."""
+
+    def __init__(self, world: Any, steps: int) -> None:
+        self.world, self.n = world, world.n
+        self.floats = self.n <= SCALAR_MAX
+        self._values: list[float] = []
+        self._rows = np.empty((0 if self.floats else steps + 1, self.n, 3))
+        self._k = 0
+        self.add()
+
+    def add(self) -> None:
+        """Keep the world's pose now."""
+        world = self.world
+        if self.floats:
+            x, y, theta, _, _ = world.floats()
+            values = self._values
+            values += x
+            values += y
+            values += theta
+            return
+        rows = self._rows[self._k]
+        rows[:, 0] = world.x
+        rows[:, 1] = world.y
+        rows[:, 2] = world.theta
+        self._k += 1
+
+    def poses(self) -> Poses:
+        """The poses kept, (K+1, N) each."""
+        if not self.floats:
+            return _poses(self._rows[:self._k])
+        rows = np.array(self._values).reshape(-1, 3, self.n)
+        return Poses(rows[:, 0].copy(), rows[:, 1].copy(), rows[:, 2].copy())
 
 
 def run_analytic(scenario: Any, dt: float, total: int
@@ -148,42 +177,41 @@ def run_analytic(scenario: Any, dt: float, total: int
     Returns the poses (K+1, N) and the applied force (N) and torque (N m), (K, N).
     """
     sim = Simulation(scenario, "analytic", dt)
-    rows = np.empty((total + 1, sim.n, 3))
-    force = np.empty((total, sim.n))
-    torque = np.empty((total, sim.n))
-    _snapshot(rows, 0, sim.world)
+    track = _Track(sim.world, total)
+    forces: list[FloatArray] = []
+    torques: list[FloatArray] = []
     while sim.steps < total:
         sim.step()
-        force[sim.steps - 1] = sim.force
-        torque[sim.steps - 1] = sim.torque
-        _snapshot(rows, sim.steps, sim.world)
+        forces.append(sim.force)  # a new array every control period (not written in place)
+        torques.append(sim.torque)
+        track.add()
         if sim.all_done:
             break
-    k = sim.steps
-    return _poses(rows[:k + 1]), force[:k].copy(), torque[:k].copy()
+    shape = (len(forces), sim.n)
+    force = np.array(forces).reshape(shape) if forces else np.empty(shape)
+    torque = np.array(torques).reshape(shape) if torques else np.empty(shape)
+    return track.poses(), force, torque
 
 
 def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
     """Closed loop on the engine for exactly ``steps`` steps."""
     sim = Simulation(scenario, "engine", dt)
-    rows = np.empty((steps + 1, sim.n, 3))
-    _snapshot(rows, 0, sim.world)
+    track = _Track(sim.world, steps)
     while sim.steps < steps:
         sim.step()
-        _snapshot(rows, sim.steps, sim.world)
-    return _poses(rows)
+        track.add()
+    return track.poses()
 
 
 def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt: float,
                   force: FloatArray, torque: FloatArray) -> Poses:
     """The force/torque sequence (K, N) replayed open loop on a fresh engine world."""
     world = build_world(scenario, specs, starts, "engine")
-    rows = np.empty((force.shape[0] + 1, len(specs), 3))
-    _snapshot(rows, 0, world)
+    track = _Track(world, force.shape[0])
     for k in range(force.shape[0]):
         world.step(dt, force[k], torque[k])
-        _snapshot(rows, k + 1, world)
-    return _poses(rows)
+        track.add()
+    return track.poses()
 
 
 def continuous_poses(specs: list[RobotSpec], starts: FloatArray, dt: float,
