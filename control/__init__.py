@@ -9,7 +9,7 @@ controller as a :class:`BaseController` subclass whose ``compute(obs)`` returns
 :class:`SpeedTargets` or :class:`Wrench` (see docs/CONTROLLERS.md).
 """
 
-from robotarena.control._arrays import SCALAR_MAX, fmax, fmin
+from robotarena.control._arrays import SCALAR_MAX, fclamp, fmax, fmin
 from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import (
     ArenaInfo,
@@ -49,6 +49,7 @@ __all__ = [
     "StraightLine2DMotion",
     "VirtualRobot",
     "Wrench",
+    "fclamp",
     "fmax",
     "fmin",
     "normalize_angle",

@@ -139,6 +139,12 @@ def fmax(a: float, b: float) -> float:
     return a if a > b or a != a else b
 
 
+def fclamp(values: list[float], limits: list[float]) -> list[float]:
+    """Each value clamped to +-its limit, as ``np.minimum(np.maximum(v, -m), m)`` rounds
+    (lists of floats, one per robot)."""
+    return [fmin(fmax(v, -m), m) for v, m in zip(values, limits, strict=True)]
+
+
 def frint(x: float) -> float:
     """``np.rint`` on a float, bitwise (half to even; a zero keeps the sign of ``x``;
     NaN and infinities unchanged)."""

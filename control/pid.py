@@ -212,15 +212,14 @@ class PIDSat:
 
     def float_operands(self, dt: float) -> tuple[Any, ...]:
         """The step ``dt`` (s) on one robot's floats: ``(kp, kd, saturation, ki * dt)`` as
-        lists (one float per robot), then ``dt``, ``integrating``, ``derivative`` and
-        ``antiwindup in use`` (the flags of :func:`pid_law`); cached per dt."""
+        lists (one float per robot), then ``dt``, ``integrating`` and ``derivative`` (the
+        flags of :func:`pid_law`); cached per dt."""
         self._set_dt(dt)
         n = self._n
         if self._float_params_for != (self._dt_for, n):  # once per dt and robot count
             self._float_params = (as_floats(self._kp, n), as_floats(self._kd, n),
                                   as_floats(self._saturation, n), as_floats(self._ki_dt, n),
-                                  self._dt_for, self._integrating, self._derivative,
-                                  self._integrating and self.antiwindup)
+                                  self._dt_for, self._integrating, self._derivative)
             self._float_params_for = (self._dt_for, n)
         return self._float_params
 
@@ -246,7 +245,7 @@ class PIDSat:
     def _floats(self, errors: list[float], u_plus_integral: bool) -> list[float]:
         """The step on Python floats, robot by robot (N <= SCALAR_MAX): the same
         :func:`pid_law` as the array path, so bitwise the same outputs and state."""
-        kp, kd, sat, ki_dt, dt, integrating, derivative, _ = self.float_operands(self._dt_for)
+        kp, kd, sat, ki_dt, dt, integrating, derivative = self.float_operands(self._dt_for)
         integral, prev, unsat = self.float_state()
         n = self._n
         new_integral, out, raw, flags = [0.0] * n, [0.0] * n, [0.0] * n, [True] * n

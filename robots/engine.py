@@ -24,7 +24,7 @@ never stepped: a joint may join bodies of two spaces, the rails need no integrat
 (their heading is set before every step), and so the robot space's batch read and
 force write cover the N robots only, while one batch write sets the N rail headings.
 State moves through ``pymunk.batch`` in one read and two writes per step (a lone robot's
-state is read from and written to its bodies: :data:`DIRECT_WRITE_MAX`).
+state is read from and written to its bodies: :meth:`EngineCylinders.apply`).
 Units SI, world frame (x right, y up), theta counter-clockwise from +x.
 """
 
@@ -53,11 +53,6 @@ _WRITE = batch.BodyFields.FORCE | batch.BodyFields.TORQUE
 _RAIL_WRITE = batch.BodyFields.ANGLE
 _READ_STRIDE = 6   # angle, x, y, vx, vy, w
 _WRITE_STRIDE = 3  # fx, fy, torque
-DIRECT_WRITE_MAX = 1
-"""Up to this many robots force, torque and rail heading are set on the bodies (through
-the property setters), not by the two batch writes (N = 1: 2.4 against 3.8 us; from N = 2
-the batch wins). A lone robot's state is also read from its body's attributes (5 against
-8 us for the batch read, measured inside a run's step)."""
 
 
 # the property setters themselves: pymunk's bodies route ``body.x = ...`` through a
@@ -367,8 +362,10 @@ class EngineCylinders:
             external_force: optional extra world-frame force (N, 2) in N (a push).
         """
         n = self.n
-        if n == 1 and external_force is None:
-            self._apply_one(dt, force, torque)
+        if n == 1:
+            # onto the bodies: 2.4 against 3.8 us for the two batch writes (from two robots
+            # the batch wins); its state is read from the body too (see refresh)
+            self._apply_one(dt, force, torque, external_force)
             return
         f = _per_robot(force, n)
         t = _per_robot(torque, n)
@@ -377,8 +374,6 @@ class EngineCylinders:
         self._speed_factors(dt)
         if self.scalar:
             self._apply_scalar(dt, f.tolist(), t.tolist(), None if ext is None else ext.tolist())
-            if n <= DIRECT_WRITE_MAX:
-                return  # written on the bodies
         else:
             self._apply_arrays(dt, f, t, ext)
         batch.set_space_bodies(self.space, _WRITE, self._write_buf)
@@ -401,21 +396,25 @@ class EngineCylinders:
             out[:n, 0] += ext[:, 0]
             out[:n, 1] += ext[:, 1]
 
-    def _apply_one(self, dt: float, force: ArrayLike, torque: ArrayLike) -> None:
-        """:meth:`_apply_scalar` for a lone robot without a push, onto its bodies."""
+    def _apply_one(self, dt: float, force: ArrayLike, torque: ArrayLike,
+                   external_force: ArrayLike | None) -> None:
+        """:meth:`_apply_scalar` for a lone robot, straight onto its bodies."""
         if dt != self._factors_dt:
             self._speed_factors(dt)
         th, _, _, vx, vy, w, _, _, v = self._values
         th1, _, _, fx, fy, torque_z = drive(th, vx, vy, w, v, _one(force), _one(torque), dt,
                                             self._robot_factors[0], math.cos, math.sin)
+        if external_force is not None:
+            push = np.asarray(external_force, dtype=np.float64).reshape(2).tolist()
+            fx += push[0]
+            fy += push[1]
         _set_force(self.bodies[0], (fx, fy))
         _set_torque(self.bodies[0], torque_z)
         _set_angle(self.rails[0], th1)
 
     def _apply_scalar(self, dt: float, force: list[float], torque: list[float],
                       ext: list[list[float]] | None) -> None:
-        """:meth:`apply`'s arithmetic on floats, robot by robot, into the write buffers (up to
-        :data:`DIRECT_WRITE_MAX` robots onto the bodies)."""
+        """:meth:`apply`'s arithmetic on floats, robot by robot, into the write buffers."""
         values, factors = self._values, self._robot_factors
         rows: list[float] = []
         rails: list[float] = []
@@ -428,15 +427,9 @@ class EngineCylinders:
                 fy += ext[i][1]
             rows += (fx, fy, torque_z)
             rails.append(th1)
-        if self.n <= DIRECT_WRITE_MAX:  # what the batch writes would set
-            for i, (body, rail) in enumerate(zip(self.bodies, self.rails, strict=True)):
-                _set_force(body, (rows[3 * i], rows[3 * i + 1]))
-                _set_torque(body, rows[3 * i + 2])
-                _set_angle(rail, rails[i])
-            return
         self._pack_forces.pack_into(self._write_view, 0, *rows)  # the robots' rows come first
         self._pack_rails.pack_into(self._rail_view, 0, *rails)
 
 
-__all__ = ["DIRECT_WRITE_MAX", "EngineCylinders", "ROBOT_COLLISION_TYPE", "SCALAR_MAX",
+__all__ = ["EngineCylinders", "ROBOT_COLLISION_TYPE", "SCALAR_MAX",
            "SpeedFactors", "drive", "heading_speed"]

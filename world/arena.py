@@ -343,7 +343,7 @@ class AnalyticWorld:
             self.state = cart2d_step(self.state, force, torque, dt, self.mass, self.b,
                                      self.beta, self.moment)
             return
-        self._lists = cart2d_step_floats(list(self.floats()), per_robot_floats(force, n),
+        self._lists = cart2d_step_floats(self.floats(), per_robot_floats(force, n),
                                          per_robot_floats(torque, n), dt, self._params)
         self._state = None
 

@@ -180,15 +180,15 @@ def plot_convergence(result: CompareResult, path: Path) -> None:
     plt.close(fig)
 
 
-PLOTS = {"paths.png": "plot_paths", "error_vs_time.png": "plot_error_vs_time",
-         "convergence.png": "plot_convergence"}
+PLOTS = {"paths.png": plot_paths, "error_vs_time.png": plot_error_vs_time,
+         "convergence.png": plot_convergence}
 """Each PNG and the function that draws it."""
 
 
 def _draw(result: CompareResult, out_dir: Path, name: str) -> Path:
     """Draw one PNG of :data:`PLOTS` into ``out_dir``; its path."""
     target = out_dir / name
-    globals()[PLOTS[name]](result, target)
+    PLOTS[name](result, target)
     return target
 
 

@@ -26,7 +26,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fmax, fmin
+from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
 from robotarena.scenarios.run.lane import lane_for
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
@@ -302,10 +302,9 @@ class ControlBank:
         force = self.linear.evaluate_floats(dt, [a - b for a, b in zip(vt, v, strict=True)])
         torque = self.angular.evaluate_floats(dt, [a - b for a, b in zip(wt, w, strict=True)])
         if self._limit_force:
-            force = [fmin(fmax(f, -m), m) for f, m in zip(force, self._max_force, strict=True)]
+            force = fclamp(force, self._max_force)
         if self._limit_torque:
-            torque = [fmin(fmax(t, -m), m) for t, m in zip(torque, self._max_torque,
-                                                              strict=True)]
+            torque = fclamp(torque, self._max_torque)
         self.target_x, self.target_y = xt, yt
         self._speed_targets = (vt, wt)  # lists: arrays only when read
         return np.array(force), np.array(torque)

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import SCALAR_MAX, Path2D, fmax, fmin
+from robotarena.control import SCALAR_MAX, Path2D, fclamp, fmin
 from robotarena.control._arrays import ffloor, frint
 from robotarena.control.control2d import _FLOAT_CONSTANTS, line_target, polar_law
 from robotarena.control.path import progress_law
@@ -164,10 +164,10 @@ class SteadyLane:
         bearing = np.arctan2(dy, dx).tolist()
         (i_d, i_h, i_v, i_w), (p_d, p_h, p_v, p_w) = self._integral, self._prev
         (u_d, u_h, u_v, u_w), (r_d, r_h, r_v, r_w) = self._unsat, self._raw
-        (kp_d, kd_d, sat_d, ki_d, dt_d, int_d, der_d, _), (
-            kp_h, kd_h, sat_h, ki_h, dt_h, int_h, der_h, _), (
-            kp_v, kd_v, sat_v, ki_v, dt_v, int_v, der_v, _), (
-            kp_w, kd_w, sat_w, ki_w, dt_w, int_w, der_w, _) = self._pid_ops
+        (kp_d, kd_d, sat_d, ki_d, dt_d, int_d, der_d), (
+            kp_h, kd_h, sat_h, ki_h, dt_h, int_h, der_h), (
+            kp_v, kd_v, sat_v, ki_v, dt_v, int_v, der_v), (
+            kp_w, kd_w, sat_w, ki_w, dt_w, int_w, der_w) = self._pid_ops
         active, n = self._active, self.n
         speed_v, speed_w, force, torque = [0.0] * n, [0.0] * n, [0.0] * n, [0.0] * n
         for i, th in enumerate(theta):
@@ -205,9 +205,9 @@ class SteadyLane:
             force[i], torque[i] = f, t
         limits = self._limits
         if limits[0] is not None:
-            force = [fmin(fmax(f, -m), m) for f, m in zip(force, limits[0], strict=True)]
+            force = fclamp(force, limits[0])
         if limits[1] is not None:
-            torque = [fmin(fmax(t, -m), m) for t, m in zip(torque, limits[1], strict=True)]
+            torque = fclamp(torque, limits[1])
         bank.target_x, bank.target_y = target[0], target[1]
         bank._speed_targets = (speed_v, speed_w)
         return np.array(force), np.array(torque)
