@@ -178,3 +178,29 @@ def test_pair_keys_stay_unique_with_thousands_of_obstacles_and_robots() -> None:
     keys = pair_key(a, b)
     assert np.unique(keys).size == keys.size
     assert np.all(np.diff(keys) > 0)  # sorted by robot, then partner
+
+
+def test_few_arbiters_are_ordered_in_python_to_the_bytes_of_the_array_path(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Arena.read_arbiters orders a few arbiters' body ids (low, high) in plain Python: the
+    same bytes as numpy's minimum/maximum on every step of a pile-up, swapped pairs and
+    walls included."""
+    from robotarena.scenarios import load_scenario
+    from robotarena.scenarios.run.simulation import Simulation
+    from robotarena.world import arena as arena_module
+
+    sim = Simulation(load_scenario("pileup", ["duration=3"]), "engine")
+    arena = sim.world
+    swapped = counts = 0
+    while sim.steps < 3000 and swapped < 100:  # the engine swaps bodies after ~2.2 s
+        sim.step()
+        monkeypatch.setattr(arena_module, "_FEW_ARBITER_BYTES", 1 << 30)  # Python for all
+        arena.read_arbiters()
+        few = (arena._raw_pairs, arena._raw_impulses)
+        monkeypatch.setattr(arena_module, "_FEW_ARBITER_BYTES", -1)  # numpy for all
+        arena.read_arbiters()
+        assert few == (arena._raw_pairs, arena._raw_impulses)
+        raw = np.frombuffer(arena._arb_buf.int_buf(), dtype=np.uintp).reshape(-1, 2)
+        swapped += int(np.count_nonzero(raw[:, 0] > raw[:, 1]))
+        counts += raw.shape[0]
+    assert swapped >= 100  # the ordering was exercised

@@ -13,6 +13,7 @@ rad, world frame), ``v`` (heading speed, m/s), ``w`` (rad/s),
 
 from __future__ import annotations
 
+import struct
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -46,6 +47,9 @@ IntArray = NDArray[np.int64]
 WALL = -1
 """Contact partner code of the border walls; obstacle i has code ``-2 - i``."""
 
+_FEW_ARBITER_BYTES = 16 * np.dtype(np.uintp).itemsize
+"""Up to 8 arbiters, :meth:`Arena.read_arbiters` orders the pairs in plain Python (the
+same bytes as numpy's minimum/maximum, fewer calls)."""
 _ARBITER_FIELDS = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID
                    | batch.ArbiterFields.TOTAL_IMPULSE)
 
@@ -232,8 +236,16 @@ class Arena:
         buf.clear()
         batch.get_space_arbiters(self.space, _ARBITER_FIELDS, buf)
         raw_ids = buf.int_buf()
-        if len(raw_ids) == 0:
+        size = len(raw_ids)
+        if size == 0:
             self._raw_pairs = self._raw_impulses = b""
+        elif size <= _FEW_ARBITER_BYTES:  # a few pairs: plain Python beats numpy's calls
+            few_ids = memoryview(raw_ids).cast("P").tolist()  # uintptr_t
+            pairs_few: list[int] = []
+            for a, b in zip(few_ids[::2], few_ids[1::2], strict=True):
+                pairs_few += (a, b) if a <= b else (b, a)
+            self._raw_pairs = struct.pack(f"{len(pairs_few)}P", *pairs_few)
+            self._raw_impulses = bytes(buf.float_buf())
         else:
             ids = np.frombuffer(raw_ids, dtype=np.uintp).reshape(-1, 2)
             # the engine may swap a pair's bodies from one step to the next: keep (low, high)
