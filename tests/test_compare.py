@@ -220,10 +220,12 @@ def test_worker_processes_give_the_serial_result() -> None:
     dts = [2e-3, 5e-4, 1e-3]
     serial = compare_scenario(scenario, dts, workers=1)
     seen: list[float] = []
+    busy: list[int] = []  # while_busy runs in this process once the workers have started
     parallel = compare_scenario(scenario, dts, on_dt=lambda run: seen.append(run.dt),
-                                workers=2)
+                                workers=2, while_busy=lambda: busy.append(len(seen)))
     assert parallel.report == serial.report
     assert sorted(seen) == sorted(dts)
+    assert busy == [0]
     for a, b in zip(serial.runs, parallel.runs, strict=True):
         assert a.dt == b.dt and a.steps == b.steps
         for name in ("analytic", "engine", "replay", "continuous"):

@@ -19,6 +19,11 @@ def default_compare_dir(name: str) -> Path:
     return Path("runs") / f"compare-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
 
 
+def _import_plots() -> None:
+    import robotarena.scenarios.compare.plots  # noqa: F401
+    import robotarena.scenarios.compare.report  # noqa: F401
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``compare`` command to ``app``."""
 
@@ -72,7 +77,9 @@ def register(app: typer.Typer) -> None:
 
         start = time.perf_counter()
         n_workers = workers if workers is not None else available_cores()
-        result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers)
+        # the plots' imports (matplotlib, ~0.5 s) happen while the workers run the models
+        result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers,
+                                  while_busy=_import_plots)
         from robotarena.scenarios.compare.plots import write_plots
         from robotarena.scenarios.compare.report import write_compare_report
 

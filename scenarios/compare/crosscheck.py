@@ -39,7 +39,6 @@ from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, normalize_angle
 from robotarena.robots.spec import RobotSpec
-from robotarena.scenarios.compare.continuous import integrate_zoh
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
@@ -217,6 +216,10 @@ def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt:
 def continuous_poses(specs: list[RobotSpec], starts: FloatArray, dt: float,
                      force: FloatArray, torque: FloatArray) -> Poses:
     """The continuous-time model under the zero-order-hold inputs (K, N)."""
+    # imported here: scipy.integrate takes ~0.5 s, which compare's parent process spends
+    # while its workers run the models (see run_dts)
+    from robotarena.scenarios.compare.continuous import integrate_zoh
+
     state = integrate_zoh(starts, force, torque, dt,
                           np.array([s.mass for s in specs]),
                           np.array([s.linear_friction for s in specs]),
@@ -257,25 +260,56 @@ def convergence_order(dts: Sequence[float], errs: Sequence[float]) -> float | No
     return float(slope)
 
 
-def run_dt(scenario: Any, dt: float) -> DtRun:
-    """The four runs and their errors at one ``dt`` (s)."""
-    total = max(1, round(scenario.duration / dt))
+@dataclass
+class ModelRuns:
+    """The three simulated runs at one dt (steps 1-3 of the module docstring): what a
+    worker process of :func:`run_dts` sends back."""
+
+    dt: float
+    steps: int
+    analytic: Poses
+    engine: Poses
+    replay: Poses
+    force: FloatArray
+    torque: FloatArray
+
+
+def _specs_starts(scenario: Any) -> tuple[list[RobotSpec], FloatArray]:
     robots = scenario.robots_resolved()
-    specs = [r.spec() for r in robots]
     starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
+    return [r.spec() for r in robots], starts
+
+
+def run_models(scenario: Any, dt: float) -> ModelRuns:
+    """The analytic and engine closed loops and the engine replay at one ``dt`` (s)."""
+    total = max(1, round(scenario.duration / dt))
+    specs, starts = _specs_starts(scenario)
     analytic, force, torque = run_analytic(scenario, dt, total)
     steps = force.shape[0]
     engine = run_engine_closed(scenario, dt, steps)
     replay = replay_engine(scenario, specs, starts, dt, force, torque)
-    cont = continuous_poses(specs, starts, dt, force, torque)
-    pairs = {"closed_loop": (engine, analytic), "open_loop": (replay, analytic),
-             "analytic_vs_continuous": (analytic, cont),
-             "engine_vs_continuous": (replay, cont)}
+    return ModelRuns(dt, steps, analytic, engine, replay, force, torque)
+
+
+def finish_dt(scenario: Any, runs: ModelRuns) -> DtRun:
+    """The continuous-time model under ``runs``' inputs (step 4) and every error."""
+    specs, starts = _specs_starts(scenario)
+    cont = continuous_poses(specs, starts, runs.dt, runs.force, runs.torque)
+    pairs = {"closed_loop": (runs.engine, runs.analytic),
+             "open_loop": (runs.replay, runs.analytic),
+             "analytic_vs_continuous": (runs.analytic, cont),
+             "engine_vs_continuous": (runs.replay, cont)}
     pos_err: dict[str, FloatArray] = {}
     head_err: dict[str, FloatArray] = {}
     for key, (a, b) in pairs.items():
         pos_err[key], head_err[key] = errors(a, b)
-    return DtRun(dt, steps, analytic, engine, replay, cont, force, torque, pos_err, head_err)
+    return DtRun(runs.dt, runs.steps, runs.analytic, runs.engine, runs.replay, cont,
+                 runs.force, runs.torque, pos_err, head_err)
+
+
+def run_dt(scenario: Any, dt: float) -> DtRun:
+    """The four runs and their errors at one ``dt`` (s)."""
+    return finish_dt(scenario, run_models(scenario, dt))
 
 
 def versions() -> dict[str, str]:
@@ -283,14 +317,22 @@ def versions() -> dict[str, str]:
     return run_versions("scipy")
 
 
+def _import_continuous() -> None:
+    import robotarena.scenarios.compare.continuous  # noqa: F401
+
+
 def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
-            workers: int = 1) -> list[DtRun]:
+            workers: int = 1, while_busy: Callable[[], object] | None = None
+            ) -> list[DtRun]:
     """:func:`run_dt` at every ``dt`` (s), in the order given.
 
-    With ``workers`` > 1 the dt values run in that many worker processes (the finest
-    first: it takes longest), each the same computation as here, so the runs are
-    bitwise those of the serial loop; ``on_dt`` is called as each finishes. Ctrl-C kills
-    the workers and raises KeyboardInterrupt, as it would stop the serial loop.
+    With ``workers`` > 1 the simulated runs of each dt (:func:`run_models`) go to that
+    many worker processes (the finest first: it takes longest) and this process adds the
+    continuous-time model and the errors (:func:`finish_dt`) as each comes back, while
+    the others still run; it imports scipy.integrate and calls ``while_busy()`` once the
+    workers have started. The computation is the serial one, so the runs are bitwise
+    those of the serial loop; ``on_dt`` is called as each dt finishes. Ctrl-C kills the
+    workers and raises KeyboardInterrupt, as it would stop the serial loop.
     """
     values = [float(dt) for dt in dts]
     if workers <= 1 or len(values) <= 1:
@@ -302,33 +344,41 @@ def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] 
         return runs
     finished: dict[float, DtRun] = {}
 
-    def done(dt: float, fut: Future[DtRun]) -> None:
+    def done(dt: float, fut: Future[ModelRuns]) -> None:
         try:
-            run = fut.result()
+            models = fut.result()
         except BrokenProcessPool:
             raise RuntimeError(f"the worker process computing dt = {dt:g} s died (a crash "
                                "or out of memory); --workers 1 runs in this process") from None
-        finished[dt] = run
+        run = finished[dt] = finish_dt(scenario, models)
         if on_dt is not None:
             on_dt(run)
 
-    if run_tasks(partial(run_dt, scenario), sorted(values), min(workers, len(values)), done):
+    def busy() -> None:
+        _import_continuous()
+        if while_busy is not None:
+            while_busy()
+
+    if run_tasks(partial(run_models, scenario), sorted(values), min(workers, len(values)),
+                 done, busy):
         raise KeyboardInterrupt
     return [finished[dt] for dt in values]
 
 
 def compare_scenario(scenario: Any, dts: Sequence[float],
                      on_dt: Callable[[DtRun], None] | None = None,
-                     workers: int = 1) -> CompareResult:
+                     workers: int = 1, while_busy: Callable[[], object] | None = None
+                     ) -> CompareResult:
     """Run the cross-check of a validated scenario at every ``dt`` (s), the dt values in
-    ``workers`` processes (see :func:`run_dts`; the result is the serial one).
+    ``workers`` processes (see :func:`run_dts`, also for ``while_busy``; the result is
+    the serial one).
 
     Raises UserError for an unstable or too large ``dt`` before running anything.
     """
     robots = scenario.robots_resolved()
     names = [r.name for r in robots]
     check_dts(dts, [r.spec() for r in robots], float(scenario.duration))
-    runs = run_dts(scenario, dts, on_dt, workers)
+    runs = run_dts(scenario, dts, on_dt, workers, while_busy)
     results: list[dict[str, Any]] = []
     for dt, run in zip(dts, runs, strict=True):
         for i, name in enumerate(names):

@@ -20,6 +20,7 @@ import signal
 import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from multiprocessing.context import BaseContext
 from typing import TypeVar
 
@@ -48,26 +49,37 @@ def worker_context() -> BaseContext:
 
 
 
+def _fill(pool: Executor, fn: Callable[[T], R], queue: list[T],
+          running: dict[Future[R], T], workers: int) -> None:
+    """Start tasks from the end of ``queue`` until ``workers`` are in ``running``."""
+    while queue and len(running) < workers:
+        task = queue.pop()
+        running[pool.submit(fn, task)] = task
+
+
 def submit_and_wait(pool: Executor, fn: Callable[[T], R], queue: list[T],
                     running: dict[Future[R], T], workers: int) -> set[Future[R]]:
     """Start tasks from the end of ``queue`` until ``workers`` are in ``running`` (future ->
     task), then wait for the first to finish; the finished futures (still in ``running``).
     Keeping no queue beyond the busy workers means an interruption leaves nothing
     half-started."""
-    while queue and len(running) < workers:
-        task = queue.pop()
-        running[pool.submit(fn, task)] = task
+    _fill(pool, fn, queue, running, workers)
     done, _ = wait(running, return_when=FIRST_COMPLETED)
     return done
 
+
 def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
-              on_done: Callable[[T, Future[R]], None]) -> bool:
+              on_done: Callable[[T, Future[R]], None],
+              while_busy: Callable[[], object] | None = None) -> bool:
     """Call ``fn(task)`` for every task on ``workers`` processes, in the order given.
 
     ``on_done(task, future)`` is called in this process as each task ends (the future
     holds its result or its exception; a worker that dies makes the futures in flight
-    raise BrokenProcessPool). Returns True when Ctrl-C stopped the tasks early; then, and
-    when ``on_done`` raises, the workers are killed at once.
+    raise BrokenProcessPool), after the freed worker got its next task, so work done
+    there overlaps the workers'; so does ``while_busy()``, called once in this process
+    when the first tasks have started (their workers already forked: e.g. imports that
+    only this process needs). Returns True when Ctrl-C stopped the tasks early; then,
+    and when ``on_done`` or ``while_busy`` raises, the workers are killed at once.
     """
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
@@ -78,10 +90,16 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
                                initializer=ignore_sigint)
     stopped = False
     try:
-        while queue or running:
-            done = submit_and_wait(pool, fn, queue, running, workers)
-            for fut in done:
-                on_done(running.pop(fut), fut)
+        _fill(pool, fn, queue, running, workers)
+        if while_busy is not None:
+            while_busy()
+        while running:
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            finished = [(running.pop(fut), fut) for fut in done]
+            with contextlib.suppress(BrokenProcessPool):  # on_done reports the dead worker
+                _fill(pool, fn, queue, running, workers)
+            for task, fut in finished:
+                on_done(task, fut)
         return False
     except KeyboardInterrupt:
         stopped = True
