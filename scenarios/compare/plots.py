@@ -124,7 +124,10 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
         ax.set_xlabel("t (s)")
     fig.suptitle(f"{result.report['scenario']}: position error vs time "
                  f"(worst robot; zeros drawn at {ERROR_FLOOR:g} m)", fontsize=11)
-    fig.tight_layout()
+    # the margins tight_layout finds for these labels, fixed: measuring every tick label of
+    # the four log axes took about a third of the figure's time
+    fig.subplots_adjust(left=0.076, right=0.986, bottom=0.084, top=0.907, wspace=0.182,
+                        hspace=0.146)
     fig.savefig(path)
     plt.close(fig)
 
