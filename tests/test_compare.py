@@ -300,3 +300,25 @@ def test_convergence_plot_has_a_first_order_reference_through_the_finest_dt() ->
     assert np.allclose(y / x, y[0] / x[0])  # slope 1 on log-log axes: error proportional to dt
     finest = float(min(runs, key=lambda r: r.dt).position_error["analytic_vs_continuous"].max())
     assert y[0] == pytest.approx(0.5 * finest)
+
+
+def test_the_replay_without_contact_reads_moves_as_a_step_that_reads_them() -> None:
+    """The open-loop replay skips reading the contacts (it never looks at them): its poses
+    are bitwise those of world steps that read them, through the robots' collisions."""
+    from robotarena.scenarios.compare.crosscheck import ModelRuns, replay_engine, run_models
+    from robotarena.scenarios.run.simulation import build_world
+
+    scenario = load_scenario("pileup", ["duration=4"])  # robots pushing into each other
+    runs: ModelRuns = run_models(scenario, 1e-3)
+    robots = scenario.robots_resolved()
+    specs = [r.spec() for r in robots]
+    starts = np.array([r.start for r in robots], dtype=np.float64)
+    replay = replay_engine(scenario, specs, starts, 1e-3, runs.force, runs.torque)
+    world = build_world(scenario, specs, starts, "engine")
+    touched = 0
+    for k in range(runs.steps):
+        world.step(1e-3, runs.force[k], runs.torque[k])
+        touched += world.contacts.a.size
+        for field in ("x", "y", "theta"):
+            assert getattr(replay, field)[k + 1].tolist() == getattr(world, field).tolist()
+    assert touched > 0  # the robots did collide

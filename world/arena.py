@@ -213,7 +213,7 @@ class Arena:
 
     # -- stepping ----------------------------------------------------------------------
     def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
-             external_force: ArrayLike | None = None) -> None:
+             external_force: ArrayLike | None = None, contacts: bool = True) -> None:
         """Advance the world by ``dt`` s.
 
         Fixed order of work: (1) the engine cylinders turn force (N, along the
@@ -222,12 +222,16 @@ class Arena:
         detection, velocity update, contact and grip impulses; (3) the new state is
         read in one batch call; (4) the step's contacts are read in one batch call
         (mapped to :attr:`contacts` on first access; :meth:`contact_changes` tells
-        which pairs began and ended).
+        which pairs began and ended). ``contacts=False`` leaves out (4), for a caller
+        that never looks at them (``compare``'s open-loop replay): the motion is the
+        same, and :attr:`contacts` and :meth:`contact_changes` still describe the
+        last step that read them.
         """
         self.robots.apply(dt, force, torque, external_force)
         self.space.step(dt)
         self.robots.refresh()
-        self.read_arbiters()
+        if contacts:
+            self.read_arbiters()
 
     def read_arbiters(self) -> None:
         """Keep the step's raw arbiter data (part 4 of :meth:`step`); :attr:`contacts` is

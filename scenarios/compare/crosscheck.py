@@ -208,7 +208,7 @@ def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt:
     world = build_world(scenario, specs, starts, "engine")
     track = _Track(world, force.shape[0])
     for k in range(force.shape[0]):
-        world.step(dt, force[k], torque[k])
+        world.step(dt, force[k], torque[k], contacts=False)  # the replay never reads them
         track.add()
     return track.poses()
 
