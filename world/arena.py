@@ -350,8 +350,9 @@ class AnalyticWorld:
         return x, y, theta, v, w
 
     def step(self, dt: float, force: ArrayLike, torque: ArrayLike,
-             external_force: ArrayLike | None = None) -> None:
-        """Advance Cart2D by ``dt`` s (external forces have no meaning here and are refused)."""
+             external_force: ArrayLike | None = None, contacts: bool = True) -> None:
+        """Advance Cart2D by ``dt`` s (external forces have no meaning here and are refused;
+        ``contacts`` is :class:`Arena`'s, with none to read here)."""
         if external_force is not None:
             raise ValueError("AnalyticWorld has no external forces; use the engine Arena")
         n = self.n
