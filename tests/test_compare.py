@@ -322,3 +322,29 @@ def test_the_replay_without_contact_reads_moves_as_a_step_that_reads_them() -> N
         for field in ("x", "y", "theta"):
             assert getattr(replay, field)[k + 1].tolist() == getattr(world, field).tolist()
     assert touched > 0  # the robots did collide
+
+
+def _sleep_long(task: int) -> int:
+    time.sleep(30)
+    return task
+
+
+def test_ctrl_c_while_the_parent_imports_kills_the_workers() -> None:
+    """A KeyboardInterrupt in while_busy (the parent's imports, while the workers run)
+    stops the tasks at once, as one in the wait does: run_tasks returns True, no worker
+    is left."""
+    import multiprocessing
+
+    from robotarena.scenarios.run.pool import run_tasks
+
+    def interrupted() -> None:
+        raise KeyboardInterrupt
+
+    before = {p.pid for p in multiprocessing.active_children()}
+    start = time.monotonic()
+    assert run_tasks(_sleep_long, [1, 2, 3], 2, lambda task, fut: None, interrupted) is True
+    assert time.monotonic() - start < 10
+    left = [p for p in multiprocessing.active_children() if p.pid not in before]
+    for p in left:
+        p.join(5)
+    assert not [p for p in left if p.is_alive()]

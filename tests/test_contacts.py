@@ -191,7 +191,7 @@ def test_few_arbiters_are_ordered_in_python_to_the_bytes_of_the_array_path(
 
     sim = Simulation(load_scenario("pileup", ["duration=3"]), "engine")
     arena = sim.world
-    swapped = counts = 0
+    swapped = 0
     while sim.steps < 3000 and swapped < 100:  # the engine swaps bodies after ~2.2 s
         sim.step()
         monkeypatch.setattr(arena_module, "_FEW_ARBITER_BYTES", 1 << 30)  # Python for all
@@ -202,5 +202,4 @@ def test_few_arbiters_are_ordered_in_python_to_the_bytes_of_the_array_path(
         assert few == (arena._raw_pairs, arena._raw_impulses)
         raw = np.frombuffer(arena._arb_buf.int_buf(), dtype=np.uintp).reshape(-1, 2)
         swapped += int(np.count_nonzero(raw[:, 0] > raw[:, 1]))
-        counts += raw.shape[0]
     assert swapped >= 100  # the ordering was exercised

@@ -47,7 +47,8 @@ IntArray = NDArray[np.int64]
 WALL = -1
 """Contact partner code of the border walls; obstacle i has code ``-2 - i``."""
 
-_FEW_ARBITER_BYTES = 16 * np.dtype(np.uintp).itemsize
+assert struct.calcsize("P") == np.dtype(np.uintp).itemsize  # uintptr_t, read both ways
+_FEW_ARBITER_BYTES = 16 * struct.calcsize("P")
 """Up to 8 arbiters, :meth:`Arena.read_arbiters` orders the pairs in plain Python (the
 same bytes as numpy's minimum/maximum, fewer calls)."""
 _ARBITER_FIELDS = (batch.ArbiterFields.BODY_A_ID | batch.ArbiterFields.BODY_B_ID

@@ -330,7 +330,8 @@ def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] 
     many worker processes (the finest first: it takes longest) and this process adds the
     continuous-time model and the errors (:func:`finish_dt`) as each comes back, while
     the others still run; it imports scipy.integrate and calls ``while_busy()`` once the
-    workers have started. The computation is the serial one, so the runs are bitwise
+    workers have started (in one process, with one worker or one dt, ``while_busy`` is
+    not called). The computation is the serial one, so the runs are bitwise
     those of the serial loop; ``on_dt`` is called as each dt finishes. Ctrl-C kills the
     workers and raises KeyboardInterrupt, as it would stop the serial loop.
     """
@@ -370,8 +371,8 @@ def compare_scenario(scenario: Any, dts: Sequence[float],
                      workers: int = 1, while_busy: Callable[[], object] | None = None
                      ) -> CompareResult:
     """Run the cross-check of a validated scenario at every ``dt`` (s), the dt values in
-    ``workers`` processes (see :func:`run_dts`, also for ``while_busy``; the result is
-    the serial one).
+    ``workers`` processes (see :func:`run_dts`, also for ``while_busy``, called only
+    with workers; the result is the serial one).
 
     Raises UserError for an unstable or too large ``dt`` before running anything.
     """

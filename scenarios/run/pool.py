@@ -20,7 +20,6 @@ import signal
 import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from multiprocessing.context import BaseContext
 from typing import TypeVar
 
@@ -53,8 +52,9 @@ def _fill(pool: Executor, fn: Callable[[T], R], queue: list[T],
           running: dict[Future[R], T], workers: int) -> None:
     """Start tasks from the end of ``queue`` until ``workers`` are in ``running``."""
     while queue and len(running) < workers:
-        task = queue.pop()
-        running[pool.submit(fn, task)] = task
+        task = queue[-1]
+        running[pool.submit(fn, task)] = task  # a broken pool raises here, task kept
+        queue.pop()
 
 
 def submit_and_wait(pool: Executor, fn: Callable[[T], R], queue: list[T],
@@ -75,11 +75,13 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
 
     ``on_done(task, future)`` is called in this process as each task ends (the future
     holds its result or its exception; a worker that dies makes the futures in flight
-    raise BrokenProcessPool), after the freed worker got its next task, so work done
-    there overlaps the workers'; so does ``while_busy()``, called once in this process
-    when the first tasks have started (their workers already forked: e.g. imports that
-    only this process needs). Returns True when Ctrl-C stopped the tasks early; then,
-    and when ``on_done`` or ``while_busy`` raises, the workers are killed at once.
+    raise BrokenProcessPool), after the freed worker got its next task when every task
+    that just ended succeeded, so work done there overlaps the workers'; so does
+    ``while_busy()``, called once in this process when the first tasks have started
+    (their workers already forked: e.g. imports that only this process needs). A pool
+    broken before a task could start raises BrokenProcessPool. Returns True when Ctrl-C
+    stopped the tasks early; then, and when ``on_done`` or ``while_busy`` raises, the
+    workers are killed at once.
     """
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
@@ -96,10 +98,16 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
         while running:
             done, _ = wait(running, return_when=FIRST_COMPLETED)
             finished = [(running.pop(fut), fut) for fut in done]
-            with contextlib.suppress(BrokenProcessPool):  # on_done reports the dead worker
+            # the next tasks start before on_done's work, unless a task failed: then
+            # on_done sees it first (it usually raises, and nothing more is started)
+            succeeded = all(not fut.cancelled() and fut.exception() is None
+                            for _, fut in finished)
+            if succeeded:
                 _fill(pool, fn, queue, running, workers)
             for task, fut in finished:
                 on_done(task, fut)
+            if not succeeded:
+                _fill(pool, fn, queue, running, workers)
         return False
     except KeyboardInterrupt:
         stopped = True
