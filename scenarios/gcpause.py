@@ -11,6 +11,7 @@ collector runs as usual once the outermost :func:`gc_paused` block ends.
 
 from __future__ import annotations
 
+import atexit
 import gc
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -48,3 +49,23 @@ def gc_frozen() -> Iterator[None]:
         yield
     finally:
         gc.unfreeze()
+
+
+_exit_freeze_registered = False
+
+
+def freeze_at_exit() -> None:
+    """Freeze every object still alive when the interpreter exits (registered once).
+
+    Python tears its modules down at exit with the collector on: each wave of freed
+    objects sets off collections that walk everything still alive (numpy, scipy,
+    matplotlib, pydantic's models), about 0.2 s after a ``compare`` and most of a
+    ``robotarena list``'s exit. Frozen, they are left to reference counting, which frees
+    everything not in a cycle as before; only cyclic garbage left at exit is not walked.
+    Every file a command writes is closed before the command returns, so nothing written
+    depends on it.
+    """
+    global _exit_freeze_registered
+    if not _exit_freeze_registered:
+        _exit_freeze_registered = True
+        atexit.register(gc.freeze)

@@ -56,3 +56,31 @@ def test_frozen_inside_thawed_after_unless_frozen_before() -> None:
         assert gc.get_freeze_count() == before  # someone else's freeze is left alone
     finally:
         gc.unfreeze()
+
+
+def test_the_command_line_exits_with_its_objects_frozen() -> None:
+    """robotarena's entry point registers gc.freeze for the interpreter's exit (once, however
+    often main runs): a handler registered before it, so run after it, sees every object
+    frozen."""
+    import subprocess
+    import sys
+
+    code = (
+        "import atexit, gc, sys\n"
+        "atexit.register(lambda: print('frozen', gc.get_freeze_count() > 10_000))\n"
+        "from robotarena.scenarios.cli.main import main\n"
+        "import robotarena.scenarios.gcpause as g\n"
+        "calls = []\n"
+        "real = atexit.register\n"
+        "atexit.register = lambda f, *a: (calls.append(f), real(f, *a))[1]\n"
+        "for _ in range(2):\n"
+        "    sys.argv = ['robotarena', 'list']\n"
+        "    try:\n"
+        "        main()\n"
+        "    except SystemExit:\n"
+        "        pass\n"
+        "print('registered', calls.count(gc.freeze))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.splitlines()[-2:] == ["registered 1", "frozen True"]

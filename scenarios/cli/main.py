@@ -14,6 +14,7 @@ import sys
 import typer
 
 from robotarena.scenarios.errors import StoppedError, UserError
+from robotarena.scenarios.gcpause import freeze_at_exit
 
 app = typer.Typer(
     name="robotarena",
@@ -57,6 +58,7 @@ def main() -> None:
 
     Usage errors (unknown option, bad value type) exit 2 through typer itself.
     """
+    freeze_at_exit()  # a quick exit: see gcpause.freeze_at_exit
     try:
         app()
     except StoppedError as exc:
