@@ -40,3 +40,32 @@ def test_a_robot_touching_the_border_is_not_diverged() -> None:
     sim.world.robots.refresh()  # type: ignore[union-attr]
     assert sim.divergence() is None
     assert np.isfinite(sim.pose).all()
+
+
+@pytest.mark.parametrize(("name", "model", "steps"), [("pileup", "engine", 5000),
+                                                      ("seed_path", "analytic", 8000)])
+def test_advance_moves_as_step_does(name: str, model: str, steps: int) -> None:
+    """advance() (compare's step: no metrics tally, no contact changes) gives bitwise the
+    motion, forces, torques and path flags of step(), through collisions (pileup) and
+    waypoints (both)."""
+    from robotarena.scenarios import load_scenario
+
+    scenario = load_scenario(name)
+    stepped, advanced = Simulation(scenario, model), Simulation(scenario, model)
+    flags = 0
+    for _ in range(steps):
+        stepped.step()
+        advanced.advance()
+        assert advanced.steps == stepped.steps and advanced.t == stepped.t
+        for field in ("x", "y", "theta", "v", "w"):
+            assert (getattr(advanced.world, field).tolist()
+                    == getattr(stepped.world, field).tolist()), field
+        assert advanced.force.tolist() == stepped.force.tolist()
+        assert advanced.torque.tolist() == stepped.torque.tolist()
+        assert advanced.path_events == stepped.path_events
+        assert advanced.all_done == stepped.all_done
+        flags += stepped.path_events
+    assert stepped.status.tolist() == advanced.status.tolist()
+    assert flags > 0  # waypoints reached on the way
+    if model == "engine":
+        assert int(stepped.metrics.collisions.sum()) > 0

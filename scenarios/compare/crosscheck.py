@@ -180,7 +180,7 @@ def run_analytic(scenario: Any, dt: float, total: int
     forces: list[FloatArray] = []
     torques: list[FloatArray] = []
     while sim.steps < total:
-        sim.step()
+        sim.advance()  # no metrics or contact events: compare reads neither
         forces.append(sim.force)  # a new array every control period (not written in place)
         torques.append(sim.torque)
         track.add()
@@ -197,7 +197,7 @@ def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
     sim = Simulation(scenario, "engine", dt)
     track = _Track(sim.world, steps)
     while sim.steps < steps:
-        sim.step()
+        sim.advance()
         track.add()
     return track.poses()
 

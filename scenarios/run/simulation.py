@@ -171,6 +171,16 @@ class Simulation:
         self.world.step(self.dt, self.force, self.torque)
         return self.finish_step()
 
+    def advance(self) -> None:
+        """One physics step for a caller that reads only the motion, the controllers'
+        outputs and the path flags (``compare``): :meth:`step` without a run's bookkeeping,
+        the metrics' path length, tracking error and peak speed and the contact changes
+        with their collision counts (the motion is the same: nothing fed back). Mixed
+        with :meth:`step`, those leave out the advanced steps."""
+        self.control_phase()
+        self.world.step(self.dt, self.force, self.torque)
+        self.advance_clock()
+
     def control_phase(self) -> None:
         """Step 1: on a control tick, new force and torque and the path flags."""
         self._path_events = False
