@@ -344,7 +344,27 @@ def test_ctrl_c_while_the_parent_imports_kills_the_workers() -> None:
     start = time.monotonic()
     assert run_tasks(_sleep_long, [1, 2, 3], 2, lambda task, fut: None, interrupted) is True
     assert time.monotonic() - start < 10
-    left = [p for p in multiprocessing.active_children() if p.pid not in before]
-    for p in left:
-        p.join(5)
-    assert not [p for p in left if p.is_alive()]
+    pids = [p.pid for p in multiprocessing.active_children() if p.pid not in before]
+    # by pid, not Process.is_alive(): the pool's own thread may reap a killed worker first,
+    # and is_alive() then reads True for a process that is gone
+    deadline = time.monotonic() + 5
+    while [pid for pid in pids if not _gone(pid)] and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert [pid for pid in pids if not _gone(pid)] == []
+
+
+def _gone(pid: int | None) -> bool:
+    """True when no process ``pid`` runs (none, or a zombie left to reap)."""
+    import os
+
+    if pid is None:
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except OSError:
+        return True
