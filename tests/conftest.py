@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 from collections.abc import Callable
 from pathlib import Path
 
@@ -12,6 +13,12 @@ import yaml
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    # pytest started as a background job of a non-interactive shell: SIGINT arrives
+    # ignored, and commands the tests start would inherit that. The Ctrl-C tests need what
+    # Python has under a terminal (a handler here; the default again in each child).
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 @pytest.fixture
