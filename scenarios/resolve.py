@@ -125,17 +125,25 @@ def _dumped(model: BaseModel, dumps: dict[int, Any]) -> Any:
     return data
 
 
-def _complete(model: BaseModel) -> bool:
-    """True when every field of ``model`` (and of its sub-models) was given explicitly."""
+def _whole(model: BaseModel) -> bool:
+    """True when every field of ``model`` and of its sub-models was given explicitly and
+    none holds a non-empty mapping: then nothing of a base shows through ``model`` laid
+    over it. One pass with plain loops (a resolved 10,000-robot file asks it 20,000 times)."""
     if len(model.model_fields_set) < len(type(model).model_fields):
         return False
-    return all(_complete(v) for v in model.__dict__.values() if isinstance(v, BaseModel))
+    for value in model.__dict__.values():
+        if isinstance(value, dict):
+            if value:
+                return False
+        elif isinstance(value, BaseModel) and not _whole(value):
+            return False
+    return True
 
 
 def overlay(base: ModelT, patch: BaseModel) -> ModelT:
     """``base`` with the keys explicitly set in ``patch`` laid over it, recursively
     (mappings such as ``control.params`` merge key by key)."""
-    if type(patch) is type(base) and _complete(patch) and not _has_mappings(patch):
+    if type(patch) is type(base) and _whole(patch):
         return patch
     updates: dict[str, Any] = {}
     for name in patch.model_fields_set:
@@ -148,11 +156,6 @@ def overlay(base: ModelT, patch: BaseModel) -> ModelT:
         else:
             updates[name] = value
     return base.model_copy(update=updates)
-
-
-def _has_mappings(model: BaseModel) -> bool:
-    return any(isinstance(v, dict) and v or isinstance(v, BaseModel) and _has_mappings(v)
-               for v in model.__dict__.values())
 
 
 def _merge(base: dict[str, Any], patch: dict[str, Any]) -> dict[str, Any]:

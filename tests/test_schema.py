@@ -431,3 +431,25 @@ def test_seed_scenarios_use_the_slides_parameters() -> None:
 def test_scenario_model_validate_runs_the_cross_checks() -> None:
     with pytest.raises(ValueError, match="overlap"):
         Scenario.model_validate(_set(base(), ["robots", 1, "start"], [0.5, 0.6, 0.0]))
+
+
+def test_a_control_block_given_in_full_still_merges_what_it_leaves_open() -> None:
+    """overlay returns a robot's control as it is only when nothing of the defaults can show
+    through (every field given, at every level, and no mapping to merge key by key), as in
+    a resolved file; a block whose fields are all given but whose params or a sub-block are
+    partial still takes the rest from the defaults."""
+    from robotarena.scenarios.control_config import ControlConfig
+    from robotarena.scenarios.resolve import overlay
+
+    defaults = ControlConfig.model_validate(
+        {"params": {"gain": 1, "k": 2}, "linear_speed": {"kp": 3.0, "ki": 4.0}})
+    full = defaults.model_dump(mode="json")
+    assert overlay(ControlConfig(), ControlConfig.model_validate(full)) == defaults
+    whole = ControlConfig.model_validate({**full, "params": {}})
+    assert overlay(defaults, whole) is whole  # nothing to merge: the block itself
+    partial_params = ControlConfig.model_validate({**full, "params": {"k": 5}})
+    assert overlay(defaults, partial_params).params == {"gain": 1, "k": 5}
+    partial_loop = ControlConfig.model_validate(
+        {**full, "params": {}, "linear_speed": {"saturation": 9.0}})
+    merged = overlay(defaults, partial_loop).linear_speed
+    assert (merged.kp, merged.ki, merged.saturation) == (3.0, 4.0, 9.0)
