@@ -12,6 +12,7 @@ collector runs as usual once the outermost :func:`gc_paused` block ends.
 from __future__ import annotations
 
 import atexit
+import functools
 import gc
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -51,9 +52,7 @@ def gc_frozen() -> Iterator[None]:
         gc.unfreeze()
 
 
-_exit_freeze_registered = False
-
-
+@functools.cache  # registered once, however often it is called
 def freeze_at_exit() -> None:
     """Freeze every object still alive when the interpreter exits (registered once).
 
@@ -65,7 +64,4 @@ def freeze_at_exit() -> None:
     Every file a command writes is closed before the command returns, so nothing written
     depends on it.
     """
-    global _exit_freeze_registered
-    if not _exit_freeze_registered:
-        _exit_freeze_registered = True
-        atexit.register(gc.freeze)
+    atexit.register(gc.freeze)

@@ -100,14 +100,11 @@ def run_tasks(fn: Callable[[T], R], tasks: Sequence[T], workers: int,
             finished = [(running.pop(fut), fut) for fut in done]
             # the next tasks start before on_done's work, unless a task failed: then
             # on_done sees it first (it usually raises, and nothing more is started)
-            succeeded = all(not fut.cancelled() and fut.exception() is None
-                            for _, fut in finished)
-            if succeeded:
+            if all(not fut.cancelled() and fut.exception() is None for _, fut in finished):
                 _fill(pool, fn, queue, running, workers)
             for task, fut in finished:
                 on_done(task, fut)
-            if not succeeded:
-                _fill(pool, fn, queue, running, workers)
+            _fill(pool, fn, queue, running, workers)  # nothing to do when already full
         return False
     except KeyboardInterrupt:
         stopped = True
