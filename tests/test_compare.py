@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -368,3 +369,30 @@ def _gone(pid: int | None) -> bool:
             return stat.read().rsplit(")", 1)[1].split()[0] == "Z"
     except OSError:
         return True
+
+
+def _die_after_task_2(task: int) -> int:
+    if task == 2:  # the worker dies idle, 0.2 s after sending its result
+        import os
+        import threading
+
+        threading.Timer(0.2, os._exit, (1,)).start()
+    return task
+
+
+def test_a_worker_dying_idle_breaks_run_tasks_loudly() -> None:
+    """A worker that dies between tasks leaves a broken pool: run_tasks raises
+    BrokenProcessPool rather than return with tasks never run."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    from robotarena.scenarios.run.pool import run_tasks
+
+    seen: list[int] = []
+
+    def slow_done(task: int, fut: Any) -> None:
+        seen.append(fut.result())
+        time.sleep(0.6)  # the worker dies meanwhile
+
+    with pytest.raises(BrokenProcessPool):
+        run_tasks(_die_after_task_2, [1, 2, 3, 4], 1, slow_done)
+    assert seen[0] == 1 and 4 not in seen
