@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,3 +70,40 @@ def test_advance_moves_as_step_does(name: str, model: str, steps: int) -> None:
     assert flags > 0  # waypoints reached on the way
     if model == "engine":
         assert int(stepped.metrics.collisions.sum()) > 0
+
+
+_RECORDER = '''
+import numpy as np
+from robotarena.control.contract import BaseController, SpeedTargets
+
+
+class ContactRecorder(BaseController):
+    """Drives straight on and keeps every contact it was shown."""
+
+    def reset(self, names, specs, dt, rng, arena):
+        super().reset(names, specs, dt, rng, arena)
+        self.seen = []
+
+    def compute(self, obs):
+        c = obs.contacts
+        self.seen.append((c.robot.tolist(), c.other.tolist(), c.impulse.tolist()))
+        return SpeedTargets(np.full(obs.n, 0.6), np.zeros(obs.n))
+'''
+
+
+def test_advance_reads_contacts_for_a_controller_that_may_look(tmp_path: Path) -> None:
+    """advance() leaves out the contact read only for the built-in controller: a user's
+    controller is shown, step by step, the contacts step() shows it."""
+    from robotarena.scenarios import load_scenario
+
+    source = tmp_path / "recorder.py"
+    source.write_text(_RECORDER, encoding="utf-8")
+    scenario = load_scenario("pileup", ["defaults.control.mode=custom",
+                                        f"defaults.control.controller={source}:ContactRecorder"])
+    stepped, advanced = Simulation(scenario, "engine"), Simulation(scenario, "engine")
+    for _ in range(3000):
+        stepped.step()
+        advanced.advance()
+    seen = [sim.bank.groups[0].controller.seen for sim in (stepped, advanced)]
+    assert seen[0] == seen[1]
+    assert sum(len(robot) for robot, _, _ in seen[0]) > 0  # they did touch

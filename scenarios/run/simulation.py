@@ -110,6 +110,8 @@ class Simulation:
         if self.sensing is not None:
             self.sensing.update(0.0)  # the first readings, before anything is recorded
         self.bank.observations.sensing = self.sensing
+        self._contacts_observed = not all(group.trusted for group in self.bank.groups)
+        """Whether a controller may read the step's contacts (only the user's do)."""
         self.size = self.world.size
         self.steps = 0
         self.diverged_index = -1
@@ -176,9 +178,11 @@ class Simulation:
         outputs and the path flags (``compare``): :meth:`step` without a run's bookkeeping,
         the metrics' path length, tracking error and peak speed and the contact changes
         with their collision counts (the motion is the same: nothing fed back). Mixed
-        with :meth:`step`, those leave out the advanced steps."""
+        with :meth:`step`, those leave out the advanced steps. The step's contacts are
+        read only when some controller may look at them (one that is not the built-in
+        :class:`~robotarena.scenarios.run.fleet.Fleet`, which never does)."""
         self.control_phase()
-        self.world.step(self.dt, self.force, self.torque)
+        self.world.step(self.dt, self.force, self.torque, contacts=self._contacts_observed)
         self.advance_clock()
 
     def control_phase(self) -> None:
