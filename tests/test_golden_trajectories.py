@@ -1,9 +1,16 @@
 """Every built-in on both models records the same numbers as before (stored digests).
 
-``tests/golden/trajectories.json`` was written by ``tests/golden/record_digests.py`` from the
-code before the layout change; refactors, new outputs and new metadata must leave every
-recorded number and event where it was. A deliberate change of the numbers rewrites the file
-with that script, in the same commit, with the reason in the message.
+The digests are stored per kind of machine (``trajectory_digest.machine_kind``): numpy's
+float64 arctan2, sin and cos round their last bit differently with Intel's SVML (x86-64 CPUs
+with AVX512_SKX) than with the C library, and a pile-up carries that bit into every later
+number. ``tests/golden/trajectories-x86_64-svml.json`` was written on an Intel Xeon VM by
+``tests/golden/record_digests.py`` from the code before the layout change (later built-ins
+added from the code of their commit); ``trajectories-x86_64-libm.json`` on an AMD EPYC VM
+(AVX2, no AVX512) from the code at c29840e, the last commit that recorded digests; that
+code and the code of the day (d9f8aaf) gave the same digests there, every one. Refactors,
+new outputs and new metadata must leave every recorded number and event where it was. A
+deliberate change of the numbers rewrites the files with that script, in the same commit,
+with the reason in the message.
 """
 
 from __future__ import annotations
@@ -12,25 +19,62 @@ import json
 from pathlib import Path
 
 import pytest
-from trajectory_digest import data_digest, events_digest
+from trajectory_digest import data_digest, events_digest, golden_path, machine_kind
 
 from robotarena.scenarios import load_scenario, run_scenario
 
-GOLDEN = json.loads((Path(__file__).parent / "golden" / "trajectories.json").read_text())
+KIND = machine_kind()
+STORED = {path.name: json.loads(path.read_text())
+          for path in sorted((Path(__file__).parent / "golden").glob("trajectories-*.json"))}
+GOLDEN = STORED.get(golden_path(KIND).name, {})
+"""This machine's digests (none for a kind without a stored file: those tests skip)."""
 DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}  # as in tests/golden/record_digests.py
 
 
-def test_every_builtin_has_a_stored_digest() -> None:
+def test_every_builtin_has_a_stored_digest_on_every_kind_of_machine() -> None:
     from robotarena.scenarios import builtin_names
 
-    assert sorted(GOLDEN) == builtin_names()
+    assert sorted(STORED) == ["trajectories-x86_64-libm.json", "trajectories-x86_64-svml.json"]
+    for digests in STORED.values():
+        assert sorted(digests) == builtin_names()
+        assert all(sorted(models) == ["analytic", "engine"] for models in digests.values())
 
 
 @pytest.mark.parametrize("model", ["engine", "analytic"])
-@pytest.mark.parametrize("name", sorted(GOLDEN))
+@pytest.mark.parametrize("name", sorted(STORED["trajectories-x86_64-svml.json"]))
 def test_builtin_numbers_are_unchanged(name: str, model: str, tmp_path: Path) -> None:
+    if not GOLDEN:
+        pytest.skip(f"no digests stored for {KIND} machines (tests/golden/record_digests.py "
+                    "records them, from the code before a change)")
     overrides = [f"duration={DURATIONS[name]!r}"] if name in DURATIONS else []
     scenario = load_scenario(name, overrides)
     result = run_scenario(scenario, tmp_path / "run", model=model)
     assert data_digest(result.run_dir) == GOLDEN[name][model]["data"]
     assert events_digest(result.run_dir, scenario.dt) == GOLDEN[name][model]["events"]
+
+
+def test_machine_kind_tells_svml_rounding_from_the_c_librarys(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """numpy's functions replaced by the C library's (via math) read as libm; one in a
+    thousand arctan2 results a bit off reads as svml."""
+    import math
+
+    import numpy as np
+    import trajectory_digest
+
+    def exact(fn):  # type: ignore[no-untyped-def]
+        return lambda *args: np.array(list(map(fn, *(a.tolist() for a in args))))
+
+    monkeypatch.setattr(np, "arctan2", exact(math.atan2))
+    monkeypatch.setattr(np, "sin", exact(math.sin))
+    monkeypatch.setattr(np, "cos", exact(math.cos))
+    assert trajectory_digest.machine_kind().endswith("-libm")
+    libm_arctan2 = np.arctan2
+
+    def off(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+        out = libm_arctan2(y, x)
+        out[::1000] = np.nextafter(out[::1000], np.inf)
+        return out
+
+    monkeypatch.setattr(np, "arctan2", off)
+    assert trajectory_digest.machine_kind().endswith("-svml")

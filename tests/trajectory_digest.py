@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import math
+import platform
 from pathlib import Path
 
 import numpy as np
@@ -40,3 +42,25 @@ def events_digest(run_dir: Path, dt: float) -> str:
         step = round(float(row[0]) / dt)
         h.update(("\n" + ",".join([str(step), *row[1:]])).encode())
     return h.hexdigest()
+
+
+def machine_kind() -> str:
+    """The kind of machine the stored digests are keyed by: ``<arch>-svml`` where numpy's
+    float64 ``arctan2``, ``sin`` and ``cos`` run Intel's SVML (x86-64 CPUs with AVX512_SKX:
+    their last bit differs from the C library's at some inputs, and chaotic scenarios such
+    as a pile-up carry that bit into every later number), ``<arch>-libm`` where numpy gives
+    the C library's results, bit for bit, as :mod:`math` does. Decided by comparing the two
+    on 100,000 seeded random arguments each, not by reading CPU flags."""
+    rng = np.random.default_rng(20261222)
+    y, x = rng.normal(size=(2, 100_000))
+    t = rng.uniform(-20.0, 20.0, 100_000)
+    ys, xs, ts = y.tolist(), x.tolist(), t.tolist()
+    same = (np.arctan2(y, x).tolist() == list(map(math.atan2, ys, xs))
+            and np.sin(t).tolist() == list(map(math.sin, ts))
+            and np.cos(t).tolist() == list(map(math.cos, ts)))
+    return f"{platform.machine().lower() or 'unknown'}-{'libm' if same else 'svml'}"
+
+
+def golden_path(kind: str) -> Path:
+    """The stored digests of machines of ``kind`` (see :func:`machine_kind`)."""
+    return Path(__file__).resolve().parent / "golden" / f"trajectories-{kind}.json"

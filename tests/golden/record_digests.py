@@ -1,10 +1,12 @@
 """Record the stored digests of every built-in on both models (run once, before a change).
 
-    python tests/golden/record_digests.py tests/golden/trajectories.json
+    python tests/golden/record_digests.py [FILE]
 
-Runs ``robotarena run`` as a user would (so it works on any layout of the package) and
-writes ``{scenario: {model: {"data": ..., "events": ...}}}`` with the digests of
-``tests/trajectory_digest.py``. The regression test reruns the same commands.
+Runs ``robotarena run`` as a user would (so it works on any layout of the package, and on
+the code of an older commit installed in its own environment) and writes ``{scenario:
+{model: {"data": ..., "events": ...}}}`` with the digests of ``tests/trajectory_digest.py``
+to FILE, by default this kind of machine's file (``tests/golden/trajectories-<kind>.json``,
+see ``machine_kind``). The regression test reruns the same commands.
 """
 
 from __future__ import annotations
@@ -17,7 +19,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from trajectory_digest import data_digest, events_digest  # noqa: E402
+from trajectory_digest import (  # noqa: E402
+    data_digest,
+    events_digest,
+    golden_path,
+    machine_kind,
+)
 
 DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}
 """Built-ins run shorter than their own duration (s), to keep the test quick."""
@@ -53,4 +60,4 @@ def main(target: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1] if len(sys.argv) > 1 else str(golden_path(machine_kind())))
