@@ -64,7 +64,8 @@ def polar_law(bearing: Any, dx: Any, dy: Any, theta: Any, sqrt: Op = np.sqrt,
     """``(distance, heading_error, sign)`` of :func:`_signed_polar` from the bearing
     ``atan2(dy, dx)`` (rad): on arrays with numpy's functions, or on one robot's floats
     with :func:`math.sqrt`, :func:`frint`, :func:`ffloor` (bitwise the same; the bearing
-    always comes from ``np.arctan2``, which differs from ``math.atan2`` in the last bit)."""
+    always comes from ``np.arctan2``, which on CPUs where numpy runs Intel's SVML differs
+    from ``math.atan2`` in the last bit)."""
     reached, inv_pi, pi, half_, one, four = constants
     # operators and new arrays rather than in-place updates: cheaper at small N
     distance = sqrt(dx * dx + dy * dy)

@@ -250,7 +250,8 @@ def test_polar_matches_the_slides_formula(xt: float, yt: float, x: float, y: flo
 
 def test_polar_on_floats_is_bitwise_the_array_path() -> None:
     """evaluate_floats (the bank's small-N path) against evaluate on arrays of 40 robots,
-    for random targets all around (math.atan2 would differ here in the last bit)."""
+    for random targets all around (math.atan2 would differ in the last bit where numpy
+    runs Intel's SVML)."""
     rng = np.random.default_rng(5)
     n = 40
     gains = (rng.uniform(0.5, 3, n), rng.uniform(0.5, 2, n), rng.uniform(1, 6, n),
