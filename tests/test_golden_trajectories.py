@@ -3,11 +3,12 @@
 The digests are stored per kind of machine (``trajectory_digest.machine_kind``): numpy's
 float64 arctan2, sin and cos round their last bit differently with Intel's SVML (x86-64 CPUs
 with AVX512_SKX) than with the C library, and a pile-up carries that bit into every later
-number. ``tests/golden/trajectories-x86_64-svml.json`` was written on an Intel Xeon VM by
-``tests/golden/record_digests.py`` from the code before the layout change (later built-ins
-added from the code of their commit); ``trajectories-x86_64-libm.json`` on an AMD EPYC VM
-(AVX2, no AVX512) from the code at c29840e, the last commit that recorded digests; that
-code and the code of the day (d9f8aaf) gave the same digests there, every one. Refactors,
+number. ``tests/golden/trajectories-linux-x86_64-simd.json`` was written on an Intel Xeon VM
+by ``tests/golden/record_digests.py`` from the code before the layout change (later
+built-ins added from the code of their commit); ``trajectories-linux-x86_64-libm.json`` on
+an AMD EPYC VM (AVX2, no AVX512; glibc 2.36) from the code at c29840e, the last commit that
+recorded digests; that code and the code of the day (d9f8aaf) gave the same digests there,
+every one. On a kind of machine with no stored file the comparison skips, saying why. Refactors,
 new outputs and new metadata must leave every recorded number and event where it was. A
 deliberate change of the numbers rewrites the files with that script, in the same commit,
 with the reason in the message.
@@ -34,14 +35,15 @@ DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}  # as in tests/golden/record_
 def test_every_builtin_has_a_stored_digest_on_every_kind_of_machine() -> None:
     from robotarena.scenarios import builtin_names
 
-    assert sorted(STORED) == ["trajectories-x86_64-libm.json", "trajectories-x86_64-svml.json"]
+    assert sorted(STORED) == ["trajectories-linux-x86_64-libm.json",
+                              "trajectories-linux-x86_64-simd.json"]
     for digests in STORED.values():
         assert sorted(digests) == builtin_names()
         assert all(sorted(models) == ["analytic", "engine"] for models in digests.values())
 
 
 @pytest.mark.parametrize("model", ["engine", "analytic"])
-@pytest.mark.parametrize("name", sorted(STORED["trajectories-x86_64-svml.json"]))
+@pytest.mark.parametrize("name", sorted(STORED["trajectories-linux-x86_64-simd.json"]))
 def test_builtin_numbers_are_unchanged(name: str, model: str, tmp_path: Path) -> None:
     if not GOLDEN:
         pytest.skip(f"no digests stored for {KIND} machines (tests/golden/record_digests.py "
@@ -53,10 +55,11 @@ def test_builtin_numbers_are_unchanged(name: str, model: str, tmp_path: Path) ->
     assert events_digest(result.run_dir, scenario.dt) == GOLDEN[name][model]["events"]
 
 
-def test_machine_kind_tells_svml_rounding_from_the_c_librarys(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    """numpy's functions replaced by the C library's (via math) read as libm; one in a
-    thousand arctan2 results a bit off reads as svml."""
+@pytest.mark.parametrize("bent", ["arctan2", "sin", "cos"])
+def test_machine_kind_tells_numpys_own_rounding_from_the_c_librarys(
+        bent: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """numpy's functions replaced by the C library's (via math) read as libm; any one of
+    them a bit off in one result of a thousand reads as simd."""
     import math
 
     import numpy as np
@@ -65,16 +68,15 @@ def test_machine_kind_tells_svml_rounding_from_the_c_librarys(
     def exact(fn):  # type: ignore[no-untyped-def]
         return lambda *args: np.array(list(map(fn, *(a.tolist() for a in args))))
 
-    monkeypatch.setattr(np, "arctan2", exact(math.atan2))
-    monkeypatch.setattr(np, "sin", exact(math.sin))
-    monkeypatch.setattr(np, "cos", exact(math.cos))
+    for name, fn in (("arctan2", math.atan2), ("sin", math.sin), ("cos", math.cos)):
+        monkeypatch.setattr(np, name, exact(fn))
     assert trajectory_digest.machine_kind().endswith("-libm")
-    libm_arctan2 = np.arctan2
+    libm = getattr(np, bent)
 
-    def off(y: np.ndarray, x: np.ndarray) -> np.ndarray:
-        out = libm_arctan2(y, x)
+    def off(*args: np.ndarray) -> np.ndarray:
+        out = libm(*args)
         out[::1000] = np.nextafter(out[::1000], np.inf)
         return out
 
-    monkeypatch.setattr(np, "arctan2", off)
-    assert trajectory_digest.machine_kind().endswith("-svml")
+    monkeypatch.setattr(np, bent, off)
+    assert trajectory_digest.machine_kind().endswith("-simd")

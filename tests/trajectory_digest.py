@@ -45,12 +45,13 @@ def events_digest(run_dir: Path, dt: float) -> str:
 
 
 def machine_kind() -> str:
-    """The kind of machine the stored digests are keyed by: ``<arch>-svml`` where numpy's
-    float64 ``arctan2``, ``sin`` and ``cos`` run Intel's SVML (x86-64 CPUs with AVX512_SKX:
-    their last bit differs from the C library's at some inputs, and chaotic scenarios such
-    as a pile-up carry that bit into every later number), ``<arch>-libm`` where numpy gives
-    the C library's results, bit for bit, as :mod:`math` does. Decided by comparing the two
-    on 100,000 seeded random arguments each, not by reading CPU flags."""
+    """The kind of machine the stored digests are keyed by, ``<os>-<arch>-<math>``:
+    ``<math>`` is ``libm`` where numpy's float64 ``arctan2``, ``sin`` and ``cos`` give the C
+    library's results bit for bit, as :mod:`math` does, and ``simd`` where numpy's own
+    vectorised functions differ from them at some inputs (on x86-64 Linux: Intel's SVML, on
+    CPUs with AVX512_SKX); chaotic scenarios such as a pile-up carry that last bit into every
+    later number. Decided by comparing the two on 100,000 seeded random arguments each, not
+    by reading CPU flags."""
     rng = np.random.default_rng(20261222)
     y, x = rng.normal(size=(2, 100_000))
     t = rng.uniform(-20.0, 20.0, 100_000)
@@ -58,7 +59,9 @@ def machine_kind() -> str:
     same = (np.arctan2(y, x).tolist() == list(map(math.atan2, ys, xs))
             and np.sin(t).tolist() == list(map(math.sin, ts))
             and np.cos(t).tolist() == list(map(math.cos, ts)))
-    return f"{platform.machine().lower() or 'unknown'}-{'libm' if same else 'svml'}"
+    system = platform.system().lower() or "unknown"
+    machine = platform.machine().lower() or "unknown"
+    return f"{system}-{machine}-{'libm' if same else 'simd'}"
 
 
 def golden_path(kind: str) -> Path:

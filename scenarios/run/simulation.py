@@ -180,7 +180,8 @@ class Simulation:
         with their collision counts (the motion is the same: nothing fed back). Mixed
         with :meth:`step`, those leave out the advanced steps. The step's contacts are
         read only when some controller may look at them (one that is not the built-in
-        :class:`~robotarena.scenarios.run.fleet.Fleet`, which never does)."""
+        :class:`~robotarena.scenarios.run.fleet.Fleet`, which never does); when they are
+        not, ``world.contacts`` still holds those of the last step that read them."""
         self.control_phase()
         self.world.step(self.dt, self.force, self.torque, contacts=self._contacts_observed)
         self.advance_clock()
