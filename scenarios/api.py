@@ -50,23 +50,26 @@ __all__ = [
 ]
 
 
-def read_run(run_dir: Path | str) -> RunRecording:
+def read_run(run_dir: Path | str, verify: bool = True) -> RunRecording:
     """A run directory read back: ``.trajectory()`` gives (T, N) numpy arrays per column.
 
     Also ``.summary`` (``summary.json``), ``.events`` (``events.csv`` rows), ``.scenario``
     (the resolved scenario as data), ``.robot_names`` and, with pandas installed,
-    ``.dataframe()``. A missing or unreadable file is a UserError naming it.
+    ``.dataframe()``. A missing or unreadable file is a UserError naming it, and so is a
+    file whose digest differs from the one recorded (``verify=False`` skips those checks).
     """
-    return RunRecording(run_dir)
+    return RunRecording(run_dir, verify)
 
 
-def write_report(directory: Path | str, out: Path | str | None = None) -> Path:
+def write_report(directory: Path | str, out: Path | str | None = None,
+                 verify: bool = True) -> Path:
     """Write ``report.html`` for a run directory or a ``compare`` output directory.
 
-    ``out`` defaults to ``directory/report.html``; returns the path written.
+    ``out`` defaults to ``directory/report.html``; returns the path written. A run's files
+    are checked against their digests first unless ``verify`` is False.
     """
     directory = Path(directory)
     target = Path(out) if out is not None else None
     if (directory / "compare.json").is_file():
         return write_compare_report(directory, target)
-    return write_run_report(directory, target)
+    return write_run_report(directory, target, verify)

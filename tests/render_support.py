@@ -12,6 +12,9 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import yaml
 
+from robotarena.scenarios.run.digests import file_digests, text_sha256
+from robotarena.scenarios.run.outdir import write_marker
+
 RED = "#d62728"
 BLUE = "#1f77b4"
 
@@ -29,8 +32,12 @@ def make_run_dir(
     events: Sequence[tuple[float, str, str, str, float]] = (),
     render: dict[str, Any] | None = None,
     extra_columns: dict[str, np.ndarray] | None = None,
+    seal: bool = True,
 ) -> Path:
-    """Write scenario.yaml, summary.json, trajectory.parquet and events.csv; x, y, theta (T, N)."""
+    """Write scenario.yaml, summary.json, trajectory.parquet and events.csv; x, y, theta (T, N).
+
+    ``seal`` records their digests as ``robotarena run`` does (``files`` in summary.json, the
+    summary's own in the ``.robotarena`` marker), so render and report read it."""
     path.mkdir(parents=True, exist_ok=True)
     n_ticks, n = x.shape
     names = [r["name"] for r in robots]
@@ -50,7 +57,6 @@ def make_run_dir(
                           "path_length": 1.0 + i, "collisions": i, "tracking_error_rms": 0.01,
                           "max_speed": 0.5} for i, name in enumerate(names)},
     }  # fmt: skip
-    (path / "summary.json").write_text(json.dumps(summary, indent=2))
     columns: dict[str, Any] = {
         "t": np.repeat(t, n),
         "robot": pa.array(names * n_ticks, type=pa.string()),
@@ -65,6 +71,12 @@ def make_run_dir(
     lines = ["t,kind,robot,other,impulse"]
     lines += [f"{te!r},{kind},{robot},{other},{imp!r}" for te, kind, robot, other, imp in events]
     (path / "events.csv").write_text("\n".join(lines) + "\n")
+    if seal:
+        summary["files"] = file_digests(path)
+    text = json.dumps(summary, indent=2)
+    (path / "summary.json").write_text(text)
+    if seal:
+        write_marker(path, "run", summary_sha256=text_sha256(text))
     return path
 
 
@@ -88,3 +100,10 @@ def moving_pair(path: Path, duration: float = 1.0, rate: float = 100.0, **kwargs
 def hex_rgb(color: str) -> tuple[int, int, int]:
     """``"#rrggbb"`` as an (r, g, b) tuple."""
     return (int(color[1:3], 16), int(color[3:5], 16), int(color[5:7], 16))
+
+
+def reseal(run_dir: Path) -> Path:
+    """Record the digest of ``run_dir``'s summary.json again, after a test edited it."""
+    text = (run_dir / "summary.json").read_text()
+    write_marker(run_dir, "run", summary_sha256=text_sha256(text))
+    return run_dir

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 from cli_support import run_cli
-from render_support import moving_pair
+from render_support import moving_pair, reseal
 
 from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
@@ -29,11 +29,12 @@ def _copy(run_dir: Path, tmp_path: Path) -> Path:
 
 
 def _refused(run_dir: Path, monkeypatch: pytest.MonkeyPatch,
-             capsys: pytest.CaptureFixture[str]) -> list[str]:
-    """The error lines of `render` and `report` on ``run_dir``, both of which must exit 2."""
+             capsys: pytest.CaptureFixture[str], *more: str) -> list[str]:
+    """The error lines of `render` and `report` on ``run_dir`` (with the options ``more``),
+    both of which must exit 2."""
     errors = []
-    for command in (["render", str(run_dir), "--format", "png", "--no-progress"],
-                    ["report", str(run_dir)]):
+    for command in (["render", str(run_dir), "--format", "png", "--no-progress", *more],
+                    ["report", str(run_dir), *more]):
         code, _, err = run_cli(command, monkeypatch, capsys)
         assert code == 2, err
         assert "Traceback" not in err
@@ -83,12 +84,12 @@ def test_damaged_events_are_refused_with_the_line(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
         damage: object, said: str) -> None:
     events = [(0.2, "contact_begin", "red", "wall", 0.1), (0.5, "completed", "blue", "", 0.0)]
-    run_dir = moving_pair(tmp_path / "run", events=events)  # hand-built: no digests
+    run_dir = moving_pair(tmp_path / "run", events=events, seal=False)  # no digests
     path = run_dir / "events.csv"
     text = path.read_text()
     assert ",red," in text and ",blue," in text.splitlines()[2]
     path.write_bytes(damage(text))  # type: ignore[operator]
-    for err in _refused(run_dir, monkeypatch, capsys):
+    for err in _refused(run_dir, monkeypatch, capsys, "--no-verify"):
         assert said.format(last=text.count("\n")) in err and str(path) in err
 
 
@@ -99,5 +100,6 @@ def test_a_summary_whose_run_is_nan_is_refused(
     summary = json.loads((run_dir / "summary.json").read_text())
     summary["run"] = float("nan")
     (run_dir / "summary.json").write_text(json.dumps(summary))
+    reseal(run_dir)
     for err in _refused(run_dir, monkeypatch, capsys):
         assert f"{run_dir / 'summary.json'}: 'run' is nan, expected a mapping" in err

@@ -188,6 +188,7 @@ def test_report_out_replaces_only_its_own_pages_never_the_runs_files(
         capsys: pytest.CaptureFixture[str]) -> None:
     from cli_support import run_cli
 
+    from robotarena.scenarios import safeio
     from robotarena.scenarios.report import html
 
     run_dir = report[0].parent
@@ -205,7 +206,7 @@ def test_report_out_replaces_only_its_own_pages_never_the_runs_files(
     old = tmp_path / "old.html"  # a page written before the generator tag is still its own
     old.write_text(report[1].replace(html.GENERATOR_META + "\n", ""))
     assert write_report(run_dir, old).read_text() == report[1]
-    monkeypatch.setattr(html.os, "replace", _full_disk)
+    monkeypatch.setattr(safeio.os, "replace", _full_disk)
     with pytest.raises(UserError, match="No space left"):
         write_report(run_dir, old)
     assert old.read_text() == report[1]  # never half-written, and no temporary file left

@@ -38,7 +38,7 @@ def stuck_pair(path: Path, run: dict[str, object] | None = None) -> RunRecording
     summary["robots"]["c"]["status"] = "timed_out"
     summary["run"].update(run or {"status": "stalled"})
     (run_dir / "summary.json").write_text(json.dumps(summary))
-    return RunRecording(run_dir)
+    return RunRecording(run_dir, verify=False)  # edited after the run
 
 
 def test_a_stall_says_where_which_rule_and_what_was_in_the_way(tmp_path: Path) -> None:
@@ -56,7 +56,7 @@ def test_a_stall_next_to_nobody_and_an_interrupted_run(tmp_path: Path) -> None:
     (rec.run_dir / "summary.json").write_text(json.dumps(summary))
     events = (rec.run_dir / "events.csv").read_text().replace("0.4,contact_begin,b,a,0.3\n", "")
     (rec.run_dir / "events.csv").write_text(events)
-    reasons = robot_reasons(RunRecording(rec.run_dir))
+    reasons = robot_reasons(RunRecording(rec.run_dir, verify=False))
     assert reasons["a"].endswith("0.2 s; nearest robot b, centres 0.30 m apart")
     assert reasons["c"].startswith("the run was interrupted at t = 1 s (stopped by SIGINT); 0 of 1")
 
@@ -69,7 +69,7 @@ def test_a_robot_on_the_stalled_robots_waypoint_is_named(tmp_path: Path) -> None
 
     scenario = dict(rec.scenario, robots=robots)
     (rec.run_dir / "scenario.yaml").write_text(yaml.safe_dump(scenario, sort_keys=False))
-    reason = robot_reasons(RunRecording(rec.run_dir))["a"]
+    reason = robot_reasons(RunRecording(rec.run_dir, verify=False))["a"]
     assert "0.30 m short of waypoint 2 of 2 (2, 1)" in reason
     assert reason.endswith("touching b; b stands on that waypoint (two robots cannot share a goal)")
 
@@ -85,7 +85,7 @@ def test_a_time_out_names_the_robot_on_its_waypoint(tmp_path: Path) -> None:
     summary = json.loads((rec.run_dir / "summary.json").read_text())
     summary["robots"]["a"]["status"] = "timed_out"
     (rec.run_dir / "summary.json").write_text(json.dumps(summary))
-    reasons = robot_reasons(RunRecording(rec.run_dir))
+    reasons = robot_reasons(RunRecording(rec.run_dir, verify=False))
     assert reasons["a"] == ("still driving when the run ended at t = 1 s (the duration); 1 of 2 "
                             "waypoints reached, 0.30 m from waypoint 2 (2, 1); b stands on that "
                             "waypoint (two robots cannot share a goal)")

@@ -181,7 +181,7 @@ def test_missing_robot_rows_are_nan(tmp_path: Path) -> None:
     run_dir = moving_pair(tmp_path / "run", duration=0.1)
     table = pq.read_table(run_dir / "trajectory.parquet")
     pq.write_table(table.slice(0, table.num_rows - 1), run_dir / "trajectory.parquet")
-    rec = RunRecording(run_dir)
+    rec = RunRecording(run_dir, verify=False)
     assert np.isnan(rec.column("x")[-1, 1]) and not np.isnan(rec.column("x")[-1, 0])
 
 

@@ -39,6 +39,9 @@ def register(app: typer.Typer) -> None:
             "--out", parser=out_path, help="Directory for the output (default: RUN_DIR)."
         )] = None,
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+        no_verify: Annotated[bool, typer.Option(
+            "--no-verify", help="Read RUN_DIR without checking its files' digests."
+        )] = False,
     ) -> None:
         """Re-render RUN_DIR from its trajectory, events and scenario into video or frames."""
         from robotarena.scenarios.api import render_run
@@ -49,7 +52,8 @@ def register(app: typer.Typer) -> None:
             check_fps(fps)
         parsed = parse_size(size) if size is not None else None
         written = render_run(run_dir, fps=fps, size=parsed, fmt=fmt, frames=frames,
-                             t_from=t_from, t_to=t_to, out_dir=out, progress=progress)  # fmt: skip
+                             t_from=t_from, t_to=t_to, out_dir=out, progress=progress,
+                             verify=not no_verify)  # fmt: skip
         for line in written_lines(written):
             typer.echo(line)
 
@@ -61,8 +65,11 @@ def register(app: typer.Typer) -> None:
         out: Annotated[Path | None, typer.Option(
             "--out", parser=out_path, help="HTML file to write (default: RUN_DIR/report.html)."
         )] = None,
+        no_verify: Annotated[bool, typer.Option(
+            "--no-verify", help="Read RUN_DIR without checking its files' digests."
+        )] = False,
     ) -> None:
         """Write report.html for RUN_DIR: plots and frames embedded, its video linked beside."""
         from robotarena.scenarios.api import write_report
 
-        typer.echo(f"report: {write_report(run_dir, out)}")
+        typer.echo(f"report: {write_report(run_dir, out, verify=not no_verify)}")

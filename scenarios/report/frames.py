@@ -39,17 +39,17 @@ from robotarena.scenarios.report.writers import (
 )
 from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
+from robotarena.scenarios.safeio import output_dir
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
 
 
 def writable_dir(path: Path) -> Path:
-    """Create ``path`` if needed and check that files can be written there (UserError if not)."""
-    if path.exists() and not path.is_dir():
-        raise UserError(f"cannot write output to {path}: it exists and is not a directory")
+    """Create ``path`` if needed and check that files can be written there (UserError if not,
+    or if ``path`` is a symbolic link)."""
+    output_dir(path)
     try:
-        path.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=path):
             pass
     except OSError as exc:
@@ -161,18 +161,17 @@ def _interrupted(writers: Sequence[FrameWriter], done: int, count: int) -> None:
     frames written so far stay. Raises :class:`StoppedError` saying so."""
     kept, removed = [], []
     for writer in writers:
-        with contextlib.suppress(Exception):
-            writer.close()
         if writer.label == "PNG":
             cut = writer.target / f"frame_{writer.count:06d}.png"  # the one being written
             with contextlib.suppress(OSError):
                 cut.unlink()
             if writer.count:
                 kept.append(f"{writer.count} PNG frames in {writer.target}")
-        elif writer.target.exists():
-            with contextlib.suppress(OSError):
-                writer.target.unlink()
-            removed.append(f"{writer.target} (incomplete) was removed")
+        else:
+            with contextlib.suppress(Exception):
+                writer.abort()  # the temporary file goes; the target stays as it was
+            if writer.count:
+                removed.append(f"{writer.target} (incomplete) was removed")
     said = "; ".join(removed + [f"kept {k}" for k in kept]) or "nothing was written"
     raise StoppedError(f"rendering stopped after {done} of {count} frames: {said}")
 
@@ -199,6 +198,7 @@ def render_run(
     t_to: float | None = None,
     out_dir: Path | str | None = None,
     progress: bool = False,
+    verify: bool = True,
 ) -> list[Path]:
     """Render the recording in ``run_dir`` (no re-simulation); returns the files written.
 
@@ -206,7 +206,9 @@ def render_run(
     ``frames`` also writes the PNG frames with mp4/gif. ``fps`` (frames per simulated
     second) and ``size`` (width, height in px) default to the scenario's ``render``
     section; ``t_from``/``t_to`` (s) narrow the span. Output goes to ``out_dir`` (default
-    ``run_dir``); ``progress`` draws a bar on stderr and prints where the files went.
+    ``run_dir``); ``progress`` draws a bar on stderr and prints where the files went;
+    ``verify`` False skips the digests' checks (the files are still checked against each
+    other).
     """
     check_format(fmt)
     if fps is not None:
@@ -215,7 +217,7 @@ def render_run(
         raise UserError(f"--size {size!r} is not allowed; use WxH with positive integers")
     if size is not None and frame_size_problem(size):
         raise UserError(f"--size: {frame_size_problem(size)}")
-    recording = RunRecording(run_dir)
+    recording = RunRecording(run_dir, verify)
     style = recording.style(fps, size)
     if fps is None and not MIN_FPS <= style.fps <= MAX_FPS:
         raise UserError(f"{Path(run_dir) / 'scenario.yaml'} render.fps: {style.fps:g} is not "

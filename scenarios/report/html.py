@@ -8,17 +8,15 @@ mailed as one file; only a run's video is linked (it lives beside the report).
 from __future__ import annotations
 
 import base64
-import contextlib
 import math
-import os
 import stat
-import tempfile
 from collections.abc import Collection, Sequence
 from html import escape
 from pathlib import Path
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.outdir import lstat_or_none
+from robotarena.scenarios.safeio import check_file_target, output_dir, write_file
 
 GENERATOR_META = '<meta name="generator" content="robotarena">'
 """What :func:`page` puts in every page's head: how a later write knows the page is its own."""
@@ -122,31 +120,10 @@ def write_page(target: Path, html: str, run_dir: Path | None = None,
         raise UserError(f"--out {target} is one of the files of {run_dir}; a report never "
                         "replaces them: choose another --out (e.g. report.html)")
     info = lstat_or_none(target, f"cannot write the report to {target}")
+    if info is not None and stat.S_ISLNK(info.st_mode):
+        check_file_target(target, "report")  # the refusal that names the link
     if info is not None and not (stat.S_ISREG(info.st_mode) and is_own_page(target)):
         raise UserError(f"--out {target} exists and is not a report robotarena wrote; it "
                         "replaces only its own pages: choose a new file or remove it first")
-    try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        handle, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                                        dir=target.parent)
-    except OSError as exc:
-        raise UserError(f"cannot write the report to {target}: {exc.strerror or exc}") from None
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(html)
-        os.chmod(name, 0o644 & ~_umask())
-        os.replace(name, target)
-    except BaseException as exc:
-        with contextlib.suppress(OSError):
-            os.unlink(name)
-        if isinstance(exc, OSError):
-            raise UserError(f"cannot write the report to {target}: "
-                            f"{exc.strerror or exc}") from None
-        raise
-    return target
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    output_dir(target.parent)
+    return write_file(target, html, "report")

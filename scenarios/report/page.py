@@ -37,11 +37,12 @@ ROBOT_COLUMNS = (
 )
 
 
-def write_report(run_dir: Path, out: Path | None = None) -> Path:
-    """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``)."""
+def write_report(run_dir: Path, out: Path | None = None, verify: bool = True) -> Path:
+    """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``);
+    ``verify`` False skips the digests' checks."""
     run_dir = Path(run_dir)
     target = Path(out) if out is not None else run_dir / "report.html"
-    return write_page(target, run_report_html(RunRecording(run_dir), target), run_dir,
+    return write_page(target, run_report_html(RunRecording(run_dir, verify), target), run_dir,
                       data_names("run"))
 
 

@@ -1,11 +1,15 @@
 """Frame sinks: numbered PNG files, MP4 (imageio + imageio-ffmpeg, libx264) and GIF (Pillow).
 
 Every writer takes (height, width, 3) uint8 RGB frames through ``write`` and
-finishes with ``close``; ``paths`` lists the files it has written.
+finishes with ``close``; ``paths`` lists the files it has written. Files are written under
+a temporary name and renamed into place (:mod:`robotarena.scenarios.safeio`): a symbolic
+link where a frame, a video or the frames folder goes is refused, never followed; a video
+cut short (``abort``) leaves no file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import struct
 import zlib
 from pathlib import Path
@@ -13,6 +17,8 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
+
+from robotarena.scenarios.safeio import AtomicFile, check_file_target, output_dir, write_file
 
 RGBFrame = NDArray[np.uint8]
 
@@ -59,6 +65,9 @@ class FrameWriter(Protocol):
     def close(self) -> None:
         """Finish the output (safe to call twice)."""
 
+    def abort(self) -> None:
+        """Stop without finishing: a video leaves no file."""
+
 
 class PngFrameWriter:
     """Writes ``frame_000000.png``, ``frame_000001.png``, ... into ``directory``.
@@ -71,21 +80,27 @@ class PngFrameWriter:
     def __init__(self, directory: Path, level: int = PNG_COMPRESSION) -> None:
         self.target = directory
         self.level = level
-        directory.mkdir(parents=True, exist_ok=True)
-        for old in directory.glob("frame_*.png"):
-            old.unlink()
+        output_dir(directory, "frames folder")
+        old = sorted(directory.glob("frame_*.png"))
+        for path in old:  # a link among them is refused before any is removed
+            check_file_target(path, "frame")
+        for path in old:
+            path.unlink()
         self.paths: list[Path] = []
         self.count = 0
 
     def write(self, rgb: RGBFrame) -> None:
         """Write the next numbered frame."""
         path = self.target / f"frame_{self.count:06d}.png"
-        path.write_bytes(encode_png(rgb, self.level))
+        write_file(path, encode_png(rgb, self.level), "frame")
         self.paths.append(path)
         self.count += 1
 
     def close(self) -> None:
         """Nothing is buffered."""
+
+    def abort(self) -> None:
+        """The frames written so far stay."""
 
 
 def _even(rgb: RGBFrame) -> RGBFrame:
@@ -107,8 +122,9 @@ class Mp4Writer:
         self.target = path
         self.paths: list[Path] = []
         self.count = 0
+        self._file = AtomicFile(path, "video")
         self._writer: Any = imageio.get_writer(
-            str(path), format="FFMPEG", mode="I", fps=fps, codec="libx264",
+            str(self._file.path), format="FFMPEG", mode="I", fps=fps, codec="libx264",
             pixelformat="yuv420p", macro_block_size=1, quality=None,
             ffmpeg_params=list(MP4_PARAMS), ffmpeg_log_level="error",
         )  # fmt: skip
@@ -124,7 +140,22 @@ class Mp4Writer:
         """Flush the encoder and finish the file."""
         if self._writer is not None:
             writer, self._writer = self._writer, None
-            writer.close()
+            try:
+                writer.close()
+            except BaseException:
+                self._file.discard()
+                raise
+            if self.paths:
+                self._file.commit()
+        self._file.discard()
+
+    def abort(self) -> None:
+        """Stop encoding and leave no file (the target stays as it was)."""
+        if self._writer is not None:
+            writer, self._writer = self._writer, None
+            with contextlib.suppress(Exception):
+                writer.close()
+        self._file.discard()
 
 
 class GifWriter:
@@ -144,7 +175,8 @@ class GifWriter:
         self.duration_ms = 1000.0 / fps
         self._frames: list[Any] = []
         self._closed = False
-        path.parent.mkdir(parents=True, exist_ok=True)
+        output_dir(path.parent)
+        check_file_target(path, "video")
 
     def write(self, rgb: RGBFrame) -> None:
         """Quantise and keep one frame."""
@@ -161,7 +193,18 @@ class GifWriter:
             return
         self._closed = True
         first, rest = self._frames[0], self._frames[1:]
+        self._frames = []
+        file = AtomicFile(self.target, "video")
+        try:
+            first.save(file.path, format="GIF", save_all=True, append_images=rest,
+                       duration=self.duration_ms, loop=0, optimize=False)  # fmt: skip
+        except BaseException:
+            file.discard()
+            raise
+        file.commit()
         self.paths.append(self.target)
-        first.save(self.target, format="GIF", save_all=True, append_images=rest,
-                   duration=self.duration_ms, loop=0, optimize=False)  # fmt: skip
+
+    def abort(self) -> None:
+        """Drop the frames kept: no file is written."""
+        self._closed = True
         self._frames = []

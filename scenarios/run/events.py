@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import re
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass, replace
@@ -19,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
+from robotarena.world.data_dictionary import EVENT_KINDS
 from robotarena.world.recorder import EVENT_COLUMNS
 
 CONTACT_KINDS = frozenset({"contact_begin", "contact_end"})
@@ -48,8 +50,10 @@ def load_events(path: Path, robots: Collection[str] | None = None) -> list[Event
     """The rows of ``events.csv`` at ``path`` in time order.
 
     A UserError names the file (and line) when it is not UTF-8 text, its last line is cut
-    (a file ends with a line end), a row does not read, or, given the run's ``robots``, an
-    event names a robot (or partner) that is none of them, ``wall`` or ``obstacle[i]``.
+    (a file ends with a line end), a row does not read, its ``t`` is not finite, its kind is
+    not one of :data:`~robotarena.world.data_dictionary.EVENT_KINDS`, or, given the run's
+    ``robots``, an event names a robot (or partner) that is none of them, ``wall`` or
+    ``obstacle[i]``.
     """
     events: list[Event] = []
     try:
@@ -77,6 +81,11 @@ def load_events(path: Path, robots: Collection[str] | None = None) -> list[Event
                           row.get("other") or "", impulse)  # fmt: skip
         except (TypeError, ValueError):
             raise UserError(f"{path}:{line}: cannot read the event {row!r}") from None
+        if not math.isfinite(event.t):
+            raise UserError(f"{path}:{line}: the event's t is {event.t!r}, not a finite time")
+        if event.kind not in EVENT_KINDS:
+            raise UserError(f"{path}:{line}: {event.kind!r} is not a kind of event robotarena "
+                            f"writes ({', '.join(EVENT_KINDS)})")
         if robots is not None:
             for name in (event.robot, event.other):
                 if not _known_party(name, robots):

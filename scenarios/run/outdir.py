@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.safeio import TEMP_PATTERN, write_file
 
 MARKER = ".robotarena"
 """The marker file robotarena writes in every output directory it creates."""
@@ -60,7 +61,7 @@ FRAMES_DIR = "frames"
 FRAME_RE = re.compile(r"^frame_\d{6,}\.png$")
 PART_RE = re.compile(r"^\.?part-\d{6,}\.parquet$")  # hidden while being written
 LEFTOVER_RE = re.compile(r"^\.(?:(?:trajectory|sensors)\.parquet\.(?:merged|parts)"
-                         r"|report\.html\.[^/]*\.tmp)$")
+                         r"|report\.html\.[^/]*\.tmp)$|^" + TEMP_PATTERN + "$")
 """What a run cut short may leave: a Parquet merge in progress, a report being written."""
 
 def data_names(kind: str) -> frozenset[str]:
@@ -72,12 +73,16 @@ def data_names(kind: str) -> frozenset[str]:
 
 FOREIGN_LISTED = 5
 """Entries robotarena did not write that a refusal names (then how many more)."""
-PARTIAL_RE = re.compile(r"^\.(?P<name>.+)\.partial-(?P<pid>\d+)$")
+PARTIAL_RE = re.compile(r"^\.(?:(?P<name>.+)\.)?partial-(?P<pid>\d+)(?:-[0-9a-f]{8})?$")
+NAME_MAX = 255
+"""Bytes a file name may have (Linux, macOS); a longer ``.NAME.partial-PID`` becomes
+``.partial-PID-HASH``."""
 MARKER_MAX_BYTES = 4096
 
 
-def write_marker(directory: Path, kind: str) -> None:
-    """Write :data:`MARKER` into ``directory`` (OSError if that fails)."""
+def write_marker(directory: Path, kind: str, **extra: object) -> None:
+    """Write :data:`MARKER` into ``directory`` (``extra`` are further keys: a run's
+    ``summary_sha256``, a sweep run's ``depends``); a UserError if that fails."""
     from importlib.metadata import PackageNotFoundError, version
 
     try:
@@ -85,8 +90,29 @@ def write_marker(directory: Path, kind: str) -> None:
     except PackageNotFoundError:
         release = "unknown"
     data = {"robotarena": kind, "version": release, "pid": os.getpid(),
-            "host": socket.gethostname()}
-    (directory / MARKER).write_text(json.dumps(data) + "\n", encoding="utf-8")
+            "host": socket.gethostname(), **extra}
+    write_file(directory / MARKER, json.dumps(data) + "\n", "output marker")
+
+
+def update_marker(directory: Path, **extra: object) -> None:
+    """Add ``extra`` to the marker of ``directory`` (written again, by rename)."""
+    marker = read_marker(directory) or {"robotarena": "run"}
+    keep = {k: v for k, v in marker.items()
+            if k not in ("robotarena", "version", "pid", "host")}
+    write_marker(directory, str(marker["robotarena"]), **{**keep, **extra})
+
+
+def partial_name(out: Path, word: str = "partial") -> str:
+    """The temporary name a run or compare writing ``out`` uses beside it:
+    ``.NAME.partial-PID``, or ``.partial-PID-HASH`` when that would be too long a name
+    (``word`` replaced for the old directory moved aside)."""
+    import hashlib
+
+    name = f".{out.name}.{word}-{os.getpid()}"
+    if len(os.fsencode(name)) <= NAME_MAX:
+        return name
+    digest = hashlib.sha256(os.fsencode(out.name)).hexdigest()[:8]
+    return f".{word}-{os.getpid()}-{digest}"
 
 
 def read_marker(directory: Path) -> dict[str, object] | None:
@@ -266,7 +292,7 @@ def prepare_out_dir(out: Path, force: bool, kind: str = "run",
     holding the marker of ``kind``."""
     check_target(out, force=force, protect=protect)
     parent = out.parent
-    tmp = parent / f".{out.name}.partial-{os.getpid()}"
+    tmp = parent / partial_name(out)
     if os.path.lexists(tmp):
         raise UserError(f"cannot write --out {out}: {tmp} exists (kept from an earlier run "
                         "with this process id); look at it, then rename or remove it")
@@ -277,9 +303,9 @@ def prepare_out_dir(out: Path, force: bool, kind: str = "run",
         raise UserError(f"cannot write --out {out}: {exc.strerror or exc}") from None
     try:
         write_marker(tmp, kind)
-    except OSError as exc:
+    except UserError:
         shutil.rmtree(tmp, ignore_errors=True)
-        raise UserError(f"cannot write --out {out}: {exc.strerror or exc}") from None
+        raise
     return tmp
 
 
@@ -299,7 +325,7 @@ def finish_out_dir(tmp: Path, out: Path, force: bool = False) -> None:
                         f"kept in {tmp}") from None
     aside: Path | None = None
     if out.is_dir() and any(out.iterdir()):
-        aside = out.parent / f".{out.name}.replaced-{os.getpid()}"
+        aside = out.parent / partial_name(out, "replaced")
         os.rename(out, aside)
     try:
         os.rename(tmp, out)  # onto a missing or empty directory only

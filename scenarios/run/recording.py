@@ -29,8 +29,17 @@ import yaml
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.contact_points import contact_point
-from robotarena.scenarios.run.digests import verify_digests
+from robotarena.scenarios.run.digests import verify_digests, verify_summary
 from robotarena.scenarios.run.events import Event, contact_sides, events_dataframe, load_events
+from robotarena.scenarios.run.integrity import (
+    check_poses,
+    check_robot_sets,
+    check_run_files,
+    check_summary,
+    check_times,
+    read_bytes,
+)
+from robotarena.scenarios.run.outdir import read_marker
 from robotarena.scenarios.run.sensor_recording import SensorTrack
 from robotarena.scenarios.yamlio import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
@@ -53,39 +62,26 @@ def frame_count(duration: float, fps: float) -> int:
     return max(1, math.ceil(duration * fps - FRAME_TOLERANCE))
 
 
-def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"cannot read {path}: {exc.strerror or exc}") from None
-
-
 class RunRecording:
     """A finished (or interrupted) run, read from its directory ``run_dir``.
 
     Trajectory columns come as dense (T, N) float64 arrays over the recorded
     ticks (``ticks``, s) and the robots (``robot_names``, scenario order);
-    a robot missing at a tick is NaN there.
+    a robot missing at a tick is NaN there. The files are checked against their digests
+    (:mod:`~robotarena.scenarios.run.digests`; not with ``verify=False``) and against each
+    other (:mod:`~robotarena.scenarios.run.integrity`; always).
     """
 
-    def __init__(self, run_dir: Path | str) -> None:
+    def __init__(self, run_dir: Path | str, verify: bool = True) -> None:
         self.run_dir = Path(run_dir)
-        if not self.run_dir.is_dir():
-            raise UserError(f"not a run directory: {self.run_dir} does not exist or is not a "
-                            "directory")  # fmt: skip
-        if (self.run_dir / "trajectory.parquet").is_dir():
-            raise UserError(f"{self.run_dir / 'trajectory.parquet'} is a folder of Parquet "
-                            "parts: the run could not write its final file (see summary.json "
-                            "'message'); pyarrow.parquet.read_table reads the parts")
-        for name in RUN_FILES:
-            if not (self.run_dir / name).is_file():
-                hint = ""
-                if (self.run_dir / "compare.json").is_file():
-                    hint = " (this is a compare output directory; `robotarena report` reads it)"
-                raise UserError(f"not a run directory: missing {name} in {self.run_dir}{hint}")
-        self.summary = self._load_mapping("summary.json")
-        self._check_summary()
-        verify_digests(self.run_dir, self.summary)
+        check_run_files(self.run_dir, RUN_FILES)
+        summary_bytes = read_bytes(self.run_dir / "summary.json")
+        if verify:
+            verify_summary(self.run_dir, summary_bytes, read_marker(self.run_dir))
+        self.summary = self._load_mapping("summary.json", summary_bytes)
+        check_summary(self.run_dir / "summary.json", self.summary)
+        if verify:
+            verify_digests(self.run_dir, self.summary)
         self.scenario = self._load_mapping("scenario.yaml")
         self._trajectory_path = self.run_dir / "trajectory.parquet"
         self._columns: dict[str, FloatArray] = {}
@@ -97,10 +93,11 @@ class RunRecording:
         self._sensors: SensorTrack | None = None
 
     # ------------------------------------------------------------------ loading
-    def _load_mapping(self, name: str) -> dict[str, Any]:
+    def _load_mapping(self, name: str, raw: bytes | None = None) -> dict[str, Any]:
         path = self.run_dir / name
-        text = _read_text(path)
+        raw = read_bytes(path) if raw is None else raw
         try:
+            text = raw.decode("utf-8")
             data = json.loads(text) if name.endswith(".json") else parse_yaml(text)
         except (ValueError, yaml.YAMLError) as exc:
             raise UserError(f"cannot parse {path}: {exc}") from None
@@ -108,24 +105,16 @@ class RunRecording:
             raise UserError(f"{path}: expected a mapping at the top, got {type(data).__name__}")
         return data
 
-    def _check_summary(self) -> None:
-        path = self.run_dir / "summary.json"
-        for key in ("run", "robots"):
-            value = self.summary.get(key)
-            if not isinstance(value, dict):
-                raise UserError(f"{path}: {key!r} is {value!r}, expected a mapping (as "
-                                "robotarena run writes it)")
-
     def _load_index(self) -> None:
         path = self._trajectory_path
         try:
             schema = pq.read_schema(path)
-            table = pq.read_table(path, columns=["t", "robot"])
+            missing = [c for c in POSE_COLUMNS if c not in schema.names]
+            if missing:
+                raise UserError(f"{path} has no column {', '.join(missing)}")
+            table = pq.read_table(path, columns=list(POSE_COLUMNS))
         except (OSError, pa.ArrowException) as exc:
             raise UserError(f"cannot read {path}: {exc}") from None
-        missing = [c for c in POSE_COLUMNS if c not in schema.names]
-        if missing:
-            raise UserError(f"{path} has no column {', '.join(missing)}")
         if table.num_rows == 0:
             raise UserError(f"{path} has no rows: the run recorded nothing")
         self.column_names: tuple[str, ...] = tuple(schema.names)
@@ -133,12 +122,19 @@ class RunRecording:
         encoded = pc.dictionary_encode(table.column("robot")).combine_chunks()
         recorded = [str(v) for v in encoded.dictionary.to_pylist()]
         names = [r["name"] for r in self._robot_entries()]
-        names += [n for n in recorded if n not in names]
+        check_robot_sets(self.run_dir, names, recorded, self.summary["robots"])
         self.robot_names: tuple[str, ...] = tuple(names)
         lookup = np.array([names.index(n) for n in recorded], dtype=np.int64)
         self.ticks: FloatArray = np.unique(t)
         self._row_tick = np.searchsorted(self.ticks, t)
         self._row_robot = lookup[np.asarray(encoded.indices.to_numpy(zero_copy_only=False))]
+        check_times(path, t, self._row_robot, names)
+        poses = {c: np.asarray(table.column(c).to_numpy(), dtype=np.float64)
+                 for c in POSE_COLUMNS[2:]}
+        diverged = self.summary["run"].get("status") == "diverged"
+        check_poses(path, poses, t, self._row_robot, names, diverged)
+        for name, flat in poses.items():
+            self._columns[name] = self._dense(flat)
 
     def _robot_entries(self) -> list[dict[str, Any]]:
         robots = self.scenario.get("robots") or []
@@ -157,10 +153,13 @@ class RunRecording:
         if name not in self.column_names or name == "robot":
             raise UserError(f"{self._trajectory_path} has no numeric column {name!r}")
         values = pq.read_table(self._trajectory_path, columns=[name]).column(name)
-        flat = np.asarray(values.to_numpy(), dtype=np.float64)
+        dense = self._dense(np.asarray(values.to_numpy(), dtype=np.float64))
+        self._columns[name] = dense
+        return dense
+
+    def _dense(self, flat: FloatArray) -> FloatArray:
         dense = np.full((self.ticks.size, len(self.robot_names)), np.nan)
         dense[self._row_tick, self._row_robot] = flat
-        self._columns[name] = dense
         return dense
 
     def trajectory(self) -> dict[str, FloatArray]:

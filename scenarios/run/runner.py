@@ -25,18 +25,20 @@ from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.gcpause import gc_frozen, gc_paused
 from robotarena.scenarios.run.bank import ControllerError
-from robotarena.scenarios.run.digests import file_digests
+from robotarena.scenarios.run.digests import file_digests, text_sha256
 from robotarena.scenarios.run.jsontext import dumps_indented
 from robotarena.scenarios.run.outdir import (
     finish_out_dir,
     prepare_out_dir,
     source_files,
     stale_partials,
+    update_marker,
 )
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.scenarios.run.versions import versions
+from robotarena.scenarios.safeio import output_path, write_file
 from robotarena.world import partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
@@ -233,19 +235,23 @@ def record_tick(step: int, ticks_per_step: float) -> int:
 def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None,
-                 controllers: Mapping[str, object] | None = None) -> RunResult:
+                 controllers: Mapping[str, object] | None = None,
+                 marker: Mapping[str, object] | None = None) -> RunResult:
     """Run a loaded scenario and write its run directory at ``out``.
 
     ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
     ``force`` replaces an existing run or compare directory (never anything robotarena did
     not write: :mod:`~robotarena.scenarios.run.outdir`); ``progress`` draws a bar on stderr;
     ``on_step(sim)`` is called after every physics step; ``controllers`` gives the
-    controllers that robots name in ``control.controller`` (see :class:`Simulation`).
+    controllers that robots name in ``control.controller`` (see :class:`Simulation`);
+    ``marker`` adds keys to the directory's marker (a sweep's ``depends``). ``out`` is
+    made absolute first (``~`` expanded), so a controller that changes the working
+    directory does not move it; the result's ``run_dir`` is that absolute path.
     Returns the run's status and summary (times in s); ``interrupted``, ``diverged`` and
     ``failed`` runs (a controller that raised or returned something unusable, say) still
     produce a complete directory with the data recorded so far.
     """
-    out = Path(out)
+    out = output_path(out)
     if model not in MODELS:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
     try:
@@ -255,14 +261,15 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
         with gc_paused():
-            (tmp / "scenario.yaml").write_text(scenario.to_yaml(), encoding="utf-8")
+            write_file(tmp / "scenario.yaml", scenario.to_yaml(), "run file")
         rec = _Recorders(TrajectoryRecorder(tmp / "trajectory.parquet", sim.names),
                          EventRecorder(tmp / "events.csv", sim.dt))
         if scenario.record.sensors:
             rec.sensors, rec.sensing_rows = _open_sensors(tmp, sim)
-    except OSError as exc:
+    except (OSError, UserError) as exc:
         shutil.rmtree(tmp, ignore_errors=True)
-        raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
+        why = exc.strerror or exc if isinstance(exc, OSError) else exc
+        raise UserError(f"cannot write the run directory {out}: {why}") from None
     ticks_per_step = float(scenario.record.rate) * sim.dt
     total_steps = round(scenario.duration / sim.dt)
     flag = StopFlag()
@@ -323,7 +330,13 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
             summary["files"] = file_digests(tmp)  # render and report check what they read
             text = dumps_indented(summary) + "\n"  # json.dumps(indent=2), faster
         try:
-            (tmp / "summary.json").write_text(text, encoding="utf-8")
+            write_file(tmp / "summary.json", text, "run file")
+            # the summary's own digest, kept beside it: render and report check it
+            update_marker(tmp, summary_sha256=text_sha256(text), **(marker or {}))
+        except UserError as exc:
+            raise UserError(f"run {status}, but finishing {out} failed ({exc}); the data "
+                            f"recorded so far is in {tmp}") from None
+        try:
             finish_out_dir(tmp, out, force)
         except OSError as exc:
             raise UserError(f"run {status}, but finishing {out} failed "
