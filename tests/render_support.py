@@ -71,13 +71,8 @@ def make_run_dir(
     lines = ["t,kind,robot,other,impulse"]
     lines += [f"{te!r},{kind},{robot},{other},{imp!r}" for te, kind, robot, other, imp in events]
     (path / "events.csv").write_text("\n".join(lines) + "\n")
-    if seal:
-        summary["files"] = file_digests(path)
-    text = json.dumps(summary, indent=2)
-    (path / "summary.json").write_text(text)
-    if seal:
-        write_marker(path, "run", summary_sha256=text_sha256(text))
-    return path
+    (path / "summary.json").write_text(json.dumps(summary, indent=2))
+    return reseal(path) if seal else path
 
 
 def moving_pair(path: Path, duration: float = 1.0, rate: float = 100.0, **kwargs: Any) -> Path:
@@ -103,7 +98,12 @@ def hex_rgb(color: str) -> tuple[int, int, int]:
 
 
 def reseal(run_dir: Path) -> Path:
-    """Record the digest of ``run_dir``'s summary.json again, after a test edited it."""
-    text = (run_dir / "summary.json").read_text()
+    """Record the digests of ``run_dir``'s files again, as ``robotarena run`` does (``files``
+    in summary.json, the summary's own in the ``.robotarena`` marker), after a test wrote or
+    edited them."""
+    summary = json.loads((run_dir / "summary.json").read_text())
+    summary["files"] = file_digests(run_dir)
+    text = json.dumps(summary, indent=2)
+    (run_dir / "summary.json").write_text(text)
     write_marker(run_dir, "run", summary_sha256=text_sha256(text))
     return run_dir

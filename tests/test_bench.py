@@ -22,7 +22,8 @@ from robotarena.scenarios.bench.suite import (
 )
 from robotarena.scenarios.run.simulation import Simulation
 
-KEYS = {"n", "arena", "engine_only", "seed_style", "render_fps", "contacts_per_robot"}
+KEYS = {"robotarena", "n", "arena", "engine_only", "seed_style", "render_fps",
+        "contacts_per_robot"}
 
 
 

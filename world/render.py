@@ -125,6 +125,8 @@ class Renderer:
             self.legend = Legend(style, pygame.font.Font(None, label_size(style.size)),
                                  style.size[0], self.margin)  # fmt: skip
             arena_box = (style.size[0], style.size[1] - self.legend.height)
+            if arena_box[1] - 2 * self.margin <= 0:  # a tiny image: the arena, no key
+                self.legend, arena_box = None, style.size
         self.transform: WorldToPixel = fit_arena(scene.arena_size, arena_box, self.margin)
         self.surface = self._new_surface()
         self._background = style.rgb("background")

@@ -129,8 +129,12 @@ class WorldToPixel:
 
 
 def default_margin(image_size: tuple[int, int]) -> int:
-    """Pixels kept free around the arena for the time text and the scale bar."""
-    return max(16, round(0.06 * min(image_size)))
+    """Pixels kept free around the arena for the time text and the scale bar: 6 % of the
+    shorter side, at least 16, but less than half of it (so a tiny image, down to 1 x 1 px,
+    still shows the arena)."""
+    side = min(image_size)
+    margin = max(16, round(0.06 * side))
+    return margin if 2 * margin < side else max(0, (side - 1) // 2)
 
 
 def fit_arena(

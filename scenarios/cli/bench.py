@@ -4,12 +4,16 @@ per-robot Python loop, side by side (see :mod:`robotarena.scenarios.bench.suite`
 from __future__ import annotations
 
 import json
+import os
+import stat
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
+from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.safeio import check_file_target, output_path, write_file
 
 
 def parse_robots(text: str) -> list[int]:
@@ -28,6 +32,32 @@ def parse_robots(text: str) -> list[int]:
     return counts
 
 
+BENCH_MARK = "bench"
+"""Every entry of a ``bench --json`` file has ``"robotarena": "bench"``: how a later
+``--json`` knows it may replace the file."""
+OWN_JSON_MAX_BYTES = 64 << 20
+
+
+def is_own_bench_json(path: Path) -> bool:
+    """Whether ``path`` is a regular file that ``bench --json`` wrote (every entry marked)."""
+    try:
+        info = os.lstat(path)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > OWN_JSON_MAX_BYTES:
+            return False
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return (isinstance(data, list) and bool(data)
+            and all(isinstance(e, dict) and e.get("robotarena") == BENCH_MARK for e in data))
+
+
+def check_json_out(path: Path) -> None:
+    """``--json`` may name a new file or one ``bench --json`` wrote; else a UserError."""
+    if check_file_target(path, "--json file") and not is_own_bench_json(path):
+        raise UserError(f"--json {path} exists and is not a file robotarena bench wrote; it "
+                        "replaces only its own: choose a new file or remove it first")
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``bench`` command to ``app``."""
 
@@ -41,7 +71,7 @@ def register(app: typer.Typer) -> None:
         repeats: Annotated[int, typer.Option(
             help="Measurements per figure; the table shows their median.")] = 5,
         json_out: Annotated[Path | None, typer.Option(
-            "--json", help="Also write the rows as JSON to this file.")] = None,
+            "--json", parser=out_path, help="Also write the rows as JSON to this file.")] = None,
         render: Annotated[bool, typer.Option(
             help="Measure the renderer (N <= 1000).")] = True,
         stages: Annotated[bool, typer.Option(
@@ -73,6 +103,9 @@ def register(app: typer.Typer) -> None:
             raise UserError(f"--repeats must be >= 1, got {repeats!r}")
         if json_out is not None and json_out.parent != Path() and not json_out.parent.is_dir():
             raise UserError(f"--json {json_out}: directory {json_out.parent} does not exist")
+        if json_out is not None:
+            json_out = output_path(json_out)
+            check_json_out(json_out)  # before the benchmarks, not after
         def say(text: str) -> None:
             typer.echo(text, err=True)
 
@@ -107,8 +140,7 @@ def register(app: typer.Typer) -> None:
             typer.echo(format_commands(timed, repeats))
             entries += [r.as_json() for r in timed]
         if json_out is not None:
-            try:
-                json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
-            except OSError as exc:
-                raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
+            check_json_out(json_out)
+            marked = [{"robotarena": BENCH_MARK, **entry} for entry in entries]
+            write_file(json_out, json.dumps(marked, indent=2) + "\n", "--json file")
             typer.echo(f"wrote {json_out}", err=True)

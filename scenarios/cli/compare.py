@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from robotarena.scenarios.cli.options import out_path
-from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.errors import StoppedError, UserError
 
 
 def default_compare_dir(name: str) -> Path:
@@ -59,6 +59,12 @@ def register(app: typer.Typer) -> None:
             source_files,
         )
         from robotarena.scenarios.run.pool import available_cores
+        from robotarena.scenarios.run.signals import (
+            StopFlag,
+            interrupt_on_signals,
+            stop_on_signals,
+        )
+        from robotarena.scenarios.safeio import output_path, write_file
 
         dts = parse_dts(dt)
         if workers is not None and workers < 1:
@@ -71,33 +77,43 @@ def register(app: typer.Typer) -> None:
         target = out if out is not None else default_compare_dir(loaded.name)
         protect = source_files(loaded)
         check_target(target, force=force, protect=protect)
+        target = output_path(target)  # a controller's os.chdir does not move it
 
         def progress(run: DtRun) -> None:
             typer.echo(f"dt = {run.dt:g} s: {run.steps} steps done", err=True)
 
         start = time.perf_counter()
         n_workers = workers if workers is not None else available_cores()
-        # the plots' imports (matplotlib, ~0.5 s) happen while the workers run the models
-        result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers,
-                                  while_busy=_import_plots)
-        from robotarena.scenarios.compare.plots import write_plots
-        from robotarena.scenarios.compare.report import write_compare_report
-
+        # --out's folder is made (and so known to be writable) before the work, not after
         tmp = prepare_out_dir(target, force, "compare", protect)
         try:
-            (tmp / "compare.json").write_text(json.dumps(result.report, indent=2) + "\n",
-                                              encoding="utf-8")
-            written = [tmp / "compare.json", *write_plots(result, tmp, n_workers)]
-            written.append(write_compare_report(tmp))
-            finish_out_dir(tmp, target, force)
-        except UserError:
-            raise  # another process took --out meanwhile: tmp is kept and named
+            with interrupt_on_signals():  # SIGTERM and SIGHUP stop it like Ctrl-C
+                # the plots' imports (~0.5 s) happen while the workers run the models
+                result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers,
+                                          while_busy=_import_plots)
+                from robotarena.scenarios.compare.plots import write_plots
+                from robotarena.scenarios.compare.report import write_compare_report
+
+                write_file(tmp / "compare.json", json.dumps(result.report, indent=2) + "\n",
+                           "compare file")
+                written = [tmp / "compare.json", *write_plots(result, tmp, n_workers)]
+                written.append(write_compare_report(tmp))
+        except KeyboardInterrupt as exc:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise StoppedError(f"compare stopped by {exc.args[0] if exc.args else 'SIGINT'}; "
+                               f"nothing was written to {target}") from None
         except OSError as exc:
             shutil.rmtree(tmp, ignore_errors=True)
             raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise
+        with stop_on_signals(StopFlag()):  # a signal now waits for the rename
+            try:
+                finish_out_dir(tmp, target, force)  # UserError: another process took --out
+            except OSError as exc:
+                shutil.rmtree(tmp, ignore_errors=True)
+                raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
         typer.echo(format_table(result.report))
         typer.echo(written_listing(target, [target / p.name for p in written],
                                    time.perf_counter() - start))

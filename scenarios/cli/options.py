@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -12,7 +13,8 @@ from robotarena.scenarios.errors import UserError
 
 
 def out_path(text: str) -> Path:
-    """``--out TEXT`` as a Path; UserError for an empty TEXT.
+    """``--out TEXT`` as a Path, a leading ``~`` expanded (as the shell would have, had it
+    not been quoted: every output path is read so); UserError for an empty TEXT.
 
     ``Path("")`` is ``Path(".")``, so past this point an empty ``--out`` would be reported
     as ``--out '.'``, which the user never wrote.
@@ -20,7 +22,7 @@ def out_path(text: str) -> Path:
     if not text:
         raise UserError("--out '' is not allowed: give a directory or file by name "
                         "(e.g. --out runs/crossing), not an empty path")
-    return Path(text)
+    return Path(os.path.expanduser(text))
 
 
 def with_duration(overrides: Sequence[str], duration: float | None) -> list[str]:

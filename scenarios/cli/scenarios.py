@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import stat
@@ -14,6 +13,7 @@ import typer
 
 from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.safeio import check_file_target, write_file
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
@@ -46,17 +46,10 @@ def is_own_schema_text(path: Path) -> bool:
 def _replace_own_text(out: Path, text: str) -> None:
     """Write ``text`` to ``out`` through a temporary file renamed onto it; an existing
     ``out`` only if robotarena wrote it (:func:`is_own_schema_text`), else exit 2."""
-    if os.path.lexists(out) and not is_own_schema_text(out):
-        raise UserError(f"--out {out} exists and is not a schema or guide robotarena wrote; "
-                        "it replaces only its own: choose a new file or remove it first")
-    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, out)
-    except OSError as exc:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
-        raise UserError(f"--out {out}: cannot write: {exc.strerror or exc}") from None
+    if check_file_target(out, "--out file") and not is_own_schema_text(out):
+        raise UserError(f"--out {out} exists and is not a schema or guide robotarena wrote; it "
+                        "replaces only its own: choose a new file or remove it first")
+    write_file(out, text, "--out file")
 
 
 def summary_line(scenario: Scenario) -> str:

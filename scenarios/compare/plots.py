@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402
 from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 from robotarena.scenarios.compare.crosscheck import COMPARISONS, CompareResult, DtRun  # noqa: E402
+from robotarena.scenarios.safeio import atomic_target
 
 ERROR_FLOOR = 1e-18
 """In error_vs_time.png, errors below this (m), exact zeros included, are drawn at it."""
@@ -99,7 +100,8 @@ def plot_paths(result: CompareResult, path: Path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_target(path, "plot") as tmp:  # by rename, never through a link
+        fig.savefig(tmp, format="png")
     plt.close(fig)
 
 
@@ -128,7 +130,8 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
     # the four log axes took about a third of the figure's time
     fig.subplots_adjust(left=0.076, right=0.986, bottom=0.084, top=0.907, wspace=0.182,
                         hspace=0.146)
-    fig.savefig(path)
+    with atomic_target(path, "plot") as tmp:  # by rename, never through a link
+        fig.savefig(tmp, format="png")
     plt.close(fig)
 
 
@@ -179,7 +182,8 @@ def plot_convergence(result: CompareResult, path: Path) -> None:
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    with atomic_target(path, "plot") as tmp:  # by rename, never through a link
+        fig.savefig(tmp, format="png")
     plt.close(fig)
 
 

@@ -36,6 +36,7 @@ from robotarena.scenarios.report.writers import (
     Mp4Writer,
     PngFrameWriter,
     RGBFrame,
+    check_targets,
 )
 from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
@@ -235,6 +236,7 @@ def render_run(
     targets = render_targets(out, fmt, frames)
     fresh = claim_render_dir(out, targets)
     out = writable_dir(out)
+    check_targets(targets)  # a link where an output goes: refused before anything changes
     if fresh:
         try:
             write_marker(out, "render")

@@ -18,7 +18,13 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.scenarios.safeio import AtomicFile, check_file_target, output_dir, write_file
+from robotarena.scenarios.safeio import (
+    AtomicFile,
+    check_file_target,
+    lstat_output,
+    output_dir,
+    write_file,
+)
 
 RGBFrame = NDArray[np.uint8]
 
@@ -67,6 +73,21 @@ class FrameWriter(Protocol):
 
     def abort(self) -> None:
         """Stop without finishing: a video leaves no file."""
+
+
+def check_targets(targets: list[Path]) -> None:
+    """Before any writer starts: each video path free or a regular file, each frames folder
+    free or a real folder whose ``frame_*.png`` are regular files; else a UserError naming
+    the link (or other thing) in the way, so nothing is removed or half-written."""
+    for target in targets:
+        if target.suffix in (".mp4", ".gif"):
+            check_file_target(target, "video")
+            continue
+        if lstat_output(target, "frames folder") is None:
+            continue
+        output_dir(target, "frames folder")  # a link or a file there is refused
+        for path in sorted(target.glob("frame_*.png")):
+            check_file_target(path, "frame")
 
 
 class PngFrameWriter:

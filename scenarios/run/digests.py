@@ -88,7 +88,10 @@ def verify_digests(run_dir: Path, summary: Mapping[str, Any]) -> None:
             raise UserError(f"{run_dir / 'summary.json'}: files.{name} has no sha256")
         if not path.is_file():
             raise UserError(f"{path}: missing, but summary.json records it")
-        actual = sha256_file(path)
+        try:
+            actual = sha256_file(path)
+        except OSError as exc:
+            raise UserError(f"cannot read {path}: {exc.strerror or exc}") from None
         if actual != expected:
             raise UserError(f"{path}: its SHA-256 ({actual[:12]}...) is not the one "
                             f"summary.json records ({expected[:12]}...): the file was "

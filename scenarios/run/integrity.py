@@ -64,17 +64,17 @@ def check_times(path: Path, t: NDArray[np.float64], robot: NDArray[np.int64],
     bad = np.flatnonzero(~np.isfinite(t))
     if bad.size:
         row = int(bad[0])
-        raise UserError(f"{path}: row {row} (robot {names[robot[row]]}) has t = {t[row]!r}, "
-                        "not a finite time")
+        raise UserError(f"{path}: row {row} (robot {names[robot[row]]}) has t = "
+                        f"{float(t[row])!r}, not a finite time")
     order = np.argsort(robot, kind="stable")
     ts, rs = t[order], robot[order]
     back = np.flatnonzero((rs[1:] == rs[:-1]) & (ts[1:] <= ts[:-1]))
     if back.size:
         row = int(order[back[0] + 1])
         before = float(ts[back[0]])
-        raise UserError(f"{path}: row {row}: robot {names[robot[row]]}'s t = {t[row]!r} s does "
-                        f"not come after its previous t = {before!r} s; times must increase "
-                        "down the file")
+        raise UserError(f"{path}: row {row}: robot {names[robot[row]]}'s t = "
+                        f"{float(t[row])!r} s does not come after its previous t = {before!r} "
+                        "s; times must increase down the file")
 
 
 def check_poses(path: Path, columns: dict[str, NDArray[np.float64]], t: NDArray[np.float64],
@@ -89,8 +89,9 @@ def check_poses(path: Path, columns: dict[str, NDArray[np.float64]], t: NDArray[
         rows = np.flatnonzero(bad)
         if rows.size:
             row = int(rows[0])
-            raise UserError(f"{path}: row {row} (robot {names[robot[row]]}, t = {t[row]!r} s) "
-                            f"has {name} = {values[row]!r}, not a finite number; only a "
+            raise UserError(f"{path}: row {row} (robot {names[robot[row]]}, t = "
+                            f"{float(t[row])!r} s) has {name} = {float(values[row])!r}, not a "
+                            "finite number; only a "
                             "diverged run's last tick may")
 
 
@@ -107,10 +108,11 @@ def not_a_run(run_dir: Path, name: str) -> UserError:
     hint = ""
     if (run_dir / "compare.json").is_file():
         hint = " (this is a compare output directory; `robotarena report` reads it)"
-    match = PARTIAL_RE.match(run_dir.name)
-    if match is not None:
-        hint = (f" ({run_dir.name} is the temporary folder of a run still going or killed; "
-                "a finished run is renamed to its --out, with summary.json written last)")
+    if PARTIAL_RE.match(run_dir.name) is not None:
+        hint = (f" ({run_dir.name} is the temporary folder of a run still going, or of one "
+                "killed before it could finish: summary.json is written last, when the run "
+                "ends; its trajectory.parquet, a folder of parts, reads with "
+                "pyarrow.parquet.read_table)")
     return UserError(f"not a run directory: missing {name} in {run_dir}{hint}")
 
 
@@ -119,6 +121,8 @@ def check_run_files(run_dir: Path, names: Sequence[str]) -> None:
     left as a folder of parts); else a UserError saying what it is instead."""
     if not run_dir.is_dir():
         raise UserError(f"not a run directory: {run_dir} does not exist or is not a directory")
+    if PARTIAL_RE.match(run_dir.name) and not (run_dir / "summary.json").is_file():
+        raise not_a_run(run_dir, "summary.json")
     if (run_dir / "trajectory.parquet").is_dir():
         raise UserError(f"{run_dir / 'trajectory.parquet'} is a folder of Parquet parts: the "
                         "run could not write its final file (see summary.json 'message'); "

@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import stat
 import sys
 import time
 from collections import Counter
@@ -33,9 +34,22 @@ from typing import Any
 
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import base_dir_of, read_raw
-from robotarena.scenarios.run.outdir import output_kind, read_marker, stale_partials, write_marker
+from robotarena.scenarios.run.outdir import (
+    MARKER,
+    output_kind,
+    read_marker,
+    stale_partials,
+    write_marker,
+)
 from robotarena.scenarios.run.pool import available_cores
 from robotarena.scenarios.run.signals import StopFlag, interrupt_on_signals, stop_on_signals
+from robotarena.scenarios.safeio import (
+    check_file_target,
+    lstat_output,
+    output_dir,
+    output_path,
+    write_file,
+)
 from robotarena.scenarios.sweep.executors import (
     SweepProgress,
     connect_scheduler,
@@ -51,6 +65,7 @@ from robotarena.scenarios.sweep.worker import (
     VIDEO_NAME,
     RunOutcome,
     RunTask,
+    check_finished,
     finished_outcome,
 )
 
@@ -115,6 +130,23 @@ class SweepPlan:
     specs: list[RunSpec]
     base_dir: str = ""
     sources: dict[str, str] = field(default_factory=dict)
+    depends: dict[str, str] = field(default_factory=dict)
+    """SHA-256 of the scenario file and each controller or function file (path -> hex)."""
+
+
+def dependency_hashes(label: str, sources: dict[str, str]) -> dict[str, str]:
+    """``{path: sha256}`` of the scenario file ``label`` (when it is a file) and of the text
+    of each file in ``sources`` (path -> text), as read when the sweep was planned."""
+    from robotarena.scenarios.run.digests import sha256_file, text_sha256
+
+    found = {path: text_sha256(text) for path, text in sources.items()}
+    scenario = Path(label)
+    if not label.startswith("<") and scenario.is_file():
+        try:
+            found[str(scenario)] = sha256_file(scenario)
+        except OSError as exc:
+            raise UserError(f"cannot read {scenario}: {exc.strerror or exc}") from None
+    return dict(sorted(found.items()))
 
 
 def plan_sweep(config: SweepConfig) -> SweepPlan:
@@ -128,7 +160,8 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
     sources: dict[str, str] = {}
     specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources)
     name = str(raw.get("name", Path(label).stem))
-    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources)
+    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources,
+                     dependency_hashes(label, sources))
 
 
 def check_out_dir(out: Path) -> None:
@@ -147,6 +180,32 @@ def check_out_dir(out: Path) -> None:
         parent = parent.parent
     if not os.access(parent, os.W_OK):
         raise UserError(f"cannot create --out {out}: {parent} is not writable")
+
+
+SWEEP_FILES = (MANIFEST, "results.parquet", "results.csv", "sweep.html", MARKER)
+"""The files a sweep writes at the top of its directory."""
+
+
+def check_sweep_paths(out: Path, run_ids: Sequence[str]) -> None:
+    """Nothing a sweep writes into ``out`` is a symbolic link (or of the wrong type): its
+    files, ``runs/`` and each run's directory; a UserError naming the first, before
+    anything is written (a link there would redirect the sweep's writes)."""
+    for name in SWEEP_FILES:
+        check_file_target(out / name, "sweep file")
+    runs = out / "runs"
+    info = lstat_output(runs, "sweep folder")
+    if info is None:
+        return
+    if not stat.S_ISDIR(info.st_mode):
+        output_dir(runs, "sweep runs folder")  # the refusal that says what it is
+    for run_id in run_ids:
+        found = lstat_output(runs / run_id, "sweep run")
+        if found is not None and not stat.S_ISDIR(found.st_mode):
+            raise UserError(f"{runs / run_id} is "
+                            + ("a symbolic link" if stat.S_ISLNK(found.st_mode) else "not a "
+                               "directory") + "; a sweep writes each run into a directory of "
+                            "its own and never through a link: remove it or choose another "
+                            "--out")
 
 
 SAME_SWEEP_KEYS = ("scenario", "grid", "repeat", "overrides", "model")
@@ -198,8 +257,10 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
     tasks = []
     for spec in plan.specs:
         run_dir = runs_dir / spec.run_id
-        done = None if config.force else finished_outcome(spec.run_id, run_dir,
-                                                          spec.scenario_sha)
+        done, why = (None, "") if config.force else check_finished(
+            spec.run_id, run_dir, spec.scenario_sha, plan.depends)
+        if why:
+            print(f"rerunning {spec.run_id}: {why}", file=sys.stderr)
         needs_video = config.video and not (run_dir / VIDEO_NAME).exists()
         needs_report = config.report and (needs_video or not (run_dir / REPORT_NAME).exists())
         if done is not None and not needs_video and not needs_report:
@@ -208,7 +269,8 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
         tasks.append(RunTask(spec.run_id, str(run_dir), plan.raw, plan.label, spec.overrides,
                              config.model, config.video and (done is None or needs_video),
                              render_only=done is not None, base_dir=plan.base_dir,
-                             sources=plan.sources, report=config.report))
+                             sources=plan.sources, report=config.report,
+                             depends=plan.depends))
     return tasks
 
 
@@ -220,7 +282,8 @@ def write_results(out: Path, config: SweepConfig, plan: SweepPlan,
     runs_dir = out / "runs"
     for spec in plan.specs:  # runs finished but not reported (e.g. around a Ctrl-C)
         if spec.run_id not in outcomes:
-            found = finished_outcome(spec.run_id, runs_dir / spec.run_id, spec.scenario_sha)
+            found = finished_outcome(spec.run_id, runs_dir / spec.run_id, spec.scenario_sha,
+                                     plan.depends)
             if found is not None:
                 outcomes[spec.run_id] = found
     keys = [axis.key for axis in plan.axes]
@@ -234,8 +297,9 @@ def write_results(out: Path, config: SweepConfig, plan: SweepPlan,
         parquet, csv_path = write_tables(table, out)
         page = write_sweep_html(out, rows, table.column_names, keys, f"Sweep of {plan.name}",
                                 info)
-    except OSError as exc:
-        return rows, [], (f"cannot write the sweep's tables in {out} ({exc.strerror or exc}); "
+    except (OSError, UserError) as exc:
+        why = exc.strerror or exc if isinstance(exc, OSError) else exc
+        return rows, [], (f"cannot write the sweep's tables in {out} ({why}); "
                           f"the runs are kept in {out / 'runs'}: run the same command again "
                           "to write them")
     return rows, [parquet, csv_path, page], ""
@@ -263,16 +327,13 @@ def run_sweep(config: SweepConfig) -> SweepResult:
         if client is not None and worker_count(client) == 0:
             print(f"note: the Dask cluster at {config.scheduler} has no workers yet; runs "
                   "start when workers join", file=sys.stderr)
-        out = target.resolve()
+        out = output_path(target)
+        check_sweep_paths(out, [spec.run_id for spec in plan.specs])
         runs_dir = out / "runs"
-        try:
-            runs_dir.mkdir(parents=True, exist_ok=True)
-            if read_marker(out) is None:
-                write_marker(out, "sweep")
-            manifest = json.dumps(manifest_data, indent=2) + "\n"
-            (out / MANIFEST).write_text(manifest, encoding="utf-8")
-        except OSError as exc:
-            raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
+        output_dir(runs_dir, "sweep runs folder")
+        if read_marker(out) is None:
+            write_marker(out, "sweep")
+        write_file(out / MANIFEST, json.dumps(manifest_data, indent=2) + "\n", "sweep file")
         for stale in stale_partials(runs_dir):  # runs of this sweep killed mid-way: redone
             shutil.rmtree(stale, ignore_errors=True)
         outcomes: dict[str, RunOutcome] = {}

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.report.html import CSS as REPORT_CSS
+from robotarena.scenarios.safeio import write_file
 from robotarena.scenarios.sweep.results import PLOTTED_METRICS
 
 STATUS_COLORS = {"completed": "#2ca02c", "timed_out": "#ff7f0e", "stalled": "#9467bd",
@@ -188,8 +189,4 @@ def write_sweep_html(out_dir: Path, rows: Sequence[dict[str, Any]], columns: Seq
         + "<div class='scroll'>" + _table_html(out_dir, rows, columns)
         + "</div>\n</body></html>\n"
     )
-    path = out_dir / "sweep.html"
-    tmp = out_dir / ".sweep.html.partial"
-    tmp.write_text(page, encoding="utf-8")
-    tmp.replace(path)
-    return path
+    return write_file(out_dir / "sweep.html", page, "sweep page")

@@ -20,7 +20,6 @@ Columns, in order:
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import json
 import math
@@ -31,6 +30,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from robotarena.scenarios.safeio import atomic_target
 from robotarena.scenarios.sweep.grid import RunSpec
 from robotarena.scenarios.sweep.worker import RunOutcome
 from robotarena.world.data_dictionary import FieldDoc, field_metadata, schema_metadata
@@ -205,20 +205,12 @@ def write_tables(table: pa.Table, out_dir: Path) -> tuple[Path, Path]:
     """Write ``results.parquet`` and ``results.csv`` (empty cells for missing values)."""
     parquet = out_dir / "results.parquet"
     csv_path = out_dir / "results.csv"
-    tmp = out_dir / ".results.parquet.partial"
-    tmp_csv = out_dir / ".results.csv.partial"
-    try:
+    with atomic_target(parquet, "sweep table") as tmp:  # never half-written, never via a link
         pq.write_table(table, tmp)
-        tmp.replace(parquet)
-        with tmp_csv.open("w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(table.column_names)
-            for row in table.to_pylist():
-                writer.writerow([_csv_cell(v) for v in row.values()])
-        tmp_csv.replace(csv_path)
-    except OSError:
-        for partial in (tmp, tmp_csv):  # a full disk: leave no half-written table behind
-            with contextlib.suppress(OSError):
-                partial.unlink()
-        raise
+    with atomic_target(csv_path, "sweep table") as tmp, tmp.open("w", newline="",
+                                                                 encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(table.column_names)
+        for row in table.to_pylist():
+            writer.writerow([_csv_cell(v) for v in row.values()])
     return parquet, csv_path

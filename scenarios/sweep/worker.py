@@ -50,6 +50,9 @@ class RunTask:
     base_dir: str = ""
     sources: dict[str, str] = field(default_factory=dict)
     report: bool = False
+    depends: dict[str, str] = field(default_factory=dict)
+    """The SHA-256 of every file the run depends on (path -> hex), kept in its marker so a
+    resumed sweep reruns it when one changed."""
 
 
 @dataclass
@@ -151,7 +154,8 @@ def execute_run(task: RunTask) -> RunOutcome:
             base_dir = Path(task.base_dir) if task.base_dir else None
             scenario = scenario_from_dict(raw, task.label, task.overrides, base_dir=base_dir,
                                           sources=task.sources)
-            result = run_scenario(scenario, run_dir, model=task.model, force=True)
+            result = run_scenario(scenario, run_dir, model=task.model, force=True,
+                                  marker={"depends": task.depends})
             summary, status, message = result.summary, result.status, result.message
         if task.video and status != "interrupted":
             problem = _render(run_dir)
@@ -165,21 +169,52 @@ def execute_run(task: RunTask) -> RunOutcome:
     return RunOutcome(task.run_id, status, message, summary, time.perf_counter() - start)
 
 
-def finished_outcome(run_id: str, run_dir: Path, scenario_sha: str) -> RunOutcome | None:
-    """The recorded outcome of a run that is already done, or None if it must be (re)run.
+def finished_outcome(run_id: str, run_dir: Path, scenario_sha: str,
+                     depends: dict[str, str] | None = None) -> RunOutcome | None:
+    """The recorded outcome of a run that is already done, or None if it must be (re)run
+    (:func:`check_finished` says why)."""
+    return check_finished(run_id, run_dir, scenario_sha, depends)[0]
 
-    Done means ``summary.json`` with a final status and a ``scenario.yaml`` identical to
-    the one this run would write (so a changed scenario file or ``--duration`` reruns it).
+
+def check_finished(run_id: str, run_dir: Path, scenario_sha: str,
+                   depends: dict[str, str] | None = None) -> tuple[RunOutcome | None, str]:
+    """The recorded outcome of a run that is already done (or None) and, when a run that
+    was there is redone, why ("" when it never finished).
+
+    Done means ``summary.json`` with a final status, a ``scenario.yaml`` identical to the
+    one this run would write (so a changed scenario or ``--duration`` reruns it), every
+    file matching its digest (the summary's in the marker, the others' in the summary) and,
+    given ``depends`` (path -> SHA-256 of each file the run depends on: the scenario file,
+    controller and function files), the same hashes recorded in its marker.
     """
+    from robotarena.scenarios.run.digests import verify_digests, verify_summary
+    from robotarena.scenarios.run.outdir import read_marker
+
     try:
-        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+        raw = (run_dir / "summary.json").read_bytes()
+        summary = json.loads(raw.decode("utf-8"))
         yaml_text = (run_dir / "scenario.yaml").read_text(encoding="utf-8")
         status = str(summary["run"]["status"])
         message = str(summary["run"].get("message", ""))
     except (OSError, ValueError, KeyError, TypeError):
-        return None
+        return None, ""
     if status not in FINAL_STATUSES:
-        return None
+        return None, ""
     if hashlib.sha256(yaml_text.encode()).hexdigest() != scenario_sha:
-        return None
-    return RunOutcome(run_id, status, message, summary, 0.0, skipped=True)
+        return None, "its resolved scenario differs from this sweep's"
+    marker = read_marker(run_dir)
+    try:
+        verify_summary(run_dir, raw, marker)
+        verify_digests(run_dir, summary)
+    except UserError as exc:
+        return None, str(exc).split("; --no-verify")[0]
+    if depends is not None:
+        recorded = marker.get("depends") if marker is not None else None
+        if not isinstance(recorded, dict):
+            return None, "its marker records no hashes of the files it depends on"
+        changed = sorted(p for p in set(recorded) | set(depends)
+                         if recorded.get(p) != depends.get(p))
+        if changed:
+            return None, f"{changed[0]} changed since it ran" + (
+                f" (and {len(changed) - 1} more)" if len(changed) > 1 else "")
+    return RunOutcome(run_id, status, message, summary, 0.0, skipped=True), ""
