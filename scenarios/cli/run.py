@@ -89,7 +89,7 @@ def register(app: typer.Typer) -> None:
         run_info = result.summary["run"]
         typer.echo(f"{result.status}: {loaded.name} on {model}, {run_info['sim_time']:.3f} s "
                    f"simulated in {run_info['wall_time']:.2f} s "
-                   f"(x{run_info['real_time_factor'] or 0:.2f} real time) -> {result.run_dir}")
+                   f"(x{run_info['real_time_factor'] or 0:.2f} real time) -> {target}")
         if result.message:
             typer.echo(result.message, err=True)
         for stale in result.stale:
