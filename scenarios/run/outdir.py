@@ -15,8 +15,10 @@ knows that a directory is one robotarena may replace. The rules for ``--out``:
   user's notes, a folder of scripts: the refusal names the first few); a sweep directory;
   a directory that holds the scenario file being run.
 
-A run is written under ``.<name>.partial-<pid>`` beside the target (the marker goes in
-first) and renamed onto it at the end. The rename is exclusive: if another process put
+A run is written under ``.<name>.partial-<pid>`` beside the target (``.partial-<pid>-<hash>``
+when that would be longer than a file name may be; the marker goes in first, and at the end
+again with ``summary_sha256``, the digest of ``summary.json``) and renamed onto it at the
+end. The rename is exclusive: if another process put
 something at the target meanwhile, this run's data stays in its ``.partial`` folder and the
 command says so (exit status 2) instead of deleting the other result. A ``.partial``
 folder whose process is gone is a stale one (a run killed by SIGKILL or a crash): ``run``
