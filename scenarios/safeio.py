@@ -41,6 +41,12 @@ def output_path(path: Path | str) -> Path:
     return Path(os.path.abspath(os.path.expanduser(str(path))))
 
 
+def followed(path: Path | str) -> Path:
+    """``path``, or where it points when it is itself a symbolic link: a run directory named
+    through a link the user made (``latest -> runs/x``) gets its outputs in the real one."""
+    return Path(os.path.realpath(path)) if os.path.islink(path) else Path(path)
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -172,3 +172,23 @@ def test_the_write_primitive_renames_and_never_follows(tmp_path: Path) -> None:
         target.unlink()
         target.symlink_to(victim)
     assert victim.read_bytes() == VICTIM
+
+
+def test_a_run_directory_named_through_a_link_gets_its_outputs_inside(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    run_dir = moving_pair(tmp_path / "run")
+    latest = tmp_path / "latest"
+    latest.symlink_to(run_dir)  # the user's own shortcut to the run: an input, not an output
+    for command in (["render", str(latest), "--format", "gif", "--no-progress"],
+                    ["report", str(latest)]):
+        code, _, err = run_cli(command, monkeypatch, capsys)
+        assert code == 0, err
+    assert (run_dir / "animation.gif").is_file() and (run_dir / "report.html").is_file()
+    assert latest.is_symlink()
+    out = tmp_path / "videos"
+    out.symlink_to(tmp_path / "elsewhere", target_is_directory=True)
+    (tmp_path / "elsewhere").mkdir()
+    _refused(["render", str(run_dir), "--out", str(out), "--no-progress"], out, monkeypatch,
+             capsys)  # an --out given as a link is refused, as for run and compare
+    assert list((tmp_path / "elsewhere").iterdir()) == []

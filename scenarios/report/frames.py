@@ -40,7 +40,7 @@ from robotarena.scenarios.report.writers import (
 )
 from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
-from robotarena.scenarios.safeio import output_dir
+from robotarena.scenarios.safeio import followed, output_dir
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
@@ -232,7 +232,7 @@ def render_run(
         renderer = Renderer(recording.scene(), style)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    out = Path(out_dir) if out_dir is not None else Path(run_dir)
+    out = Path(out_dir) if out_dir is not None else followed(run_dir)
     targets = render_targets(out, fmt, frames)
     fresh = claim_render_dir(out, targets)
     out = writable_dir(out)

@@ -23,6 +23,7 @@ from robotarena.scenarios.report.snapshots import report_frames, video_html
 from robotarena.scenarios.report.status import robot_reasons
 from robotarena.scenarios.run.outdir import data_names
 from robotarena.scenarios.run.recording import RunRecording
+from robotarena.scenarios.safeio import followed
 from robotarena.world.render_style import parse_color, to_hex
 
 LEGEND_ROBOTS_MAX = 60  # the legend names each robot up to this many, else each group
@@ -41,7 +42,7 @@ def write_report(run_dir: Path, out: Path | None = None, verify: bool = True) ->
     """Write the report of the run in ``run_dir`` to ``out`` (default ``run_dir/report.html``);
     ``verify`` False skips the digests' checks."""
     run_dir = Path(run_dir)
-    target = Path(out) if out is not None else run_dir / "report.html"
+    target = Path(out) if out is not None else followed(run_dir) / "report.html"
     return write_page(target, run_report_html(RunRecording(run_dir, verify), target), run_dir,
                       data_names("run"))
 
