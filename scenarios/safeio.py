@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import secrets
 import stat
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -45,12 +45,6 @@ def followed(path: Path | str) -> Path:
     """``path``, or where it points when it is itself a symbolic link: a run directory named
     through a link the user made (``latest -> runs/x``) gets its outputs in the real one."""
     return Path(os.path.realpath(path)) if os.path.islink(path) else Path(path)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _what(mode: int) -> str:
@@ -114,37 +108,54 @@ def output_dir(path: Path, what: str = "output folder") -> Path:
     return path
 
 
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+_CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | _NOFOLLOW | getattr(os, "O_CLOEXEC", 0)
+_TRIES = 100
+
+
 class AtomicFile:
     """A fresh temporary file (:attr:`path`) beside ``target``, renamed onto it by
     :meth:`commit` or removed by :meth:`discard`.
 
     The target is checked (:func:`check_file_target`) when this is made and again just
-    before the rename. The temporary file is created exclusively (never through an existing
-    name) with the permissions a new file gets (0666 minus the umask). OSError while
-    creating or renaming is a UserError naming ``target``.
+    before the rename. The temporary file is created exclusively (``O_CREAT | O_EXCL |
+    O_NOFOLLOW``: never through an existing name or a link) with the permissions a new file
+    gets (0666 minus the umask); :attr:`fd` is its open descriptor until :meth:`close_fd`.
+    OSError while creating or renaming is a UserError naming ``target``.
     """
 
     def __init__(self, target: Path, what: str = "output") -> None:
         self.target = Path(target)
         self.what = what
         check_file_target(self.target, what)
-        try:
-            handle, name = tempfile.mkstemp(prefix=TEMP_PREFIX,
-                                            suffix=".tmp" + self.target.suffix,
-                                            dir=self.target.parent)
-            os.close(handle)
-            os.chmod(name, 0o666 & ~_umask())
-        except OSError as exc:
-            raise UserError(f"cannot write the {what} {self.target}: "
-                            f"{exc.strerror or exc}") from None
-        self.path = Path(name)
+        suffix = ".tmp" + self.target.suffix
+        for _ in range(_TRIES):
+            name = self.target.parent / f"{TEMP_PREFIX}{secrets.token_hex(4)}{suffix}"
+            try:
+                self.fd: int | None = os.open(name, _CREATE, 0o666)
+                break
+            except FileExistsError:
+                continue
+            except OSError as exc:
+                raise UserError(f"cannot write the {what} {self.target}: "
+                                f"{exc.strerror or exc}") from None
+        else:
+            raise UserError(f"cannot write the {what} {self.target}: no free temporary name")
+        self.path = name
         self.done = False
+
+    def close_fd(self) -> None:
+        """Close :attr:`fd` (a library then writes :attr:`path` by name)."""
+        if self.fd is not None:
+            fd, self.fd = self.fd, None
+            os.close(fd)
 
     def commit(self) -> Path:
         """Rename the written temporary file onto the target (once); returns the target."""
         if self.done:
             return self.target
         try:
+            self.close_fd()
             check_file_target(self.target, self.what)
             os.replace(self.path, self.target)
         except BaseException as exc:
@@ -160,6 +171,8 @@ class AtomicFile:
         """Remove the temporary file; the target stays as it was."""
         self.done = True
         with contextlib.suppress(OSError):
+            self.close_fd()
+        with contextlib.suppress(OSError):
             os.unlink(self.path)
 
 
@@ -169,6 +182,7 @@ def atomic_target(target: Path, what: str = "output") -> Iterator[Path]:
     ``target`` when the block ends without an exception, removed otherwise (an OSError
     raised in the block becomes a UserError naming ``target``)."""
     file = AtomicFile(target, what)
+    file.close_fd()
     try:
         yield file.path
     except BaseException as exc:
@@ -180,10 +194,18 @@ def atomic_target(target: Path, what: str = "output") -> Iterator[Path]:
 
 
 def write_file(target: Path, data: bytes | str, what: str = "output") -> Path:
-    """Write ``data`` (str as UTF-8) to ``target`` through :func:`atomic_target`; returns it."""
+    """Write ``data`` (str as UTF-8) to ``target`` through an :class:`AtomicFile`; returns
+    it."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    with atomic_target(target, what) as tmp:
-        fd = os.open(tmp, os.O_WRONLY | os.O_TRUNC | getattr(os, "O_NOFOLLOW", 0))
-        with os.fdopen(fd, "wb") as stream:
-            stream.write(raw)
-    return target
+    file = AtomicFile(target, what)
+    try:
+        view = memoryview(raw)
+        while view:
+            assert file.fd is not None
+            view = view[os.write(file.fd, view):]
+    except BaseException as exc:
+        file.discard()
+        if isinstance(exc, OSError):
+            raise UserError(f"cannot write the {what} {target}: {exc.strerror or exc}") from None
+        raise
+    return file.commit()

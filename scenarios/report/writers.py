@@ -144,6 +144,7 @@ class Mp4Writer:
         self.paths: list[Path] = []
         self.count = 0
         self._file = AtomicFile(path, "video")
+        self._file.close_fd()  # ffmpeg writes it by name
         self._writer: Any = imageio.get_writer(
             str(self._file.path), format="FFMPEG", mode="I", fps=fps, codec="libx264",
             pixelformat="yuv420p", macro_block_size=1, quality=None,
@@ -216,6 +217,7 @@ class GifWriter:
         first, rest = self._frames[0], self._frames[1:]
         self._frames = []
         file = AtomicFile(self.target, "video")
+        file.close_fd()  # Pillow writes it by name
         try:
             first.save(file.path, format="GIF", save_all=True, append_images=rest,
                        duration=self.duration_ms, loop=0, optimize=False)  # fmt: skip
