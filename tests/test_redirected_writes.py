@@ -93,7 +93,7 @@ def _sweep(tmp_path: Path, out: Path, monkeypatch: pytest.MonkeyPatch,
                     "--workers", "1", "--no-progress"], monkeypatch, capsys)
 
 
-@pytest.mark.parametrize("where", ["runs", "a run", "results.csv"])
+@pytest.mark.parametrize("where", ["runs", "a run", "results.csv", "out"])
 def test_a_sweep_resumed_through_a_link_is_refused(
         where: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> None:
@@ -108,6 +108,10 @@ def test_a_sweep_resumed_through_a_link_is_refused(
     elif where == "a run":
         link = sorted((out / "runs").iterdir())[0]
         os.rename(link, tmp_path / "old-run")
+    elif where == "out":  # the sweep moved, and a link left where it was
+        link = out
+        os.rename(out, tmp_path / "old-sweep")
+        elsewhere = tmp_path / "old-sweep"
     else:
         link = out / "results.csv"
         link.unlink()

@@ -165,7 +165,12 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
 
 
 def check_out_dir(out: Path) -> None:
-    """The sweep directory must be new, empty or a previous sweep's, and writable."""
+    """The sweep directory must be new, empty or a previous sweep's, writable and not a
+    symbolic link."""
+    top = lstat_output(out, "sweep folder")
+    if top is not None and stat.S_ISLNK(top.st_mode):
+        raise UserError(f"--out {out} is a symbolic link; a sweep never writes through a link "
+                        "(as run and compare never replace one): give the real directory")
     if out.exists():
         if not out.is_dir():
             raise UserError(f"--out {out} exists and is not a directory")
