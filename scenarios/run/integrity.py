@@ -66,7 +66,8 @@ def check_times(path: Path, t: NDArray[np.float64], robot: NDArray[np.int64],
         row = int(bad[0])
         raise UserError(f"{path}: row {row} (robot {names[robot[row]]}) has t = "
                         f"{float(t[row])!r}, not a finite time")
-    order = np.argsort(robot, kind="stable")
+    small = robot.astype(np.uint16) if len(names) <= 1 << 16 else robot
+    order = np.argsort(small, kind="stable")  # 16-bit keys: numpy's radix sort, O(rows)
     ts, rs = t[order], robot[order]
     back = np.flatnonzero((rs[1:] == rs[:-1]) & (ts[1:] <= ts[:-1]))
     if back.size:
