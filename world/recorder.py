@@ -263,7 +263,10 @@ class EventRecorder:
         self._decimals = None if dt is None else time_decimals(dt)
         self._text = io.StringIO()
         self._csv = csv.writer(self._text, lineterminator="\n")
-        self._file: IO[bytes] | None = path.open("wb", buffering=0)
+        # never through a symbolic link (O_NOFOLLOW: ELOOP), even in a fresh run folder
+        flags = os.O_WRONLY | os.O_CREAT | os.O_TRUNC | getattr(os, "O_NOFOLLOW", 0)
+        self._file: IO[bytes] | None = os.fdopen(os.open(path, flags, 0o666), "wb",
+                                                 buffering=0)
         self._size = 0
         self.failed: OSError | None = None
         self._csv.writerow(EVENT_COLUMNS)
