@@ -58,6 +58,14 @@ def check_json_out(path: Path) -> None:
                         "replaces only its own: choose a new file or remove it first")
 
 
+def write_bench_json(path: Path, entries: list[dict[str, Any]]) -> None:
+    """Write ``entries`` to ``path``, each marked as bench's (:func:`check_json_out` again
+    first: the benchmarks took a while)."""
+    check_json_out(path)
+    marked = [{"robotarena": BENCH_MARK, **entry} for entry in entries]
+    write_file(path, json.dumps(marked, indent=2) + "\n", "--json file")
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``bench`` command to ``app``."""
 
@@ -140,7 +148,5 @@ def register(app: typer.Typer) -> None:
             typer.echo(format_commands(timed, repeats))
             entries += [r.as_json() for r in timed]
         if json_out is not None:
-            check_json_out(json_out)
-            marked = [{"robotarena": BENCH_MARK, **entry} for entry in entries]
-            write_file(json_out, json.dumps(marked, indent=2) + "\n", "--json file")
+            write_bench_json(json_out, entries)
             typer.echo(f"wrote {json_out}", err=True)

@@ -5,8 +5,9 @@ from __future__ import annotations
 import json
 import shutil
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -22,6 +23,40 @@ def default_compare_dir(name: str) -> Path:
 def _import_plots() -> None:
     import robotarena.scenarios.compare.plots  # noqa: F401
     import robotarena.scenarios.compare.report  # noqa: F401
+
+
+def _compare_into(tmp: Path, target: Path, loaded: Any, dts: list[float],
+                  progress: Callable[[Any], None], workers: int) -> tuple[Any, list[Path]]:
+    """Run the comparison and write its files into ``tmp`` (the temporary folder of
+    ``target``); SIGTERM and SIGHUP stop it like Ctrl-C, with ``tmp`` removed and a
+    :class:`StoppedError` saying so. Returns the result and the files written."""
+    from robotarena.scenarios.compare.crosscheck import compare_scenario
+    from robotarena.scenarios.run.signals import interrupt_on_signals
+    from robotarena.scenarios.safeio import write_file
+
+    try:
+        with interrupt_on_signals():
+            # the plots' imports (~0.5 s) happen while the workers run the models
+            result = compare_scenario(loaded, dts, on_dt=progress, workers=workers,
+                                      while_busy=_import_plots)
+            from robotarena.scenarios.compare.plots import write_plots
+            from robotarena.scenarios.compare.report import write_compare_report
+
+            write_file(tmp / "compare.json", json.dumps(result.report, indent=2) + "\n",
+                       "compare file")
+            written = [tmp / "compare.json", *write_plots(result, tmp, workers)]
+            written.append(write_compare_report(tmp))
+    except KeyboardInterrupt as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise StoppedError(f"compare stopped by {exc.args[0] if exc.args else 'SIGINT'}; "
+                           f"nothing was written to {target}") from None
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return result, written
 
 
 def register(app: typer.Typer) -> None:
@@ -49,7 +84,7 @@ def register(app: typer.Typer) -> None:
         Prints the errors with a key to the columns; writes compare.json, paths.png,
         error_vs_time.png, convergence.png and report.html.
         """
-        from robotarena.scenarios.compare.crosscheck import DtRun, compare_scenario, parse_dts
+        from robotarena.scenarios.compare.crosscheck import DtRun, parse_dts
         from robotarena.scenarios.compare.table import format_table, written_listing
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.run.outdir import (
@@ -59,12 +94,8 @@ def register(app: typer.Typer) -> None:
             source_files,
         )
         from robotarena.scenarios.run.pool import available_cores
-        from robotarena.scenarios.run.signals import (
-            StopFlag,
-            interrupt_on_signals,
-            stop_on_signals,
-        )
-        from robotarena.scenarios.safeio import output_path, write_file
+        from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
+        from robotarena.scenarios.safeio import output_path
 
         dts = parse_dts(dt)
         if workers is not None and workers < 1:
@@ -86,28 +117,7 @@ def register(app: typer.Typer) -> None:
         n_workers = workers if workers is not None else available_cores()
         # --out's folder is made (and so known to be writable) before the work, not after
         tmp = prepare_out_dir(target, force, "compare", protect)
-        try:
-            with interrupt_on_signals():  # SIGTERM and SIGHUP stop it like Ctrl-C
-                # the plots' imports (~0.5 s) happen while the workers run the models
-                result = compare_scenario(loaded, dts, on_dt=progress, workers=n_workers,
-                                          while_busy=_import_plots)
-                from robotarena.scenarios.compare.plots import write_plots
-                from robotarena.scenarios.compare.report import write_compare_report
-
-                write_file(tmp / "compare.json", json.dumps(result.report, indent=2) + "\n",
-                           "compare file")
-                written = [tmp / "compare.json", *write_plots(result, tmp, n_workers)]
-                written.append(write_compare_report(tmp))
-        except KeyboardInterrupt as exc:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise StoppedError(f"compare stopped by {exc.args[0] if exc.args else 'SIGINT'}; "
-                               f"nothing was written to {target}") from None
-        except OSError as exc:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise UserError(f"cannot write --out {target}: {exc.strerror or exc}") from None
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+        result, written = _compare_into(tmp, target, loaded, dts, progress, n_workers)
         with stop_on_signals(StopFlag()):  # a signal now waits for the rename
             try:
                 finish_out_dir(tmp, target, force)  # UserError: another process took --out

@@ -201,6 +201,24 @@ def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
     return {"scenario": sim.scenario.name, "run": run, "robots": robots}
 
 
+def _finish(tmp: Path, out: Path, text: str, status: str, force: bool,
+            marker: Mapping[str, object] | None) -> None:
+    """Write ``summary.json`` (``text``), its digest into the marker (with ``marker``'s
+    keys) and rename ``tmp`` onto ``out``; a UserError keeping ``tmp`` if that fails."""
+    try:
+        write_file(tmp / "summary.json", text, "run file")
+        # the summary's own digest, kept beside it: render and report check it
+        update_marker(tmp, summary_sha256=text_sha256(text), **(marker or {}))
+    except UserError as exc:
+        raise UserError(f"run {status}, but finishing {out} failed ({exc}); the data "
+                        f"recorded so far is in {tmp}") from None
+    try:
+        finish_out_dir(tmp, out, force)  # a UserError if another run finished there first
+    except OSError as exc:
+        raise UserError(f"run {status}, but finishing {out} failed ({exc.strerror or exc}); "
+                        f"the data recorded so far is in {tmp}") from None
+
+
 def robot_statuses(statuses: Any, stopped: str) -> list[str]:
     """Each robot's status from its path follower's (``statuses``, Path2D codes) and why the
     run stopped: a robot still under way in an interrupted or failed run has that status."""
@@ -329,17 +347,5 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
             summary = _summary(sim, status, wall, robot_status, message)
             summary["files"] = file_digests(tmp)  # render and report check what they read
             text = dumps_indented(summary) + "\n"  # json.dumps(indent=2), faster
-        try:
-            write_file(tmp / "summary.json", text, "run file")
-            # the summary's own digest, kept beside it: render and report check it
-            update_marker(tmp, summary_sha256=text_sha256(text), **(marker or {}))
-        except UserError as exc:
-            raise UserError(f"run {status}, but finishing {out} failed ({exc}); the data "
-                            f"recorded so far is in {tmp}") from None
-        try:
-            finish_out_dir(tmp, out, force)
-        except OSError as exc:
-            raise UserError(f"run {status}, but finishing {out} failed "
-                            f"({exc.strerror or exc}); the data recorded so far is in "
-                            f"{tmp}") from None
+        _finish(tmp, out, text, status, force, marker)
     return RunResult(out, status, summary, message, stale_partials(out.parent))
