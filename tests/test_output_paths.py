@@ -5,7 +5,6 @@ files."""
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
@@ -168,5 +167,4 @@ def test_an_unreadable_run_file_is_exit_2_naming_it(
                     ["report", str(run_dir)]):
         code, _, err = run_cli(command, monkeypatch, capsys)
         assert code == 2 and "Traceback" not in err, err
-        assert str(run_dir / name) in err or (name == ".robotarena" and "no digest" in err), err
-    os.listdir(run_dir)
+        assert f"cannot read {run_dir / name}: Permission denied" in err, err

@@ -59,6 +59,12 @@ def verify_summary(run_dir: Path, data: bytes, marker: Mapping[str, Any] | None)
     the SHA-256 that ``marker`` (its ``.robotarena`` marker) records."""
     path = run_dir / "summary.json"
     expected = marker.get("summary_sha256") if marker is not None else None
+    if marker is None and (run_dir / ".robotarena").is_file():
+        try:  # there but unreadable: say so rather than that it is missing
+            (run_dir / ".robotarena").open("rb").close()
+        except OSError as exc:
+            raise UserError(f"cannot read {run_dir / '.robotarena'}: "
+                            f"{exc.strerror or exc}") from None
     if not isinstance(expected, str):
         where = "no .robotarena marker" if marker is None else "its .robotarena marker has none"
         raise UserError(f"{path}: no digest to check it against ({where}): the run was written "
