@@ -169,7 +169,9 @@ class Drive(BaseController):
 
 
 def test_a_resumed_sweep_reruns_a_damaged_run_and_after_an_edited_controller(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setenv("ROBOTARENA_TRUST", "1")  # the scenario names a controller file
     (tmp_path / "drive.py").write_text(DRIVE)
     scenario = tmp_path / "drive.yaml"
     scenario.write_text(yaml.safe_dump({

@@ -63,6 +63,7 @@ def test_a_controller_that_changes_directory_does_not_move_out(
         "defaults": {"control": {"mode": "custom", "controller": "wander.py:Wander"}},
         "robots": [{"name": "r1", "start": [0.5, 0.5, 0.0], "path": [[1.5, 0.5]]}]}))
     monkeypatch.setenv("WANDER_TO", str(away))
+    monkeypatch.setenv("ROBOTARENA_TRUST", "1")  # the scenario names a controller file
     monkeypatch.chdir(work)
     code, out, err = run_cli(["run", "s.yaml", "--out", "runs/w", "--no-progress", "--report"],
                              monkeypatch, capsys)
