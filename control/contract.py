@@ -15,9 +15,10 @@ arena's lower-left corner, theta counter-clockwise from +x.
 ``SpeedTargets(v, w)`` (m/s along the heading, rad/s) go through each robot's own PIDSat
 speed loops and then its force/torque limits; ``Wrench(force, torque)`` (N along the
 heading, N m) is clamped to the limits. Both may carry the point the controller tracks
-(``target_x``, ``target_y``, m), which is recorded and drawn. Robots that are done
-(completed, stalled or without a path) hold: the framework drives their speed targets to
-zero through their speed loops, whatever the controller returned.
+(``target_x``, ``target_y``, m), which is recorded and drawn, and ``done`` (one bool per
+robot: true completes that robot, whatever its task). Robots that are done (completed,
+stalled or without a path) hold: the framework drives their speed targets to zero through
+their speed loops, whatever the controller returned.
 
 This module is pure numpy and imports nothing of robotarena's but ``control``.
 """
@@ -306,25 +307,29 @@ class SpeedTargets:
 
     They go through each robot's PIDSat speed loops (``linear_speed``, ``angular_speed``)
     and then its force/torque limits. ``target_x``, ``target_y`` (N,) m: the point the
-    controller tracks, recorded and drawn (default: the path target).
+    controller tracks, recorded and drawn (default: the path target). ``done`` (N,) bool:
+    true completes that robot now (it then holds; None: the task decides alone).
     """
 
     v: ArrayLike
     w: ArrayLike
     target_x: ArrayLike | None = None
     target_y: ArrayLike | None = None
+    done: ArrayLike | None = None
 
 
 @dataclass(slots=True)
 class Wrench:
     """Force (N,) N along the heading and torque (N,) N m, clamped to each robot's
     ``max_force`` / ``max_torque`` (the engine's grip still applies). ``target_x``,
-    ``target_y`` (N,) m: the point the controller tracks, recorded and drawn."""
+    ``target_y`` (N,) m: the point the controller tracks, recorded and drawn. ``done`` (N,)
+    bool: true completes that robot now (it then holds; None: the task decides alone)."""
 
     force: ArrayLike
     torque: ArrayLike
     target_x: ArrayLike | None = None
     target_y: ArrayLike | None = None
+    done: ArrayLike | None = None
 
 
 # ---------------------------------------------------------------- the controller

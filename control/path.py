@@ -54,7 +54,9 @@ class Path2D:
     ``progress_distance`` (m) within ``stall_timeout`` (s, of evaluate time) or the robot is
     STALLED; the clock restarts at each new waypoint and whenever such progress is made.
     Completed robots keep their last waypoint as target, stalled ones their last target,
-    EMPTY ones (no path) their start position.
+    EMPTY ones (no path) their start position. :meth:`release` makes robots without a path
+    ACTIVE but untracked (free: never reached, never stalled, their target their start);
+    :meth:`finish` completes robots whatever their distance (a success rule said so).
 
     Scalar use (set_path, scalar parameters, start with (x, y)) returns ``(xt, yt)`` floats,
     or None once completed or stalled (``status`` says which). Otherwise ``(xt, yt)`` arrays
@@ -98,6 +100,7 @@ class Path2D:
         self._float_params_for = (math.nan, 0)
         self._float_params: tuple[list[float], ...] = ()
         self._waypoints: FloatArray | None = None
+        self._free: BoolArray | None = None
         self._single = True
         self._scalar = False
         self._started = False
@@ -165,6 +168,7 @@ class Path2D:
         self.waypoint_index: npt.NDArray[np.int64] = np.zeros(n, dtype=np.int64)
         self._best = np.full(n, np.inf)
         self._timer = np.zeros(n)
+        self._free = None
         self._status_changed()
         self._no_flags = np.zeros(n, dtype=bool)
         self._no_flags.flags.writeable = False
@@ -197,9 +201,9 @@ class Path2D:
             np.copyto(timer, 0.0, where=progress)
             self._timer = timer
             stalled = timer >= self._stall_timeout
-            if not self._all_active:  # the active mask only changes with the status
-                reached &= self._active
-                stalled &= self._active
+            if self._masked:  # the tracked mask only changes with the status
+                reached &= self._tracked
+                stalled &= self._tracked
         self.reached = reached
         self.newly_completed = self.newly_stalled = self._no_flags
         # count_nonzero: a far cheaper test than .any() (~0.2 us against ~1 us)
@@ -237,7 +241,7 @@ class Path2D:
         xs, ys = self.trajectory.evaluate_floats(dt)
         gx, gy = self._gx.tolist(), self._gy.tolist()
         best, timer = self._best.tolist(), self._timer.tolist()
-        active = self._active.tolist() if not self._all_active else None
+        active = self._tracked.tolist() if self._masked else None
         reached, stalled = [False] * n, [False] * n
         for i in range(n):
             dist, reached[i], progress, timer[i] = progress_law(
@@ -260,6 +264,36 @@ class Path2D:
     def _status_changed(self) -> None:
         self._active: BoolArray = self.status == self.ACTIVE
         self._all_active = bool(self._active.all())
+        free = self._free
+        self._tracked: BoolArray = self._active if free is None else self._active & ~free
+        self._masked = not self._all_active or free is not None
+
+    def release(self, free: BoolArray) -> None:
+        """Make the robots ``free`` (N,) bool, which must have no path, ACTIVE but untracked:
+        never reached nor stalled; they stay ACTIVE until :meth:`finish` (after ``start``)."""
+        free = np.asarray(free, dtype=bool).reshape(-1)
+        if free.shape != (self.n,) or (self.lengths[free] > 0).any():
+            raise ValueError("release(free): one bool per robot, true only for robots "
+                             "without a path")
+        if not free.any():
+            return
+        self._free = free.copy()
+        self.status[free] = self.ACTIVE
+        self._status_changed()
+
+    def finish(self, done: BoolArray, xt: FloatArray, yt: FloatArray) -> BoolArray:
+        """Complete the ACTIVE robots among ``done`` (N,) bool now, whatever their distance;
+        they hold their targets ``xt``, ``yt`` (m, updated in place: unchanged). Returns the
+        robots completed, which ``newly_completed`` now includes."""
+        newly = np.asarray(done, dtype=bool) & self._active
+        if not newly.any():
+            return newly
+        self.status[newly] = self.COMPLETED
+        self._status_changed()
+        self.newly_completed = self.newly_completed | newly
+        here = np.stack((xt, yt), axis=1)
+        self.trajectory.start_motion(here, here, mask=newly)
+        return newly
 
     def _on_reached(self, reached: BoolArray, xt: FloatArray, yt: FloatArray) -> None:
         assert self._waypoints is not None

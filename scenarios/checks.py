@@ -260,6 +260,13 @@ def _check_waypoints(
     def where(i: int) -> tuple[str, str]:
         p, k = owners[i]
         index = int(p.source[len("robots[") : -1])
+        if p.robot.task.kind == "goal" and k == len(p.robot.path) - 1:
+            entry = entries[index]
+            goals = isinstance(entry, GroupEntry) and entry.goals is not None
+            own = entry.task is not None and "goal" in entry.task.model_fields_set
+            field = "goals" if goals else "task.goal" if own else ""
+            return (f"{p.source}.{field}" if field else "defaults.task.goal",
+                    f"goal of robot {p.robot.name!r}")
         if isinstance(entries[index], GroupEntry):
             return f"{p.source}.goals", f"waypoint {k} of robot {p.robot.name!r}"
         return f"{p.source}.path[{k}]", f"waypoint of robot {p.robot.name!r}"

@@ -67,6 +67,7 @@ from robotarena.scenarios.fields import (
     StrictModel,
     described,
 )
+from robotarena.scenarios.task_config import StallConfig, TaskConfig
 from robotarena.world.render_style import RenderStyle
 
 # the imported names are part of this module's interface too (re-exported)
@@ -116,7 +117,9 @@ __all__ = [
     "SensorsConfig",
     "Size",
     "SpeedProfileConfig",
+    "StallConfig",
     "StrictModel",
+    "TaskConfig",
     "controller_kind",
     "entry_kind",
 ]
@@ -150,6 +153,7 @@ _MEANING: dict[str, tuple[str, str]] = {
     "max_torque": ("Limit on the commanded torque (null: unlimited)", "N m"),
     "control": ("Controllers and the path follower", ""),
     "sensors": ("What the robot's controller observes beyond its own state", ""),
+    "task": ("What the robot is for: follow its path, reach a goal, or free", ""),
 }
 """Meaning and unit of each key a robot shares with ``defaults`` (the fields' descriptions)."""
 
@@ -186,14 +190,15 @@ class RobotDefaults(StrictModel):
     max_torque: Positive | None = described(*_MEANING["max_torque"], None)
     control: ControlConfig = described(*_MEANING["control"], default_factory=ControlConfig)
     sensors: SensorsConfig = described(*_MEANING["sensors"], default_factory=SensorsConfig)
+    task: TaskConfig = described(*_MEANING["task"], default_factory=TaskConfig)
 
 
 class RobotOverrides(StrictModel):
     """Keys a robot or group may override; a key left out inherits ``defaults``.
 
-    ``control`` and ``sensors`` are partial: only the keys written are taken, the rest come
-    from ``defaults.control`` / ``defaults.sensors`` (deep merge; ``control.params`` merges
-    key by key). ``max_force: null`` means unlimited.
+    ``control``, ``sensors`` and ``task`` are partial: only the keys written are taken, the
+    rest come from ``defaults.control`` / ``defaults.sensors`` / ``defaults.task`` (deep
+    merge; ``control.params`` merges key by key). ``max_force: null`` means unlimited.
     """
 
     mass: Positive | None = _override("mass")
@@ -205,10 +210,11 @@ class RobotOverrides(StrictModel):
     max_torque: Positive | None = _override("max_torque")
     control: ControlConfig | None = _override("control")
     sensors: SensorsConfig | None = _override("sensors")
+    task: TaskConfig | None = _override("task")
 
     @field_validator(
         "mass", "radius", "linear_friction", "angular_friction", "grip", "control", "sensors",
-        mode="before",
+        "task", mode="before",
     )
     @classmethod
     def _no_null(cls, value: Any) -> Any:

@@ -91,6 +91,10 @@ def _module_from_text(path: str, text: str) -> types.ModuleType:
     module = types.ModuleType(name)
     module.__file__ = path
     sys.modules[name] = module
+    folder = str(Path(path).parent)
+    beside = folder not in sys.path  # the file may import the modules that sit beside it
+    if beside:
+        sys.path.insert(0, folder)
     try:
         # dont_inherit: the file gets only its own __future__ imports, not this module's
         exec(compile(text, path, "exec", dont_inherit=True), module.__dict__)  # noqa: S102
@@ -103,7 +107,37 @@ def _module_from_text(path: str, text: str) -> types.ModuleType:
             raise
         raise ControllerSetupError("controller", f"loading {path} raised "
                                    f"{type(exc).__name__}: {exc}") from None
+    finally:
+        if beside and folder in sys.path:
+            sys.path.remove(folder)
     return module
+
+
+def load_module(kind: str, target: str, sources: Mapping[str, str] | None = None,
+                field: str = "controller") -> types.ModuleType:
+    """The module ``target`` names: imported (kind ``module``) or run from a file's text
+    (kind ``file``). Controllers and success functions load through here alike."""
+    if kind == "module":
+        try:
+            return importlib.import_module(target)
+        except ImportError as exc:
+            raise ControllerSetupError(field, f"cannot import module {target!r} "
+                                       f"({exc}); is it installed or on the Python path?"
+                                       ) from None
+        except Exception as exc:
+            raise ControllerSetupError(field, f"importing {target!r} raised "
+                                       f"{type(exc).__name__}: {exc}") from None
+    try:
+        return _module_from_text(target, read_source(target, sources))
+    except ControllerSetupError as exc:
+        raise ControllerSetupError(field, exc.message) from None
+
+
+def _defined(module: types.ModuleType, test: Callable[[Any], bool]) -> str:
+    names = sorted(n for n, v in vars(module).items()
+                   if test(v) and not n.startswith("_")
+                   and getattr(v, "__module__", None) == module.__name__)
+    return ", ".join(names) if names else "none"
 
 
 def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
@@ -111,31 +145,43 @@ def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
     kind, target, cls_name = split_spec(spec)
     if kind == "name":
         raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
-    if kind == "module":
-        try:
-            module = importlib.import_module(target)
-        except ImportError as exc:
-            raise ControllerSetupError("controller", f"cannot import module {target!r} "
-                                       f"({exc}); is it installed or on the Python path?"
-                                       ) from None
-        except Exception as exc:
-            raise ControllerSetupError("controller", f"importing {target!r} raised "
-                                       f"{type(exc).__name__}: {exc}") from None
-    else:
-        module = _module_from_text(target, read_source(target, sources))
+    module = load_module(kind, target, sources)
     try:
         cls = getattr(module, cls_name)
     except AttributeError:
-        classes = sorted(n for n, v in vars(module).items()
-                         if isinstance(v, type) and not n.startswith("_")
-                         and getattr(v, "__module__", None) == module.__name__)
-        listed = ", ".join(classes) if classes else "none"
+        listed = _defined(module, lambda v: isinstance(v, type))
         raise ControllerSetupError("controller", f"{target} has no {cls_name!r}; classes "
                                    f"defined there: {listed}") from None
     if not isinstance(cls, type):
         raise ControllerSetupError("controller", f"{spec} is a {type(cls).__name__}, not a "
                                    "class")
     return cls
+
+
+def load_function(spec: str, sources: Mapping[str, str] | None = None,
+                  field: str = "success") -> Callable[..., Any]:
+    """The function that ``spec`` (``module:function`` or ``file.py:function``) names,
+    loaded like a controller class (the same import, the same file handling)."""
+    kind, target, fn_name = split_spec(spec)
+    if kind == "name":
+        raise ControllerSetupError(field, f"{spec!r} is not 'package.module:function' or "
+                                   "'path/to/file.py:function'")
+    module = load_module(kind, target, sources, field)
+    fn = getattr(module, fn_name, None)
+    if fn is None:
+        listed = _defined(module, lambda v: inspect.isfunction(v))
+        raise ControllerSetupError(field, f"{target} has no {fn_name!r}; functions defined "
+                                   f"there: {listed}")
+    if isinstance(fn, type) or not callable(fn):
+        raise ControllerSetupError(field, f"{spec} is a {type(fn).__name__}, not a function")
+    try:
+        inspect.signature(fn).bind(None)
+    except TypeError as exc:
+        raise ControllerSetupError(field, f"{spec}{inspect.signature(fn)} cannot be called as "
+                                   f"{fn_name}(obs): {exc}") from None
+    except ValueError:
+        pass
+    return fn
 
 
 def _signature(cls: Callable[..., Any]) -> str:
@@ -272,6 +318,29 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
     return problems
 
 
+def check_success(entries: Any, placed: Any, sources: dict[str, str]) -> list[tuple[str, str]]:
+    """``(field path, message)`` for every ``task.success`` function that cannot be loaded;
+    each distinct one is loaded once, the text of its file added to ``sources``."""
+    problems: list[tuple[str, str]] = []
+    seen: set[str] = set()
+    for item in placed:
+        spec = item.robot.task.success
+        if spec is None or spec in seen:
+            continue
+        seen.add(spec)
+        entry = entries[int(item.source[len("robots["):-1])]
+        own = entry.task is not None and "success" in entry.task.model_fields_set
+        where = f"{item.source}.task.success" if own else "defaults.task.success"
+        try:
+            if controller_kind(spec) == "file":
+                path = spec.rpartition(":")[0]
+                sources[path] = read_source(path, sources)
+            load_function(spec, sources)
+        except ControllerSetupError as exc:
+            problems.append((where, exc.message))
+    return problems
+
+
 def python_names(scenario: Any) -> list[str]:
     """The controllers that ``scenario``'s robots name by a bare name (only Python's
     ``controllers=`` can give them), in order of first use."""
@@ -285,20 +354,23 @@ def python_names(scenario: Any) -> list[str]:
 
 
 def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, Any]:
-    """``raw`` with every ``control.controller`` that names a relative ``.py`` file made
-    absolute against ``base_dir`` (the scenario file's folder); ``raw`` itself is not
-    changed (the parts that change are copied)."""
+    """``raw`` with every ``control.controller`` and ``task.success`` that names a relative
+    ``.py`` file made absolute against ``base_dir`` (the scenario file's folder); ``raw``
+    itself is not changed (the parts that change are copied)."""
+
+    def fixed_key(section: Any, block: str, key: str) -> Any:
+        inner = section.get(block)
+        if not isinstance(inner, dict) or not isinstance(inner.get(key), str):
+            return section
+        spec = absolute_spec(inner[key], base_dir)
+        if spec == inner[key]:
+            return section
+        return {**section, block: {**inner, key: spec}}
 
     def fixed(section: Any) -> Any:
         if not isinstance(section, dict):
             return section
-        control = section.get("control")
-        if not isinstance(control, dict) or not isinstance(control.get("controller"), str):
-            return section
-        spec = absolute_spec(control["controller"], base_dir)
-        if spec == control["controller"]:
-            return section
-        return {**section, "control": {**control, "controller": spec}}
+        return fixed_key(fixed_key(section, "control", "controller"), "task", "success")
 
     out = dict(raw)
     if "defaults" in raw:

@@ -157,7 +157,11 @@ def scenario_from_dict(
     """
     from pydantic import ValidationError
 
-    from robotarena.scenarios.controllers import absolute_controller_paths, check_controllers
+    from robotarena.scenarios.controllers import (
+        absolute_controller_paths,
+        check_controllers,
+        check_success,
+    )
     from robotarena.scenarios.diagnostics import error_items
     from robotarena.scenarios.overrides import normalized_key
     from robotarena.scenarios.schema import Scenario
@@ -172,6 +176,7 @@ def scenario_from_dict(
         found = dict(sources or {})
         items = check_controllers(validated.defaults, validated.robots, validated._placed(),
                                   found)
+        items += check_success(validated.robots, validated._placed(), found)
         if not items:
             scenario = validated.resolved()
             scenario._source = (data, label)

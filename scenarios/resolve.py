@@ -18,6 +18,7 @@ from robotarena.scenarios.components import (
     RobotEntry,
     RobotOverrides,
     SensorsConfig,
+    TaskConfig,
 )
 from robotarena.scenarios.groups import expand_group, palette_color
 
@@ -37,7 +38,8 @@ class ResolvedRobot:
         mass kg, radius m, linear_friction b N s/m, angular_friction beta N m s/rad,
         grip (lateral Coulomb mu), max_force N and max_torque N m (``inf`` = unlimited).
         control: the robot's full controller configuration; sensors: what its controller
-        observes beyond its own state.
+        observes beyond its own state; task: what it is for (a goal task carries its own
+        goal, and its path is the planned one).
     """
 
     name: str
@@ -53,6 +55,7 @@ class ResolvedRobot:
     max_torque: float
     control: ControlConfig
     sensors: SensorsConfig
+    task: TaskConfig
 
     @property
     def moment(self) -> float:
@@ -98,8 +101,10 @@ class ResolvedRobot:
         if dumps is None:
             control = self.control.model_dump(mode="json")
             sensors = self.sensors.model_dump(mode="json")
+            task = self.task.model_dump(mode="json")
         else:
             control, sensors = _dumped(self.control, dumps), _dumped(self.sensors, dumps)
+            task = _dumped(self.task, dumps)
         return {
             "name": self.name,
             "start": list(self.start),
@@ -114,6 +119,7 @@ class ResolvedRobot:
             "max_torque": None if math.isinf(self.max_torque) else self.max_torque,
             "control": control,
             "sensors": sensors,
+            "task": task,
         }
 
 
@@ -169,7 +175,8 @@ def _merge(base: dict[str, Any], patch: dict[str, Any]) -> dict[str, Any]:
 
 
 def merged_parameters(defaults: RobotDefaults, entry: RobotOverrides) -> dict[str, Any]:
-    """Physical parameters, control and sensors of ``entry`` after inheriting ``defaults``."""
+    """Physical parameters, control, sensors and task of ``entry`` after inheriting
+    ``defaults``."""
     params: dict[str, Any] = {}
     for name in PHYSICAL_FIELDS:
         value = getattr(entry if name in entry.model_fields_set else defaults, name)
@@ -187,6 +194,10 @@ def merged_parameters(defaults: RobotDefaults, entry: RobotOverrides) -> dict[st
     if entry.sensors is not None:
         sensors = overlay(sensors, entry.sensors)
     params["sensors"] = sensors
+    task = defaults.task
+    if entry.task is not None:
+        task = overlay(task, entry.task)
+    params["task"] = task
     return params
 
 

@@ -13,7 +13,7 @@ returns the resolved form (groups expanded, every default filled in).
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, PrivateAttr, Strict, model_validator
 
@@ -57,6 +57,8 @@ from robotarena.scenarios.resolve import (
     ResolvedRobot,
     resolve_entries,
 )
+from robotarena.scenarios.tasks import Problem as TaskProblem
+from robotarena.scenarios.tasks import apply_tasks, idle_problem
 from robotarena.scenarios.yamldump import dump_scenario
 
 __all__ = [
@@ -99,6 +101,9 @@ class Scenario(StrictModel):
     control_dt: Positive | None = described(
         "Control period, an integer multiple of dt (null: every physics step)", "s", None)
     duration: Positive = described("Simulated time at which the run stops", "s", 20.0)
+    end: Literal["all_done", "duration"] = described(
+        "When the run stops before duration: all_done (when every robot is done) or "
+        "duration (never earlier)", "", "all_done")
     seed: Annotated[int, Strict(), Field(ge=0)] = described(
         "Seed of every random choice (random goals, sensor noise, controller rngs)", "", 0)
     arena: ArenaConfig = described("The walled rectangle and its obstacles")
@@ -112,6 +117,7 @@ class Scenario(StrictModel):
     render: RenderConfig = described("How frames and videos look", "",
                                      default_factory=RenderConfig)
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
+    _task_problems: list[TaskProblem] = PrivateAttr(default_factory=list)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
     _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
     _origins: list[tuple[str, bool]] | None = PrivateAttr(default=None)
@@ -132,9 +138,13 @@ class Scenario(StrictModel):
             placed = self._placed()
         except GroupExpansionError as exc:
             raise CrossCheckError([*problems, Problem(exc.path, exc.message)]) from exc
+        problems += [Problem(p.path, p.message) for p in self._task_problems]
         problems += check_robots(placed, self.robots, self.arena, self.dt)
         problems += check_sensors(placed, self.defaults, self.robots, self.control_period,
                                   self.record.sensors, self.render)
+        idle = idle_problem(placed) if not problems else None
+        if idle is not None:
+            problems.append(Problem(idle.path, idle.message))
         if problems:
             raise CrossCheckError(problems)
         return self
@@ -142,8 +152,9 @@ class Scenario(StrictModel):
     def _placed(self) -> list[Placed]:
         # The model is frozen, so its expansion never changes: resolve it once.
         if self._placed_cache is None:
-            self._placed_cache = resolve_entries(self.defaults, self.robots, self.arena.size,
-                                                 self.seed)
+            placed = resolve_entries(self.defaults, self.robots, self.arena.size, self.seed)
+            self._placed_cache, self._task_problems = apply_tasks(placed, self.robots,
+                                                                  self.arena)
         return self._placed_cache
 
     @property

@@ -85,7 +85,8 @@ def test_group_names_leave_room_for_member_numbers(name_length: int, count: int,
                                                    ok: bool) -> None:
     name = "g" * name_length
     data = scenario(arena={"size": [400.0, 400.0]}, robots=[group(
-        name, count, layout={"type": "grid", "region": [[1, 1], [399, 399]]})])
+        name, count, layout={"type": "grid", "region": [[1, 1], [399, 399]]},
+        goals={"type": "offset", "offset": [0.5, 0.0]})])
     if ok:
         members = load_scenario(data).robots_resolved()
         assert max(len(r.name) for r in members) == 64

@@ -53,7 +53,8 @@ def test_merge_keys_load(tmp_path: Path) -> None:
     path.write_text(
         "name: merged\narena: {size: [4, 4]}\n"
         "robot_defaults: &r {start: [1, 1, 0], mass: 2.0}\n"
-        "robots:\n  - {<<: *r, name: a}\n  - {<<: *r, name: b, start: [3, 3, 0]}\n",
+        "robots:\n  - {<<: *r, name: a}\n"
+        "  - {<<: *r, name: b, start: [3, 3, 0], path: [[3, 2]]}\n",
         encoding="utf-8")
     raw, _ = read_raw(path)
     del raw["robot_defaults"]  # a place for the anchor; not a scenario key

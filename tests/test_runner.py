@@ -105,7 +105,8 @@ def test_blocked_waypoint_ends_stalled_and_the_others_go_on(
     robots = result.summary["robots"]
     assert robots["mover"]["status"] == "stalled"
     assert robots["free"]["status"] == "completed"
-    assert robots["parked"]["status"] == "completed"
+    assert robots["parked"]["status"] == "parked"  # it had nothing to do
+    assert robots["parked"]["completion_time"] is None
     assert result.status == "stalled"
     assert result.summary["run"]["sim_time"] < 12.0
     assert any(e["kind"] == "stalled" and e["robot"] == "mover" for e in _events(result.run_dir))

@@ -370,7 +370,12 @@ def test_offset_goals_keep_order_and_no_goals_hold_pose() -> None:
     assert [r.path[0][0] - r.start[0] for r in robots] == pytest.approx([5.0] * 3)
     assert all(r.start[2] == 0.5 for r in robots)
     del data["robots"][0]["goals"]
-    assert all(r.path == [] for r in scenario_from_dict(data).robots_resolved())
+    data["robots"].append({"name": "mover", "start": [5.0, 3.5, 0.0], "path": [[6.0, 3.5]]})
+    held = scenario_from_dict(data).robots_resolved()[:3]
+    assert all(r.path == [] for r in held)
+    del data["robots"][-1]  # every robot parked: nothing to do
+    with pytest.raises(ScenarioError, match="no robot has anything to do"):
+        scenario_from_dict(data)
 
 
 def test_member_names_widen_past_1000() -> None:

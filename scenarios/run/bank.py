@@ -19,7 +19,7 @@ controller groups (one when every robot uses the built-in modes).
 from __future__ import annotations
 
 import traceback
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -28,6 +28,13 @@ from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
+from robotarena.scenarios.run.completion import (
+    Completion,
+    TaskError,
+    bools,
+    stall_rule,
+    task_kind,
+)
 from robotarena.scenarios.run.lane import lane_for
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
 
@@ -118,6 +125,19 @@ def _column(group: ControllerGroup, name: str, value: object) -> FloatArray:
     return arr
 
 
+def done_of(group: ControllerGroup, out: object) -> NDArray[np.bool_] | None:
+    """The ``done`` flags a controller returned (one bool per robot of the group), checked;
+    None when it returned none."""
+    done = getattr(out, "done", None)
+    if done is None:
+        return None
+    try:
+        return bools(done, group.view.rows.shape[0], "done")
+    except TaskError as exc:
+        raise group.failure(f"returned {str(exc).removeprefix('done returned ')} for done"
+                            ) from None
+
+
 def checked(group: ControllerGroup, out: object
             ) -> tuple[bool, FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
     """``(is_wrench, a, b, target_x, target_y)`` from a controller's output, checked."""
@@ -148,21 +168,25 @@ class ControlBank:
         groups: the controllers, covering every robot exactly once.
         arena: what controllers know of the arena.
         seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
+        sources: the text of the files that success functions name (path -> text).
     """
 
     def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
-                 groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int) -> None:
+                 groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int,
+                 sources: Mapping[str, str] | None = None) -> None:
         self.n = n = len(robots)
         ctl = [r.control for r in robots]
         motion = [c.motion for c in ctl]
+        stall = [stall_rule(r) for r in robots]
         self.path = Path2D(_arr([m.v_max for m in motion]), _arr([m.accel for m in motion]),
                            _arr([m.decel for m in motion]), _arr([m.threshold for m in motion]),
-                           stall_timeout=_arr([c.stall_timeout for c in ctl]),
-                           progress_distance=_arr([c.progress_distance for c in ctl]))
+                           stall_timeout=_arr([s[0] for s in stall]),
+                           progress_distance=_arr([s[1] for s in stall]))
         paths = [[tuple(p) for p in r.path] for r in robots]
         self.path.set_paths(paths)
         starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
         self.path.start(starts[:, :2])
+        self.path.release(np.array([task_kind(r) == "free" for r in robots], dtype=bool))
         goals = np.array([p[-1] if p else tuple(s[:2]) for p, s in zip(paths, starts,
                                                                        strict=True)],
                          dtype=np.float64).reshape(-1, 2)
@@ -189,7 +213,12 @@ class ControlBank:
         self.arena = arena
         self.seed = seed
         self._reset_done = False
-        self._lane = lane_for(self)
+        self.completion = (Completion(robots, specs, self.path, sources)
+                           if Completion.needed(robots) else None)
+        """Goals, success functions and controllers' ``done`` (None: paths only)."""
+        self.any_finished = False
+        """Whether the last period completed a robot other than at its last waypoint."""
+        self._lane = lane_for(self) if self.completion is None else None
         """The steady periods' float lane (:mod:`robotarena.scenarios.run.lane`), or None."""
 
     @property
@@ -247,6 +276,7 @@ class ControlBank:
             self.observations.refresh_status()
         self.observations.begin(t, dt, path.target)
         wrench: Wrenches | None = None
+        done: NDArray[np.bool_] | None = None
         single = self._single
         if single is not None and single.trusted:
             out: Any = self._compute(single)
@@ -254,7 +284,8 @@ class ControlBank:
             if out.target_x is not None:
                 xt, yt = out.target_x, out.target_y
         elif single is not None:
-            is_wrench, a, b, gx, gy = checked(single, self._compute(single))
+            out = self._compute(single)
+            is_wrench, a, b, gx, gy = checked(single, out)
             if gx is not None and gy is not None:
                 xt, yt = gx, gy
             if is_wrench:
@@ -262,8 +293,12 @@ class ControlBank:
                 v_t, w_t = v, w  # the speed loops idle (zero error) while unused
             else:
                 v_t, w_t = a, b
+            done = done_of(single, out)
         else:
-            v_t, w_t, xt, yt, wrench = self._dispatch(xt, yt, v, w)
+            v_t, w_t, xt, yt, wrench, done = self._dispatch(xt, yt, v, w)
+        self.any_finished = False
+        if self.completion is not None or done is not None:
+            self.any_finished = self._settle(done, xt, yt)
         if wrench is None and self.n <= SCALAR_MAX:
             vt = v_t if type(v_t) is list else np.asarray(v_t, dtype=np.float64).tolist()
             wt = w_t if type(w_t) is list else np.asarray(w_t, dtype=np.float64).tolist()
@@ -286,6 +321,21 @@ class ControlBank:
         if self._limit_torque:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
+
+    def _settle(self, done: NDArray[np.bool_] | None, xt: Any, yt: Any) -> bool:
+        """Complete the robots that are done now (goals, success functions, ``done``)."""
+        if self.completion is None:  # plain path tasks: only a controller's done
+            assert done is not None
+            finished = self.path.finish(done, np.asarray(xt, dtype=np.float64),
+                                        np.asarray(yt, dtype=np.float64))
+            if finished.any():
+                self.observations.refresh_status()
+            return bool(finished.any())
+        world = self.observations.world
+        try:
+            return self.completion.settle(self.observations, done, xt, yt, world.x, world.y)
+        except TaskError as exc:
+            raise ControllerError(str(exc)) from exc
 
     def close_loops(self, dt: float, xt: FloatArray, yt: FloatArray, vt: list[float],
                     wt: list[float], v: list[float], w: list[float]
@@ -310,12 +360,14 @@ class ControlBank:
         return np.array(force), np.array(torque)
 
     def _dispatch(self, xt: FloatArray, yt: FloatArray, v: FloatArray, w: FloatArray
-                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None]:
-        """Several groups: gather their outputs into (N,) arrays."""
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None,
+                             NDArray[np.bool_] | None]:
+        """Several groups: gather their outputs (and any ``done``) into (N,) arrays."""
         n = self.n
         v_t, w_t = np.zeros(n), np.zeros(n)
         tx, ty = xt.copy(), yt.copy()
         wrench: tuple[FloatArray, FloatArray, NDArray[np.bool_]] | None = None
+        done: NDArray[np.bool_] | None = None
         for group in self.groups:
             out = self._compute(group)
             sel = group.view.select
@@ -324,6 +376,11 @@ class ControlBank:
                 gx, gy = out.target_x, out.target_y  # type: ignore[attr-defined]
             else:
                 is_wrench, a, b, gx, gy = checked(group, out)
+                flags = done_of(group, out)
+                if flags is not None:
+                    if done is None:
+                        done = np.zeros(n, dtype=bool)
+                    done[sel] = flags
             if is_wrench:
                 if wrench is None:
                     wrench = (np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool))
@@ -333,4 +390,4 @@ class ControlBank:
                 v_t[sel], w_t[sel] = a, b
             if gx is not None:
                 tx[sel], ty[sel] = gx, gy
-        return v_t, w_t, tx, ty, wrench
+        return v_t, w_t, tx, ty, wrench, done

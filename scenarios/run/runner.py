@@ -43,8 +43,9 @@ from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 from robotarena.world.sensor_recorder import SensorRecorder
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
-                Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
-"""A robot's status from its path follower's, for a run that ended by its duration."""
+                Path2D.STALLED: "stalled", Path2D.EMPTY: "parked"}
+"""A robot's status from its path follower's, for a run that ended by its duration (a
+free robot still under way at the end is ``ended``; one without a path is ``parked``)."""
 
 CUT_SHORT = ("interrupted", "failed")
 """Run endings that also end the robots still under way (they did not time out)."""
@@ -168,8 +169,8 @@ def _events(ev: EventRecorder, sim: Simulation, change: Any) -> None:
     if sim.reached.any():
         for i in np.flatnonzero(sim.reached):
             ev.add(t, "waypoint_reached", names[i])
-        for i in np.flatnonzero(sim.newly_completed):
-            ev.add(t, "completed", names[i])
+    for i in np.flatnonzero(sim.newly_completed):
+        ev.add(t, "completed", names[i])
     for i in np.flatnonzero(sim.newly_stalled):
         ev.add(t, "stalled", names[i])
 
@@ -199,10 +200,14 @@ def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
     return {"scenario": sim.scenario.name, "run": run, "robots": robots}
 
 
-def robot_statuses(statuses: Any, stopped: str) -> list[str]:
+def robot_statuses(statuses: Any, stopped: str, free: Any = None) -> list[str]:
     """Each robot's status from its path follower's (``statuses``, Path2D codes) and why the
-    run stopped: a robot still under way in an interrupted or failed run has that status."""
+    run stopped: a robot still under way in an interrupted or failed run has that status;
+    else a free robot (``free``, bools) still under way has ``ended``."""
     names = [STATUS_NAMES[int(s)] for s in statuses]
+    if free is not None:
+        names = ["ended" if f and int(s) == Path2D.ACTIVE else name
+                 for s, name, f in zip(statuses, names, free, strict=True)]
     if stopped in CUT_SHORT:
         names = [stopped if int(s) == Path2D.ACTIVE else name
                  for s, name in zip(statuses, names, strict=True)]
@@ -210,14 +215,18 @@ def robot_statuses(statuses: Any, stopped: str) -> list[str]:
 
 
 def run_status(robot_status: list[str], stopped: str) -> str:
-    """The run's status from its robots' statuses and why the loop stopped."""
+    """The run's status from its robots' statuses and why the loop stopped: ``completed``
+    when every robot completed (parked ones had nothing to do), else ``timed_out`` or
+    ``stalled`` when a robot did, else ``ended`` (free robots ran to the duration)."""
     if stopped:
         return stopped
-    if all(s == "completed" for s in robot_status):
-        return "completed"
+    if all(s in ("completed", "parked") for s in robot_status):
+        return "completed" if "completed" in robot_status else "parked"
     if "timed_out" in robot_status:
         return "timed_out"
-    return "stalled"
+    if "stalled" in robot_status:
+        return "stalled"
+    return "ended"
 
 
 def record_tick(step: int, ticks_per_step: float) -> int:
@@ -265,6 +274,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         raise UserError(f"cannot write the run directory {out}: {exc.strerror or exc}") from None
     ticks_per_step = float(scenario.record.rate) * sim.dt
     total_steps = round(scenario.duration / sim.dt)
+    until_done = getattr(scenario, "end", "all_done") == "all_done"
     flag = StopFlag()
     bar = Progress(scenario.duration, progress)
     stopped, message = "", ""
@@ -295,7 +305,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                 if flag:
                     stopped, message = "interrupted", f"stopped by {flag.reason}"
                     break
-                if sim.all_done:
+                if sim.all_done and until_done:
                     break
                 if bar.enabled:
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
@@ -313,7 +323,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
             stopped, message = "failed", closing
         message = "; ".join(m for m in (message, note) if m)
         bar.update(sim.t, int((statuses != Path2D.ACTIVE).sum()), sim.n, force=True)
-        robot_status = robot_statuses(statuses, stopped)
+        robot_status = robot_statuses(statuses, stopped, sim.free)
         if stopped == "diverged":
             robot_status[sim.diverged_index] = "diverged"
         status = run_status(robot_status, stopped)

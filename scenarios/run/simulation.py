@@ -32,6 +32,7 @@ from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
+from robotarena.scenarios.run.completion import task_kind
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
@@ -103,7 +104,10 @@ class Simulation:
                                    getattr(scenario, "controller_sources", None))
         obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
         self.bank = ControlBank(self.robots, specs, self.world, groups,
-                                arena_info(self.world.size, obstacles), int(scenario.seed))
+                                arena_info(self.world.size, obstacles), int(scenario.seed),
+                                getattr(scenario, "controller_sources", None))
+        self.free = np.array([task_kind(r) == "free" for r in self.robots], dtype=bool)
+        """Robots whose task is free: at the end of the run ``ended``, not ``timed_out``."""
         sensing = Sensing(self.robots, self.world, self.radius, obstacles, int(scenario.seed))
         self.sensing = sensing if sensing.any else None
         """The lidars and odometry (None when no robot carries any)."""
@@ -136,8 +140,6 @@ class Simulation:
         # smallest radius these bounds are sufficient for every robot at once
         r_min = float(self.radius.min()) if self.n else 0.0
         self._inside = (-r_min, self.size[0] + r_min, self.size[1] + r_min)
-        empty = self.bank.status == Path2D.EMPTY
-        self.metrics.completion_time[empty] = 0.0
 
     @property
     def metrics(self) -> Metrics:
@@ -198,7 +200,7 @@ class Simulation:
             self.newly_completed = path.newly_completed
             self.newly_stalled = path.newly_stalled
             # completion needs a reached waypoint; status changes only with these flags
-            reached = path.any_reached
+            reached = path.any_reached or self.bank.any_finished
             stalled = path.any_stalled
             if reached or stalled:
                 self._path_events = True
