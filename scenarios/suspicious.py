@@ -5,7 +5,10 @@ is certain from the numbers alone (no simulation) and cheap for 50,000 robots (a
 k-d tree, no loop over pairs):
 
 - two robots whose final goals (or a goal and a robot that holds its start) are closer
-  than the sum of their radii: both cannot stand there, so one stalls or is pushed;
+  than the sum of their radii: both cannot stand there, so one stalls or is pushed (free
+  robots have no final goal);
+- a path segment that passes through an obstacle or a wall grown by the robot's radius
+  (:mod:`~robotarena.scenarios.crossings`): the robot will be blocked there;
 - a path longer than the robot can drive in ``duration`` at its mode's ``v_max``: it times
   out (custom controllers set their own speeds and are not judged);
 - ``record.rate`` above the control rate: the recorded commands repeat between updates.
@@ -19,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from robotarena.scenarios.checks import MAX_REPORTED, Problem
+from robotarena.scenarios.crossings import blocked_paths
 from robotarena.scenarios.geometry import overlapping_pairs
 from robotarena.scenarios.resolve import Placed
 from robotarena.scenarios.robot_errors import robots_text
@@ -29,9 +33,11 @@ RATE_TOLERANCE = 1e-9
 
 
 def scenario_warnings(scenario: Scenario) -> list[Problem]:
-    """Every warning about ``scenario``, in a fixed order (goals, durations, record rate)."""
+    """Every warning about ``scenario``, in a fixed order (goals, blocked segments,
+    durations, record rate)."""
     placed = scenario._placed()
     return [*_shared_goals(placed, scenario.robot_origins()),
+            *blocked_paths(placed, scenario.robot_origins(), scenario.arena),
             *_too_short(placed, scenario.duration), *_record_rate(scenario)]
 
 
@@ -50,6 +56,9 @@ def _goal_path(origin: tuple[str, bool]) -> str:
 def _shared_goals(placed: list[Placed], origins: list[tuple[str, bool]]) -> list[Problem]:
     """Robots whose resting places overlap: the final waypoint, or the start of a robot
     with no path (it holds there). Two such disks closer than r1 + r2 cannot both fit."""
+    kept = [k for k, p in enumerate(placed) if p.robot.task.kind != "free"]
+    if len(kept) < len(placed):  # free robots have no resting place
+        placed, origins = [placed[k] for k in kept], [origins[k] for k in kept]
     if len(placed) < 2:
         return []
     rest = np.array([p.robot.path[-1] if p.robot.path else p.robot.start[:2] for p in placed],

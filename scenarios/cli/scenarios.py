@@ -90,13 +90,19 @@ def register(app: typer.Typer) -> None:
             typer.Option("--set", help="Override a field: key=value, e.g. defaults.mass=2."),
         ] = None,
     ) -> None:
-        """Check SCENARIO (schema and physical checks); print a one-line summary and a
-        warning line for each legal but suspicious setup (exit status 0)."""
+        """Check SCENARIO (schema and physical checks, each custom controller built and
+        reset with its robots); print a one-line summary and a warning line for each legal
+        but suspicious setup (exit status 0)."""
         from robotarena.scenarios.controllers import python_names
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.suspicious import warning_lines
 
         loaded = load_scenario(scenario, list(set_ or []), set_by="--set")
+        from robotarena.scenarios.run.probe import reset_problems
+
+        failed = reset_problems(loaded)
+        if failed:
+            raise UserError("\n".join(f"{scenario}: {line}" for line in failed))
         typer.echo(f"ok: {summary_line(loaded)}")
         for line in warning_lines(loaded):
             typer.echo(line, err=True)
