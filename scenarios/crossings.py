@@ -6,7 +6,8 @@ robot will be blocked (and, after ``stall_timeout``, stalled). The test is vecto
 every segment of every robot at once, one obstacle at a time, on the obstacles' exact
 shapes (:mod:`robotarena.world.planning_geometry`). Planned paths (``task: {kind: goal}``,
 ``plan: shortest``) keep clear by construction and custom controllers with a lidar may
-steer round what they see: neither is judged; each warning suggests a planned goal task. Positions in m, world frame.
+steer round what they see: neither is judged; each warning suggests a planned goal task.
+Positions in m, world frame.
 """
 
 from __future__ import annotations

@@ -33,11 +33,11 @@ class Problem:
 
 
 def task_field(entries: Entries, source: str, key: str) -> str:
-    """Where ``task.<key>`` of a robot from entry ``source`` (``robots[3]``) was written:
-    the entry itself, or ``defaults``."""
+    """Where ``task.<key>`` of a robot from entry ``source`` (``robots[3]``) was written (or
+    belongs): the entry itself when it set the key or the task's kind, else ``defaults``."""
     entry = entries[int(source[len("robots["):-1])]
     task = entry.task
-    if task is not None and key in task.model_fields_set:
+    if task is not None and (key in task.model_fields_set or "kind" in task.model_fields_set):
         return f"{source}.task.{key}"
     return f"defaults.task.{key}"
 
