@@ -17,18 +17,22 @@ def test_every_builtin_runs(name: str, tmp_path: Path) -> None:
     duration = SHORT.get(name, 2.0)
     scenario = load_scenario(name, [f"duration={duration}"])
     result = run_scenario(scenario, tmp_path / name)
-    assert result.status in ("completed", "timed_out"), result.message
+    # ended: free robots (rendezvous) that have not met yet when the short run stops
+    assert result.status in ("completed", "timed_out", "ended"), result.message
     assert result.summary["run"]["steps"] >= 1
     assert (result.run_dir / "trajectory.parquet").stat().st_size > 0
 
 
-@pytest.mark.parametrize("name", ["crossing", "swap_circle", "corridor", "pileup"])
+@pytest.mark.parametrize("name", ["crossing", "swap_circle", "corridor", "pileup", "maze",
+                                  "rendezvous"])
 def test_multi_robot_builtins_complete(name: str, tmp_path: Path) -> None:
     result = run_scenario(load_scenario(name), tmp_path / name)
     statuses = {r["status"] for r in result.summary["robots"].values()}
     assert statuses == {"completed"}
     assert result.status == "completed"
-    assert len(result.summary["robots"]) >= 4
+    assert len(result.summary["robots"]) >= 4 or name == "maze"
+    if name in ("maze", "rendezvous"):  # planned round the walls; met without a collision
+        assert all(r["collisions"] == 0 for r in result.summary["robots"].values())
 
 
 def test_pileup_robots_collide_and_still_get_through(tmp_path: Path) -> None:

@@ -85,6 +85,12 @@ def stall_rule(robot: Any) -> tuple[float, float]:
     return float(timeout), float(progress)
 
 
+def _neighbour_sensor(robot: Any) -> tuple[int, float] | None:
+    sensors = getattr(robot, "sensors", None)
+    seen = None if sensors is None else sensors.neighbours
+    return None if seen is None else (int(seen.k), float(seen.range))
+
+
 def _where(exc: BaseException) -> str:
     frames = traceback.extract_tb(exc.__traceback__)
     return f" at {frames[-1].filename}:{frames[-1].lineno}" if frames else ""
@@ -123,6 +129,7 @@ class Completion:
         self.last = np.array([len(robots[i].path) - 1 for i in self.goal_rows.tolist()],
                              dtype=np.int64)
         names = [r.name for r in robots]
+        sensed = [_neighbour_sensor(r) for r in robots]  # a success rule sees what they do
         shared: dict[str, list[int]] = {}
         for i, t in enumerate(tasks):
             if t.success is not None:
@@ -134,7 +141,7 @@ class Completion:
             except ControllerSetupError as exc:
                 raise ValueError(f"robot {names[rows[0]]!r}: task.success: {exc.message}"
                                  ) from None
-            view = group_view(rows, n, names, specs, [None] * n)
+            view = group_view(rows, n, names, specs, sensed)
             self.success.append(_Success(spec, fn, view))
 
     @staticmethod
