@@ -37,6 +37,8 @@ EXPECTED_BUILTINS = {
     "pileup": 6,
     "swap_avoid": 10,
     "seed_path_pursuit": 1,
+    "maze": 3,
+    "rendezvous": 8,
 }
 
 

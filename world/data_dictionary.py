@@ -108,7 +108,8 @@ EVENT_KINDS = {
     "contact_end": "they stopped touching; the engine keeps a pair 2 steps after the shapes "
                    "part, so this comes 2 steps after the geometric separation",
     "waypoint_reached": "the robot came within motion.threshold of its current waypoint",
-    "completed": "the robot reached its last waypoint (also a waypoint_reached row)",
+    "completed": "the robot is done: its last waypoint (also a waypoint_reached row), its "
+                 "goal within tolerance, its success function or its controller's done",
     "stalled": "the distance to the current waypoint shrank by less than progress_distance "
                "within stall_timeout s; the robot stops and holds its target",
     "diverged": "the robot's state became non-finite or left the arena; the run stops",
@@ -117,7 +118,8 @@ EVENT_KINDS = {
 
 
 SUMMARY_RUN_FIELDS = _fields(
-    FieldDoc("status", "", "completed, timed_out, stalled, diverged, interrupted or failed"),
+    FieldDoc("status", "", "completed, timed_out, stalled, ended, parked, diverged, "
+             "interrupted or failed"),
     FieldDoc("message", "", "why the run stopped early (divergence, error, signal); empty "
              "otherwise"),
     FieldDoc("sim_time", "s", "simulated time when the run ended: steps * dt"),
@@ -134,11 +136,12 @@ SUMMARY_RUN_FIELDS = _fields(
 """Keys of ``summary.json``'s ``run`` mapping."""
 
 SUMMARY_ROBOT_FIELDS = _fields(
-    FieldDoc("status", "", "completed (last waypoint reached, or no path), stalled, timed_out "
-             "(still driving at the end), diverged, or interrupted / failed (still driving "
-             "when the run was)"),
-    FieldDoc("completion_time", "s", "when the last waypoint was reached; null unless "
-             "completed (0 for a robot without a path)"),
+    FieldDoc("status", "", "completed (last waypoint, goal within tolerance, success "
+             "function or controller's done), stalled, timed_out (a path or goal task still "
+             "driving at the end), ended (a free task at the end), parked (a path task "
+             "without waypoints: nothing to do), diverged, or interrupted / failed (still "
+             "driving when the run was)"),
+    FieldDoc("completion_time", "s", "when the robot completed; null unless completed"),
     FieldDoc("path_length", "m", "distance driven (sum of the per-step displacements)"),
     FieldDoc("collisions", "", "contacts begun with robots, walls and obstacles (a contact "
              "between two robots counts for both)"),

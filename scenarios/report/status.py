@@ -135,6 +135,22 @@ def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> str:
     return why
 
 
+def _completed_reason(entry: dict[str, Any], done: object) -> str:
+    """Why a completed robot completed: its last waypoint, its goal, or a success rule."""
+    if not isinstance(done, int | float):
+        return "completed"
+    task = entry.get("task")
+    if not isinstance(task, dict):
+        task = {}
+    if task.get("success"):
+        return f"completed at t = {done:g} s (success rule {task['success']}, or its goal)"
+    if task.get("kind") == "goal":
+        return f"reached its goal {_xy(task.get('goal') or (0, 0))} at t = {done:g} s"
+    if task.get("kind") == "free":
+        return f"completed by its controller at t = {done:g} s"
+    return f"reached its last waypoint at t = {done:g} s"
+
+
 def robot_reasons(rec: RunRecording) -> dict[str, str]:
     """A sentence per robot (by name) saying why it ended with its status."""
     robots = rec.summary.get("robots") or {}
@@ -147,9 +163,12 @@ def robot_reasons(rec: RunRecording) -> dict[str, str]:
         status = entry.get("status") if isinstance(entry, dict) else None
         if status == "completed":
             done = entry.get("completion_time") if isinstance(entry, dict) else None
-            reasons[name] = ("no path: it holds its start" if not _entry(rec, name).get("path")
-                             else f"reached its last waypoint at t = {done:g} s"
-                             if isinstance(done, int | float) else "completed")  # fmt: skip
+            reasons[name] = _completed_reason(_entry(rec, name), done)
+        elif status == "parked":
+            reasons[name] = "no path: it had nothing to do and held its start"
+        elif status == "ended":
+            reasons[name] = (f"a free task (no target): it ran to the end, t = "
+                             f"{run.get('sim_time')} s, and no success rule completed it")
         elif status == "stalled" and math.isfinite(stalls[name]):
             reasons[name] = _stall_reason(scene, name, stalls[name])
         elif status in ("timed_out", "interrupted", "failed"):

@@ -23,6 +23,7 @@ from robotarena.scenarios.report.html import CSS as REPORT_CSS
 from robotarena.scenarios.sweep.results import PLOTTED_METRICS
 
 STATUS_COLORS = {"completed": "#2ca02c", "timed_out": "#ff7f0e", "stalled": "#9467bd",
+                 "ended": "#17becf", "parked": "#bcbd22",
                  "diverged": "#d62728", "interrupted": "#7f7f7f", "failed": "#000000"}
 
 METRIC_LABELS = {

@@ -5,7 +5,7 @@ Columns, in order:
 - ``run_id``; one column per ``--grid`` key (named by the key, e.g. ``defaults.mass``;
   list or mapping values are stored as JSON text); ``repeat`` (0-based) and ``seed``
   (integer columns hold decimal text when a value does not fit in 64 bits);
-- ``status`` (completed, timed_out, stalled, diverged, interrupted, failed);
+- ``status`` (completed, timed_out, stalled, ended, parked, diverged, interrupted, failed);
 - ``robots``, ``robots_completed``;
 - ``completion_time_mean`` (s, over the robots that completed), ``completion_time_max``
   (s, when the last robot completed; empty unless all completed);
@@ -53,7 +53,8 @@ RESULT_FIELDS: dict[str, FieldDoc] = {doc.name: doc for doc in (
              "directory is runs/<run_id>"),
     FieldDoc("repeat", "", "repeat number, 0-based (--repeat)"),
     FieldDoc("seed", "", "the run's seed: the scenario's seed + repeat"),
-    FieldDoc("status", "", "completed, timed_out, stalled, diverged, interrupted or failed"),
+    FieldDoc("status", "", "completed, timed_out, stalled, ended, parked, diverged, "
+             "interrupted or failed"),
     FieldDoc("robots", "", "number of robots"),
     FieldDoc("robots_completed", "", "robots that reached their last waypoint"),
     FieldDoc("completion_time_mean", "s", "mean completion time over the robots that "

@@ -21,7 +21,8 @@ from typing import Any
 
 from robotarena.scenarios.errors import UserError
 
-FINAL_STATUSES = frozenset({"completed", "timed_out", "stalled", "diverged", "failed"})
+FINAL_STATUSES = frozenset({"completed", "timed_out", "stalled", "ended", "parked",
+                            "diverged", "failed"})
 """Run statuses a resumed sweep keeps; ``interrupted`` runs (and missing ones) are redone."""
 
 VIDEO_NAME = "animation.mp4"
