@@ -203,7 +203,9 @@ class Observation:
       the final waypoint, ``path_target`` (N, 2) the slides' virtual-robot point on the
       current segment (what the trajectory mode tracks);
     - ``done`` (N,) bool: completed, stalled or without path (the framework holds these
-      robots whatever the controller returns); ``stalled`` (N,) bool.
+      robots whatever the controller returns; a free robot is not done until its success
+      rule or its controller's ``done`` says so); ``stalled`` (N,) bool. A free robot's
+      ``waypoint`` and ``goal`` are its start.
 
     Built on first access in a control period (a controller that does not read them does
     not pay for them):

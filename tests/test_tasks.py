@@ -269,3 +269,29 @@ def test_the_summary_says_each_status(tmp_path: Path) -> None:
                   tmp_path)
     text = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert text["robots"] == summary["robots"]
+
+
+def test_a_groups_goals_become_planned_goal_tasks_deterministically() -> None:
+    data = base(duration=20.0, arena=WALL, defaults={"task": {"kind": "goal"}}, robots=[
+        {"group": "g", "count": 3, "layout": {"type": "grid", "region": [[0.5, 0.5],
+                                                                          [1.5, 3.5]]},
+         "goals": {"type": "mirror", "axis": "x"}}])
+    scenario = load_scenario(data)
+    robots = scenario.robots_resolved()
+    for robot in robots:  # each member's own goal, planned round the wall
+        assert robot.task.goal == (6.0 - robot.start[0], robot.start[1])
+        assert robot.path[-1] == robot.task.goal and len(robot.path) > 1
+    assert load_scenario(data).to_yaml() == scenario.to_yaml()  # the same plan, bit for bit
+    again = load_scenario(scenario.resolved_dict())
+    assert [r.path for r in again.robots_resolved()] == [r.path for r in robots]
+    data["defaults"]["task"]["goal"] = [5.0, 2.0]
+    assert "give one" in error(data) and "robots[0].goals" in error(data)
+
+
+def test_a_goal_walled_in_is_unreachable() -> None:
+    pen = [{"type": "box", "center": c, "size": s} for c, s in (
+        ([3.0, 3.0], [1.4, 0.2]), ([3.0, 1.8], [1.4, 0.2]), ([2.4, 2.4], [0.2, 1.4]),
+        ([3.6, 2.4], [0.2, 1.4]))]
+    message = error(base(arena={"size": [6.0, 5.0], "obstacles": pen}, robots=[
+        {"name": "r", "start": [1.0, 1.0, 0.0], "task": {"kind": "goal", "goal": [3.0, 2.4]}}]))
+    assert "robots[0].task.goal" in message and "unreachable" in message and "'r'" in message
