@@ -13,7 +13,7 @@ from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.limits import frames_problem
 
 EXIT_CODES = {"failed": 1, "diverged": 3, "interrupted": 130}
-"""Exit status of ``run`` per run status (0 for completed, timed_out and stalled)."""
+"""Exit status of ``run`` per run status (0 for completed, timed_out, stalled and ended)."""
 
 
 def default_run_dir(name: str) -> Path:

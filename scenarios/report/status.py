@@ -137,11 +137,13 @@ def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> str:
 
 def _completed_reason(entry: dict[str, Any], done: object) -> str:
     """Why a completed robot completed: its last waypoint, its goal, or a success rule."""
-    if not isinstance(done, int | float):
-        return "completed"
     task = entry.get("task")
     if not isinstance(task, dict):
         task = {}
+    if not entry.get("path") and task.get("kind", "path") == "path" and not task.get("success"):
+        return "no path: it holds its start"  # a run written before robots could be parked
+    if not isinstance(done, int | float):
+        return "completed"
     if task.get("success"):
         return f"completed at t = {done:g} s (success rule {task['success']}, or its goal)"
     if task.get("kind") == "goal":
