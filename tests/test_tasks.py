@@ -217,13 +217,15 @@ def test_goal_behind_a_wall_is_planned_written_and_reached(tmp_path: Path) -> No
     assert load_scenario(data).robots_resolved()[0].path == [(5.0, 2.0)]
 
 
-@pytest.mark.parametrize(("goal", "words"), [
-    ([3.0, 2.0], "inside an obstacle"), ([5.95, 2.0], "outside the arena"),
+@pytest.mark.parametrize(("goal", "plan", "words"), [
+    ([3.0, 2.0], "shortest", "inside an obstacle"), ([5.95, 2.0], "shortest", "outside the arena"),
+    ([3.0, 2.0], "none", "overlaps arena.obstacles[0]"), ([5.95, 2.0], "none", "outside the"),
 ])
 def test_a_goal_that_cannot_be_reached_is_refused_naming_robot_and_goal(
-        goal: list[float], words: str) -> None:
+        goal: list[float], plan: str, words: str) -> None:
     message = error(base(arena=WALL, robots=[{"name": "r", "start": [1.0, 2.0, 0.0],
-                                              "task": {"kind": "goal", "goal": goal}}]))
+                                              "task": {"kind": "goal", "goal": goal,
+                                                       "plan": plan}}]))
     assert "robots[0].task.goal" in message and "'r'" in message and words in message
 
 
