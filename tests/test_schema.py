@@ -36,6 +36,7 @@ EXPECTED_BUILTINS = {
     "swarm": 1000,
     "pileup": 6,
     "swap_avoid": 10,
+    "orca_circle": 16,
     "seed_path_pursuit": 1,
 }
 

@@ -1,5 +1,7 @@
 """Example controllers on the controller contract, shipped with robotarena.
 
+- :class:`ORCA`: optimal reciprocal collision avoidance (RVO2's algorithm, vectorised over
+  the robots) toward the path target, its holonomic velocity turned into speed targets;
 - :class:`ReactiveAvoidance`: a sampled reciprocal-velocity-obstacle law that follows the
   path target and avoids robots (neighbour sensor), obstacles and walls;
 - :class:`PurePursuit`: pure pursuit along each path segment, lookahead as a parameter;
@@ -11,6 +13,7 @@ params: {lookahead: 0.2}}``.
 
 from robotarena.control.examples.avoidance import ReactiveAvoidance
 from robotarena.control.examples.constant import ConstantSpeed
+from robotarena.control.examples.orca import ORCA
 from robotarena.control.examples.pursuit import PurePursuit
 
-__all__ = ["ConstantSpeed", "PurePursuit", "ReactiveAvoidance"]
+__all__ = ["ORCA", "ConstantSpeed", "PurePursuit", "ReactiveAvoidance"]
