@@ -20,6 +20,7 @@ import numpy as np
 
 from robotarena.scenarios.components import ArenaConfig, GroupEntry, RobotEntry
 from robotarena.scenarios.resolve import Placed
+from robotarena.scenarios.robot_errors import robots_text
 
 Entries = Sequence[RobotEntry | GroupEntry]
 
@@ -53,9 +54,10 @@ def _goal_of(p: Placed, entries: Entries) -> tuple[tuple[float, float] | None, P
     name = robot.name
     if isinstance(entry, RobotEntry):
         if task.goal is None:
+            given = " (a path is waypoints to follow: kind path)" if robot.path else ""
             return None, Problem(task_field(entries, p.source, "goal"),
-                                 f"robot {name!r} has task kind: goal but no goal; give "
-                                 "task: {kind: goal, goal: [x, y]}")
+                                 f"task kind: goal needs a goal, and none is given for robot "
+                                 f"{name!r}{given}; give task: {{kind: goal, goal: [x, y]}}")
         if robot.path and tuple(robot.path[-1]) != tuple(task.goal):
             return None, Problem(f"{p.source}.path",
                                  f"robot {name!r} has task kind: goal and a path that does "
@@ -83,13 +85,13 @@ def _kind_problem(p: Placed, entries: Entries) -> Problem | None:
     robot, task = p.robot, p.robot.task
     if task.goal is not None:
         return Problem(task_field(entries, p.source, "goal"),
-                       f"is only for task kind: goal; robot {robot.name!r} has kind "
-                       f"{task.kind!r} (set kind: goal to plan a path to it)")
+                       f"is only for task kind: goal, not {task.kind!r} (robot "
+                       f"{robot.name!r}); set kind: goal to plan a path to it")
     if task.kind == "free" and robot.path:
         entry = entries[int(p.source[len("robots["):-1])]
         field = f"{p.source}.goals" if isinstance(entry, GroupEntry) else f"{p.source}.path"
-        return Problem(field, f"robot {robot.name!r} has task kind: free, which has no "
-                       "path; leave the waypoints out, or use kind: path or goal")
+        return Problem(field, f"task kind: free has no path (robot {robot.name!r}); leave "
+                       "the waypoints out, or use kind: path or goal")
     return None
 
 
@@ -121,7 +123,24 @@ def apply_tasks(placed: list[Placed], entries: Entries, arena: ArenaConfig
             to_plan.append((i, goal))
     if to_plan and not problems:
         problems += _plan(out, to_plan, entries, arena)
-    return out, problems
+    return out, said_once(problems, [p.robot.name for p in placed])
+
+
+def said_once(problems: list[Problem], names: Sequence[str]) -> list[Problem]:
+    """Problems that differ only in the robot they name (one field, ``defaults.task.goal``,
+    given to many robots) said once, with the list of those robots."""
+    groups: dict[tuple[str, str], list[str]] = {}
+    for problem in problems:
+        for name in names:
+            mark = f"robot {name!r}"
+            if mark in problem.message:
+                key = (problem.path, problem.message.replace(mark, "{robots}", 1))
+                groups.setdefault(key, []).append(name)
+                break
+        else:
+            groups.setdefault((problem.path, problem.message), [])
+    return [Problem(path, text.replace("{robots}", robots_text(who)) if who else text)
+            for (path, text), who in groups.items()]
 
 
 def idle_problem(placed: Sequence[Placed]) -> Problem | None:

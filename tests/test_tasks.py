@@ -167,10 +167,10 @@ def test_validate_resets_each_custom_controller(user_files: Path, write_scenario
 
 @pytest.mark.parametrize(("task", "field", "words"), [
     ({"kind": "walk"}, "robots[0].task.kind", "path, goal, free"),
-    ({"kind": "goal"}, "robots[0].task.goal", "no goal"),
+    ({"kind": "goal"}, "robots[0].task.goal", "none is given for robot 'a'"),
     ({"kind": "goal", "goal": [3.0, 3.0]}, "robots[0].path", "does not end at its goal"),
     ({"kind": "path", "goal": [3.0, 3.0]}, "robots[0].task.goal", "only for task kind: goal"),
-    ({"kind": "free"}, "robots[0].path", "kind: free, which has no path"),
+    ({"kind": "free"}, "robots[0].path", "kind: free has no path (robot 'a')"),
     ({"success": "nowhere_module_xyz:f"}, "robots[0].task.success", "cannot import module"),
     ({"success": "robotarena.control.examples:nothing"}, "robots[0].task.success",
      "has no 'nothing'"),
@@ -288,6 +288,12 @@ def test_a_groups_goals_become_planned_goal_tasks_deterministically() -> None:
     assert [r.path for r in again.robots_resolved()] == [r.path for r in robots]
     data["defaults"]["task"]["goal"] = [5.0, 2.0]
     assert "give one" in error(data) and "robots[0].goals" in error(data)
+    del data["defaults"]["task"]["goal"]
+    data["robots"] = [{"name": f"r{i}", "start": [1.0, 0.5 + i, 0.0], "path": [[2.0, 0.5 + i]]}
+                      for i in range(3)]
+    (line,) = error(data).splitlines()  # one field given to three robots: said once
+    assert line.startswith("<scenario>: defaults.task.goal: task kind: goal needs a goal")
+    assert "3 robots ('r0', 'r1', 'r2')" in line and "a path is waypoints to follow" in line
 
 
 def test_a_goal_walled_in_is_unreachable() -> None:
