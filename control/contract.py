@@ -15,9 +15,10 @@ arena's lower-left corner, theta counter-clockwise from +x.
 ``SpeedTargets(v, w)`` (m/s along the heading, rad/s) go through each robot's own PIDSat
 speed loops and then its force/torque limits; ``Wrench(force, torque)`` (N along the
 heading, N m) is clamped to the limits. Both may carry the point the controller tracks
-(``target_x``, ``target_y``, m), which is recorded and drawn. Robots that are done
-(completed, stalled or without a path) hold: the framework drives their speed targets to
-zero through their speed loops, whatever the controller returned.
+(``target_x``, ``target_y``, m), which is recorded and drawn, and ``done`` (one bool per
+robot: true completes that robot, whatever its task). Robots that are done (completed,
+stalled or without a path) hold: the framework drives their speed targets to zero through
+their speed loops, whatever the controller returned.
 
 This module is pure numpy and imports nothing of robotarena's but ``control``.
 """
@@ -202,7 +203,9 @@ class Observation:
       the final waypoint, ``path_target`` (N, 2) the slides' virtual-robot point on the
       current segment (what the trajectory mode tracks);
     - ``done`` (N,) bool: completed, stalled or without path (the framework holds these
-      robots whatever the controller returns); ``stalled`` (N,) bool.
+      robots whatever the controller returns; a free robot is not done until its success
+      rule or its controller's ``done`` says so); ``stalled`` (N,) bool. A free robot's
+      ``waypoint`` and ``goal`` are its start.
 
     Built on first access in a control period (a controller that does not read them does
     not pay for them):
@@ -306,25 +309,29 @@ class SpeedTargets:
 
     They go through each robot's PIDSat speed loops (``linear_speed``, ``angular_speed``)
     and then its force/torque limits. ``target_x``, ``target_y`` (N,) m: the point the
-    controller tracks, recorded and drawn (default: the path target).
+    controller tracks, recorded and drawn (default: the path target). ``done`` (N,) bool:
+    true completes that robot now (it then holds; None: the task decides alone).
     """
 
     v: ArrayLike
     w: ArrayLike
     target_x: ArrayLike | None = None
     target_y: ArrayLike | None = None
+    done: ArrayLike | None = None
 
 
 @dataclass(slots=True)
 class Wrench:
     """Force (N,) N along the heading and torque (N,) N m, clamped to each robot's
     ``max_force`` / ``max_torque`` (the engine's grip still applies). ``target_x``,
-    ``target_y`` (N,) m: the point the controller tracks, recorded and drawn."""
+    ``target_y`` (N,) m: the point the controller tracks, recorded and drawn. ``done`` (N,)
+    bool: true completes that robot now (it then holds; None: the task decides alone)."""
 
     force: ArrayLike
     torque: ArrayLike
     target_x: ArrayLike | None = None
     target_y: ArrayLike | None = None
+    done: ArrayLike | None = None
 
 
 # ---------------------------------------------------------------- the controller
