@@ -55,7 +55,7 @@ def test_the_tutorial_runs_as_written(tmp_path: Path, monkeypatch: pytest.Monkey
         else:
             exec(compile(text, str(DOC), "exec"), {"__name__": "__tutorial__"})  # noqa: S102
         done.append(kind)
-    assert done.count("file") == 2 and done.count("command") == 3 and done.count("python") == 2
+    assert done.count("file") == 2 and done.count("command") == 3 and done.count("python") == 3
     printed = capsys.readouterr().out
 
     # step 3: every robot completes after about 9 s, without a collision
@@ -70,6 +70,12 @@ def test_the_tutorial_runs_as_written(tmp_path: Path, monkeypatch: pytest.Monkey
     assert int(rows[0.0]["collisions"]) > 0 and int(rows[0.6]["collisions"]) == 0
     # step 6: the object from Python drives the robots home
     assert "completed ['completed', 'completed', 'completed', 'completed']" in printed
+    # ORCA: the head-on pair and the circle swap print what the text says
+    text = " ".join(DOC.read_text(encoding="utf-8").split())
+    pair = re.search(r"It prints `(\[\[.*?\]\])` and `(completed 16 robots, 0 collisions)`",
+                     text)
+    assert pair is not None
+    assert pair.group(1) in " ".join(printed.split()) and pair.group(2) in printed
 
     # step 4: the figure in docs/ is that frame (allowing small changes of the drawing)
     drawn = np.asarray(Image.open(tmp_path / "tutorial_frame.png").convert("RGB"))

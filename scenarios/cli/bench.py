@@ -54,17 +54,23 @@ def register(app: typer.Typer) -> None:
         controllers: Annotated[bool, typer.Option(
             "--controllers", help="Also compare the built-in controller with a trivial "
                                   "custom one and time the neighbour query.")] = False,
+        planner: Annotated[bool, typer.Option(
+            "--planner", help="Time the shortest-path planner for N robots in warehouse "
+                              "(default N: 100,1000).")] = False,
+        orca: Annotated[bool, typer.Option(
+            "--orca", help="Time one control period of the ORCA controller for N robots "
+                           "(default N: 100,1000).")] = False,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
         lidar scan of every robot (ms); with --controllers, the built-in against a trivial
         custom controller and the neighbour query (us); with --commands, whole commands as
-        a user runs them (s)."""
+        a user runs them (s); with --planner and --orca, the planner and ORCA (ms)."""
         from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
         from robotarena.scenarios.bench.stages import format_stages
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
         if robots is None:
-            counts = [] if commands else list(DEFAULT_ROBOTS)
+            counts = [] if commands or planner or orca else list(DEFAULT_ROBOTS)
         else:
             counts = parse_robots(robots)
         if not seconds > 0:
@@ -100,6 +106,14 @@ def register(app: typer.Typer) -> None:
             for entry, law in zip(found, laws, strict=False):
                 entry["controllers"] = law.as_json()
             entries += found
+        if planner or orca:
+            from robotarena.scenarios.bench.tasks import DEFAULT_ROBOTS as TASK_ROBOTS
+            from robotarena.scenarios.bench.tasks import format_tasks, run_task_bench
+
+            plans, orcas = run_task_bench(counts or list(TASK_ROBOTS), seconds, repeats,
+                                         planner, orca, log=say)
+            typer.echo(format_tasks(plans, orcas, repeats))
+            entries += [r.as_json() for r in plans] + [r.as_json() for r in orcas]
         if commands:
             from robotarena.scenarios.bench.commands import format_commands, run_commands
 
