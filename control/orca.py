@@ -101,92 +101,122 @@ def orca_lines(velocity: FloatArray, rel_position: FloatArray, other_velocity: F
     return velocity[:, None, :] + 0.5 * u, direction
 
 
-def _program_on_line(point: FloatArray, direction: FloatArray, valid: BoolArray, line: int,
-                     radius: FloatArray, optimum: FloatArray, along: bool
-                     ) -> tuple[BoolArray, FloatArray]:
-    """RVO2's ``linearProgram1`` for rows (n,): the best point on line ``line`` inside the
-    speed disc and every earlier valid half-plane; ``along``: the farthest point in the
-    direction ``optimum`` instead of the nearest to it. Returns (feasible, result)."""
-    p, d = point[:, line], direction[:, line]
-    dot = _dot(p, d)
-    disc = dot * dot + radius * radius - _dot(p, p)
+def _line_optima(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+                 valid: BoolArray, radius: FloatArray, ox: FloatArray, oy: FloatArray,
+                 along: bool) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """RVO2's ``linearProgram1`` for every line of every row at once, (n, L) each: the best
+    point on line i inside the speed disc and every earlier valid half-plane (nearest the
+    optimum ``(ox, oy)`` (n,), or with ``along`` the farthest in its direction); it does not
+    depend on the program's current result, so one table serves the whole program.
+    Returns (feasible, x, y)."""
+    lines = valid.shape[1]
+    dot = px * dx + py * dy
+    disc = dot * dot + (radius * radius)[:, None] - (px * px + py * py)
     ok = disc >= 0.0
     root = np.sqrt(np.maximum(disc, 0.0))
     t_left, t_right = -dot - root, -dot + root
-    if line:
-        dj, pj, vj = direction[:, :line], point[:, :line], valid[:, :line]
-        denominator = _det(d[:, None, :], dj)
-        numerator = _det(dj, p[:, None, :] - pj)
-        parallel = np.abs(denominator) <= EPSILON
-        ok &= ~(vj & parallel & (numerator < 0.0)).any(axis=1)
-        t = numerator / np.where(parallel, 1.0, denominator)
-        use = vj & ~parallel
-        t_right = np.minimum(t_right, np.where(use & (denominator >= 0.0), t, np.inf).min(axis=1))
-        t_left = np.maximum(t_left, np.where(use & (denominator < 0.0), t, -np.inf).max(axis=1))
+    if lines > 1:  # line j bounds line i (j < i): denominator, numerator (n, i, j)
+        den = dx[:, :, None] * dy[:, None, :] - dy[:, :, None] * dx[:, None, :]
+        num = (dx[:, None, :] * (py[:, :, None] - py[:, None, :])
+               - dy[:, None, :] * (px[:, :, None] - px[:, None, :]))
+        earlier = valid[:, None, :] & np.tri(lines, k=-1, dtype=bool)[None]
+        parallel = np.abs(den) <= EPSILON
+        ok &= ~(earlier & parallel & (num < 0.0)).any(axis=2)
+        t = num / np.where(parallel, 1.0, den)
+        use = earlier & ~parallel
+        t_right = np.minimum(t_right, np.where(use & (den >= 0.0), t, np.inf).min(axis=2))
+        t_left = np.maximum(t_left, np.where(use & (den < 0.0), t, -np.inf).max(axis=2))
         ok &= t_left <= t_right
     if along:
-        t = np.where(_dot(optimum, d) > 0.0, t_right, t_left)
+        t = np.where(ox[:, None] * dx + oy[:, None] * dy > 0.0, t_right, t_left)
     else:
-        t = np.minimum(np.maximum(_dot(d, optimum - p), t_left), t_right)
-    return ok, p + t[:, None] * d
+        t = dx * (ox[:, None] - px) + dy * (oy[:, None] - py)
+        t = np.minimum(np.maximum(t, t_left), t_right)
+    return ok, px + t * dx, py + t * dy
 
 
-def _program(point: FloatArray, direction: FloatArray, valid: BoolArray, radius: FloatArray,
-             optimum: FloatArray, along: bool) -> tuple[IntArray, FloatArray]:
-    """RVO2's ``linearProgram2`` for rows (n,) over lines (n, L): the velocity nearest
-    ``optimum`` (``along``: farthest in its direction) in the speed disc and every valid
-    half-plane. Returns (the first line that made it infeasible, L if none; result)."""
+def _program(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+             valid: BoolArray, radius: FloatArray, ox: FloatArray, oy: FloatArray,
+             along: bool) -> tuple[IntArray, FloatArray, FloatArray]:
+    """RVO2's ``linearProgram2`` for rows (n,) over lines (n, L): the velocity nearest the
+    optimum (``along``: farthest in its direction) in the speed disc and every valid
+    half-plane. Returns (the first line that made it infeasible, L if none; x; y)."""
     n, lines = valid.shape
     if along:
-        result = optimum * radius[:, None]
+        rx, ry = ox * radius, oy * radius
     else:
-        speed2 = _dot(optimum, optimum)
+        speed2 = ox * ox + oy * oy
         scale = np.where(speed2 > radius * radius,
                          radius / np.sqrt(np.where(speed2 > 0.0, speed2, 1.0)), 1.0)
-        result = optimum * scale[:, None]
+        rx, ry = ox * scale, oy * scale
     failed = np.full(n, lines, dtype=np.int64)
+    # rows whose start violates no half-plane keep it: the program changes nothing there
+    need = np.flatnonzero((valid & (dx * (py - ry[:, None]) - dy * (px - rx[:, None]) > 0.0))
+                          .any(axis=1))
+    if len(need) == 0:
+        return failed, rx, ry
+    px, py, dx, dy, valid = px[need], py[need], dx[need], dy[need], valid[need]
+    ok, tx, ty = _line_optima(px, py, dx, dy, valid, radius[need], ox[need], oy[need], along)
+    sx, sy = rx[need], ry[need]
+    stopped = np.full(len(need), lines, dtype=np.int64)
+    running = np.ones(len(need), dtype=bool)
     for i in range(lines):
-        outside = (valid[:, i] & (failed == lines)
-                   & (_det(direction[:, i], point[:, i] - result) > 0.0))
-        if not outside.any():
-            continue
-        rows = np.flatnonzero(outside)
-        ok, new = _program_on_line(point[rows], direction[rows], valid[rows], i, radius[rows],
-                                   optimum[rows], along)
-        result[rows[ok]] = new[ok]
-        failed[rows[~ok]] = i
-    return failed, result
+        outside = running & valid[:, i] & (dx[:, i] * (py[:, i] - sy)
+                                           - dy[:, i] * (px[:, i] - sx) > 0.0)
+        move = outside & ok[:, i]
+        sx, sy = np.where(move, tx[:, i], sx), np.where(move, ty[:, i], sy)
+        stop = outside & ~ok[:, i]
+        stopped[stop] = i
+        running &= ~stop
+    rx, ry = rx.copy(), ry.copy()
+    rx[need], ry[need], failed[need] = sx, sy, stopped
+    return failed, rx, ry
 
 
-def _least_violation(point: FloatArray, direction: FloatArray, valid: BoolArray,
-                     begin: IntArray, radius: FloatArray, result: FloatArray) -> FloatArray:
+def _least_violation(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+                     valid: BoolArray, begin: IntArray, radius: FloatArray, rx: FloatArray,
+                     ry: FloatArray) -> tuple[FloatArray, FloatArray]:
     """RVO2's ``linearProgram3`` for rows (n,): from line ``begin`` on, the velocity that
     minimises the largest violation of the half-planes (no obstacle lines)."""
-    result = result.copy()
-    distance = np.zeros(len(result))
+    rx, ry = rx.copy(), ry.copy()
+    distance = np.zeros(len(rx))
     for i in range(valid.shape[1]):
-        pi, di = point[:, i], direction[:, i]
-        worse = valid[:, i] & (i >= begin) & (_det(di, pi - result) > distance)
+        worse = valid[:, i] & (i >= begin) & (dx[:, i] * (py[:, i] - ry)
+                                              - dy[:, i] * (px[:, i] - rx) > distance)
         if not worse.any():
             continue
         rows = np.flatnonzero(worse)
-        pi, di = pi[rows], di[rows]
-        pj, dj = point[rows, :i], direction[rows, :i]
-        determinant = _det(di[:, None, :], dj)
+        pix, piy = px[rows, i:i + 1], py[rows, i:i + 1]
+        dix, diy = dx[rows, i:i + 1], dy[rows, i:i + 1]
+        pjx, pjy, djx, djy = px[rows, :i], py[rows, :i], dx[rows, :i], dy[rows, :i]
+        determinant = dix * djy - diy * djx
         parallel = np.abs(determinant) <= EPSILON
-        keep = valid[rows, :i] & ~(parallel & (_dot(di[:, None, :], dj) > 0.0))
-        shift = _det(dj, pi[:, None, :] - pj) / np.where(parallel, 1.0, determinant)
-        proj_point = np.where(parallel[..., None], 0.5 * (pi[:, None, :] + pj),
-                              pi[:, None, :] + shift[..., None] * di[:, None, :])
-        proj_dir = dj - di[:, None, :]
-        norm = np.sqrt(_dot(proj_dir, proj_dir))
-        proj_dir = proj_dir / np.where(norm > 0.0, norm, 1.0)[..., None]
-        optimum = np.stack((-di[:, 1], di[:, 0]), axis=-1)
-        failed, new = _program(proj_point, proj_dir, keep, radius[rows], optimum, True)
+        keep = valid[rows, :i] & ~(parallel & (dix * djx + diy * djy > 0.0))
+        shift = (djx * (piy - pjy) - djy * (pix - pjx)) / np.where(parallel, 1.0, determinant)
+        qx = np.where(parallel, 0.5 * (pix + pjx), pix + shift * dix)
+        qy = np.where(parallel, 0.5 * (piy + pjy), piy + shift * diy)
+        ex, ey = djx - dix, djy - diy
+        norm = np.sqrt(ex * ex + ey * ey)
+        norm = np.where(norm > 0.0, norm, 1.0)
+        failed, nx, ny = _program(qx, qy, ex / norm, ey / norm, keep, radius[rows],
+                                  -diy[:, 0], dix[:, 0], True)
         ok = failed >= i
-        result[rows[ok]] = new[ok]
-        distance[rows] = _det(di, pi - result[rows])
-    return result
+        rx[rows] = np.where(ok, nx, rx[rows])
+        ry[rows] = np.where(ok, ny, ry[rows])
+        distance[rows] = dix[:, 0] * (piy[:, 0] - ry[rows]) - diy[:, 0] * (pix[:, 0] - rx[rows])
+    return rx, ry
+
+
+def feasible(point: FloatArray, direction: FloatArray, valid: BoolArray,
+             max_speed: FloatArray, preferred: FloatArray) -> BoolArray:
+    """Whether the valid half-planes (N, k) of :func:`orca_lines` and the speed disc have a
+    common velocity (RVO2's ``linearProgram2`` succeeds from ``preferred`` (N, 2)), (N,)."""
+    radius = np.broadcast_to(np.asarray(max_speed, dtype=np.float64), (len(valid),))
+    px, py = np.where(valid, point[..., 0], 0.0), np.where(valid, point[..., 1], 0.0)
+    dx, dy = np.where(valid, direction[..., 0], 0.0), np.where(valid, direction[..., 1], 0.0)
+    failed, _, _ = _program(px, py, dx, dy, valid, radius, preferred[:, 0], preferred[:, 1],
+                            False)
+    return np.asarray(failed == valid.shape[1])
 
 
 def orca_velocity(velocity: FloatArray, preferred: FloatArray, rel_position: FloatArray,
@@ -199,17 +229,19 @@ def orca_velocity(velocity: FloatArray, preferred: FloatArray, rel_position: Flo
     velocity = np.asarray(velocity, dtype=np.float64)
     preferred = np.asarray(preferred, dtype=np.float64)
     radius = np.broadcast_to(np.asarray(max_speed, dtype=np.float64), (len(velocity),))
+    ox, oy = preferred[:, 0], preferred[:, 1]
     if valid.shape[1] == 0:
-        return _program(np.zeros((len(velocity), 0, 2)), np.zeros((len(velocity), 0, 2)),
-                        valid, radius, preferred, False)[1]
+        empty = np.zeros((len(velocity), 0))
+        _, rx, ry = _program(empty, empty, empty, empty, valid, radius, ox, oy, False)
+        return np.column_stack((rx, ry))
     point, direction = orca_lines(velocity, rel_position, other_velocity, combined_radius,
                                   time_horizon, dt)
-    point = np.where(valid[..., None], point, 0.0)
-    direction = np.where(valid[..., None], direction, 0.0)
-    failed, result = _program(point, direction, valid, radius, preferred, False)
-    infeasible = failed < valid.shape[1]
-    if infeasible.any():
-        rows = np.flatnonzero(infeasible)
-        result[rows] = _least_violation(point[rows], direction[rows], valid[rows],
-                                        failed[rows], radius[rows], result[rows])
-    return result
+    px, py = np.where(valid, point[..., 0], 0.0), np.where(valid, point[..., 1], 0.0)
+    dx, dy = np.where(valid, direction[..., 0], 0.0), np.where(valid, direction[..., 1], 0.0)
+    failed, rx, ry = _program(px, py, dx, dy, valid, radius, ox, oy, False)
+    rows = np.flatnonzero(failed < valid.shape[1])
+    if len(rows):
+        rx[rows], ry[rows] = _least_violation(px[rows], py[rows], dx[rows], dy[rows],
+                                              valid[rows], failed[rows], radius[rows],
+                                              rx[rows], ry[rows])
+    return np.column_stack((rx, ry))

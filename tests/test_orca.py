@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robotarena.control.orca import _program, orca_lines, orca_velocity
+from robotarena.control.orca import feasible, orca_lines, orca_velocity
 
 pyrvo = pytest.importorskip("pyrvo")
 
@@ -84,7 +84,7 @@ def test_the_half_planes_are_rvo2s(overlap: bool) -> None:
 
 
 def test_the_velocities_are_rvo2s() -> None:
-    feasible, infeasible = [], []
+    solvable, infeasible = [], []
     for seed in range(120):
         c = _crowd(seed, overlap=False)
         reference, _ = _rvo2(c, c["pos"], c["vel"])
@@ -95,16 +95,13 @@ def test_the_velocities_are_rvo2s() -> None:
         mine = orca_velocity(c["vel"], c["pref"], rel, other, valid, combined, c["tau"],
                              c["max_speed"], DT)
         point, direction = orca_lines(c["vel"], rel, other, combined, c["tau"], DT)
-        failed, _ = _program(np.where(valid[..., None], point, 0.0),
-                             np.where(valid[..., None], direction, 0.0), valid,
-                             c["max_speed"].copy(), c["pref"], False)
+        ok = feasible(point, direction, valid, c["max_speed"], c["pref"])
         error = np.abs(mine - reference).max(axis=1)
-        ok = failed == valid.shape[1]
-        feasible += list(zip(error[ok], noise[ok], strict=True))
+        solvable += list(zip(error[ok], noise[ok], strict=True))
         infeasible += error[~ok].tolist()
-    assert len(feasible) > 1000 and len(infeasible) > 50
-    assert all(e <= 1e-6 + n for e, n in feasible), max(e - n for e, n in feasible)
-    assert sum(e <= 1e-6 for e, _ in feasible) >= 0.999 * len(feasible)
+    assert len(solvable) > 1000 and len(infeasible) > 50
+    assert all(e <= 1e-6 + n for e, n in solvable), max(e - n for e, n in solvable)
+    assert sum(e <= 1e-6 for e, _ in solvable) >= 0.999 * len(solvable)
     assert sum(e <= 1e-6 for e in infeasible) >= 0.9 * len(infeasible)
     assert max(infeasible) <= 1e-3
 

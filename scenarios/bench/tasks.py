@@ -26,7 +26,7 @@ import numpy as np
 from robotarena.control.contract import ArenaInfo, Observation, RobotSpecs
 from robotarena.control.examples import ORCA
 from robotarena.control.neighbours import nearest_neighbours, position_tree
-from robotarena.control.orca import _program, orca_lines
+from robotarena.control.orca import feasible, orca_lines
 from robotarena.scenarios.bench.suite import RADIUS
 from robotarena.scenarios.loader import load_scenario
 from robotarena.world.obstacles import obstacle_from_dict
@@ -137,10 +137,9 @@ def _infeasible_share(obs: Observation, ctrl: ORCA) -> float:
     disc = 2.0 * (RADIUS + ctrl.lookahead + ctrl.clearance)
     point, direction = orca_lines(obs.v[:, None] * heading, rel, other,
                                   np.full(valid.shape, disc), ctrl.time_horizon, obs.dt)
-    failed, _ = _program(np.where(valid[..., None], point, 0.0),
-                         np.where(valid[..., None], direction, 0.0), valid,
-                         np.full(obs.n, ctrl.max_speed), obs.v[:, None] * heading, False)
-    return float(np.mean(failed < valid.shape[1]))
+    ok = feasible(point, direction, valid, np.full(obs.n, ctrl.max_speed),
+                  obs.v[:, None] * heading)
+    return float(np.mean(~ok))
 
 
 def orca_time(n: int, seconds: float, repeats: int) -> OrcaRow:
