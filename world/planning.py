@@ -36,6 +36,7 @@ from robotarena.world.planning_geometry import (
     inflated_outline,
     nearest_on_core,
     obstacle_core,
+    outline_boxes,
     point_core_distance,
     points_inside,
     segment_core_distance,
@@ -73,6 +74,7 @@ class _Graph:
     owner: IntArray  # (V,) the obstacle whose outline each corner is on
     normals: FloatArray  # (M, K, 2) the outlines' half-planes
     offsets: FloatArray  # (M, K)
+    boxes: FloatArray  # (M, 4) their bounding boxes
     distance: FloatArray  # (V, V) shortest distances, m (inf: not connected)
     previous: IntArray  # (V, V) predecessor matrix of scipy's shortest_path
 
@@ -168,9 +170,10 @@ def _build_graph(size: tuple[float, float], obstacles: Sequence[Obstacle],
     if not outlines:
         empty = np.zeros((0, 2))
         return _Graph(empty, np.zeros((0, 2, 2)), np.zeros(0, dtype=np.int64),
-                      np.zeros((0, 1, 2)), np.zeros((0, 1)), np.zeros((0, 0)),
-                      np.zeros((0, 0), dtype=np.int64))
+                      np.zeros((0, 1, 2)), np.zeros((0, 1)), np.zeros((0, 4)),
+                      np.zeros((0, 0)), np.zeros((0, 0), dtype=np.int64))
     normals, offsets = half_planes(outlines)
+    boxes = outline_boxes(outlines)
     corners = np.vstack(outlines)
     owner = np.repeat(np.arange(len(outlines)), [len(o) for o in outlines])
     around = np.stack([np.vstack([np.roll(o, 1, axis=0) for o in outlines]),
@@ -187,13 +190,14 @@ def _build_graph(size: tuple[float, float], obstacles: Sequence[Obstacle],
     i, j = np.triu_indices(v, 1)
     tangent = _tangent(nodes[i], nodes[j], around[j]) & _tangent(nodes[j], nodes[i], around[i])
     i, j = i[tangent], j[tangent]
-    clear = ~segments_through(nodes[i], nodes[j], normals, offsets).any(axis=1)
+    clear = ~segments_through(nodes[i], nodes[j], normals, offsets, boxes).any(axis=1)
     i, j = i[clear], j[clear]
     length = np.maximum(np.hypot(*(nodes[j] - nodes[i]).T), 1e-12)
     matrix = csr_matrix((length, (i, j)), shape=(v, v))
     distance, previous = shortest_path(matrix, method="D", directed=False,
                                        return_predecessors=True)
-    return _Graph(nodes, around, owner, normals, offsets, distance, previous.astype(np.int64))
+    return _Graph(nodes, around, owner, normals, offsets, boxes, distance,
+                  previous.astype(np.int64))
 
 
 def _tangent(a: FloatArray, v: FloatArray, around: FloatArray) -> BoolArray:
@@ -283,7 +287,7 @@ def _clear(graph: _Graph, a: FloatArray, b: FloatArray, ea: _Escape, eb: _Escape
     outline (its :class:`_Escape`) may leave it, moving away from that obstacle."""
     if graph.normals.shape[0] == 0:
         return np.ones(len(a), dtype=bool)
-    through = segments_through(a, b, graph.normals, graph.offsets)
+    through = segments_through(a, b, graph.normals, graph.offsets, graph.boxes)
     d = b - a
     bad_a = np.einsum("pd,pmd->pm", d, ea.away) < -TOLERANCE * TOLERANCE
     bad_b = np.einsum("pd,pmd->pm", -d, eb.away) < -TOLERANCE * TOLERANCE

@@ -116,30 +116,53 @@ def half_planes(outlines: list[FloatArray]) -> tuple[FloatArray, FloatArray]:
     return normals, offsets
 
 
-def segments_through(a: FloatArray, b: FloatArray, normals: FloatArray, offsets: FloatArray,
-                     chunk: int = 1 << 22) -> BoolArray:
-    """Whether each segment ``a[p] -> b[p]`` ((P, 2), m) passes through the interior of each
-    convex outline (half-planes from :func:`half_planes`): a (P, M) boolean array.
+def outline_boxes(outlines: list[FloatArray]) -> FloatArray:
+    """Each outline's bounding box ``(xmin, ymin, xmax, ymax)``, m: (M, 4)."""
+    return np.array([[*o.min(axis=0), *o.max(axis=0)] for o in outlines],
+                    dtype=np.float64).reshape(-1, 4)
 
-    Cyrus-Beck clipping: the segment's parameter interval inside every half-plane, shrunk by
-    :data:`TOLERANCE`, must be non-empty."""
+
+def segments_through(a: FloatArray, b: FloatArray, normals: FloatArray, offsets: FloatArray,
+                     boxes: FloatArray, chunk: int = 1 << 22) -> BoolArray:
+    """Whether each segment ``a[p] -> b[p]`` ((P, 2), m) passes through the interior of each
+    convex outline (half-planes from :func:`half_planes`, bounding boxes from
+    :func:`outline_boxes`): a (P, M) boolean array.
+
+    Only the pairs whose bounding boxes overlap are clipped (Cyrus-Beck: the segment's
+    parameter interval inside every half-plane, shrunk by :data:`TOLERANCE`, must be
+    non-empty)."""
     p, (m, k) = len(a), offsets.shape
     out = np.zeros((p, m), dtype=bool)
     if p == 0 or m == 0:
         return out
-    step = max(1, chunk // (m * k))
+    step = max(1, chunk // m)
     for lo in range(0, p, step):
-        sa, sd = a[lo:lo + step], b[lo:lo + step] - a[lo:lo + step]
-        start = np.einsum("pd,mkd->pmk", sa, normals) - (offsets - TOLERANCE)  # <= 0 inside
-        rate = np.einsum("pd,mkd->pmk", sd, normals)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = -start / rate
-        enter = np.where(rate < 0.0, t, -np.inf).max(axis=2)
-        leave = np.where(rate > 0.0, t, np.inf).min(axis=2)
-        parallel_out = ((rate == 0.0) & (start >= 0.0)).any(axis=2)
-        lo_t, hi_t = np.maximum(enter, 0.0), np.minimum(leave, 1.0)
-        out[lo:lo + step] = (lo_t < hi_t) & ~parallel_out
+        sa, sb = a[lo:lo + step], b[lo:lo + step]
+        low, high = np.minimum(sa, sb), np.maximum(sa, sb)
+        near = ((low[:, None, 0] <= boxes[None, :, 2] + TOLERANCE)
+                & (high[:, None, 0] >= boxes[None, :, 0] - TOLERANCE)
+                & (low[:, None, 1] <= boxes[None, :, 3] + TOLERANCE)
+                & (high[:, None, 1] >= boxes[None, :, 1] - TOLERANCE))
+        rows, cols = np.nonzero(near)
+        pairs = max(1, chunk // k)
+        for q in range(0, len(rows), pairs):
+            r, c = rows[q:q + pairs], cols[q:q + pairs]
+            out[lo + r, c] = _clipped(sa[r], sb[r] - sa[r], normals[c], offsets[c])
     return out
+
+
+def _clipped(a: FloatArray, d: FloatArray, normals: FloatArray, offsets: FloatArray
+             ) -> BoolArray:
+    """Cyrus-Beck for pairs (Q,): segment ``a + t d``, t in [0, 1], against one outline
+    each (normals (Q, K, 2), offsets (Q, K))."""
+    start = np.einsum("qd,qkd->qk", a, normals) - (offsets - TOLERANCE)  # <= 0 inside
+    rate = np.einsum("qd,qkd->qk", d, normals)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -start / rate
+    enter = np.where(rate < 0.0, t, -np.inf).max(axis=1)
+    leave = np.where(rate > 0.0, t, np.inf).min(axis=1)
+    parallel_out = ((rate == 0.0) & (start >= 0.0)).any(axis=1)
+    return np.asarray((np.maximum(enter, 0.0) < np.minimum(leave, 1.0)) & ~parallel_out)
 
 
 def points_inside(points: FloatArray, normals: FloatArray, offsets: FloatArray) -> BoolArray:
