@@ -251,3 +251,28 @@ def test_blocked_segments_names_segments_obstacles_and_walls() -> None:
                                                               (2, None)]
     # a leg that passes exactly at the margin is clear
     assert blocked_segments(size, obstacles, np.array([[1.0, 2.5], [3.0, 2.5]]), 0.2) == []
+
+
+def test_overlapping_obstacles_and_one_against_a_wall_are_gone_round() -> None:
+    """An L of two overlapping boxes and a box against the lower wall: no way between the
+    box and the wall, no corner inside the other box of the L; as long as the oracle."""
+    size = (8.0, 6.0)
+    obstacles: list[Obstacle] = [Box((3.0, 3.0), (0.3, 3.0)), Box((3.6, 4.35), (1.5, 0.3)),
+                                 Box((5.5, 1.0), (0.3, 2.0))]
+    starts = np.array([[1.0, 3.0], [4.5, 0.5], [2.0, 5.5]])
+    goals = np.array([[4.0, 3.0], [7.0, 0.5], [4.0, 5.5]])
+    paths = plan_shortest(size, obstacles, starts, goals, np.full(3, 0.2))
+    for k, path in enumerate(paths):
+        assert _engine_hits(size, obstacles, starts[k], path, 0.2) == []
+        oracle = _oracle_length(size, obstacles, starts[k], goals[k], 0.2)
+        assert oracle - 1e-6 <= _length(starts[k], path) <= 1.02 * oracle
+    assert paths[1][:, 1].max() > 2.0  # over the box, not under it
+
+
+def test_many_robots_in_the_warehouse_plan_clear_paths() -> None:
+    from robotarena.scenarios.bench.tasks import warehouse_task
+
+    size, obstacles, starts, goals, margin = warehouse_task(40, seed=3)
+    paths = plan_shortest(size, obstacles, starts, goals, np.full(40, margin))
+    for start, path in zip(starts, paths, strict=True):
+        assert _engine_hits(size, obstacles, start, path, margin) == []
