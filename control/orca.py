@@ -65,40 +65,50 @@ def orca_lines(velocity: FloatArray, rel_position: FloatArray, other_velocity: F
         the left of the line through ``point`` along the unit ``direction``,
         ``det(direction, point - u) <= 0`` (RVO2's convention).
     """
-    p = rel_position
-    rv = velocity[:, None, :] - other_velocity
-    dist2 = _dot(p, p)
-    r = combined_radius
+    qx, qy, dx, dy = _lines_xy(velocity[:, 0:1], velocity[:, 1:2], rel_position[..., 0],
+                               rel_position[..., 1], other_velocity[..., 0],
+                               other_velocity[..., 1], combined_radius, time_horizon, dt)
+    return np.stack((qx, qy), axis=-1), np.stack((dx, dy), axis=-1)
+
+
+def _lines_xy(vx: FloatArray, vy: FloatArray, px: FloatArray, py: FloatArray,
+              ox: FloatArray, oy: FloatArray, r: FloatArray, time_horizon: float, dt: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`orca_lines` on components: own velocity (N, 1), the neighbours' relative
+    positions and velocities (N, k); returns the points' and directions' x and y."""
+    rx, ry = vx - ox, vy - oy  # relative velocity
+    dist2 = px * px + py * py
     r2 = r * r
     inv_tau = 1.0 / time_horizon
     with np.errstate(divide="ignore", invalid="ignore"):
-        w = rv - inv_tau * p
-        w_len2 = _dot(w, w)
-        dot1 = _dot(w, p)
+        wx, wy = rx - inv_tau * px, ry - inv_tau * py
+        w_len2 = wx * wx + wy * wy
+        dot1 = wx * px + wy * py
         cutoff = (dot1 < 0.0) & (dot1 * dot1 > r2 * w_len2)
         w_len = np.sqrt(w_len2)
-        unit_w = w / np.where(w_len > 0.0, w_len, 1.0)[..., None]
-        cut_dir = np.stack((unit_w[..., 1], -unit_w[..., 0]), axis=-1)
-        cut_u = ((r * inv_tau - w_len)[..., None]) * unit_w
+        inv_w = 1.0 / np.where(w_len > 0.0, w_len, 1.0)
+        uwx, uwy = wx * inv_w, wy * inv_w
+        cut = r * inv_tau - w_len
         leg = np.sqrt(np.maximum(dist2 - r2, 0.0))
-        px, py = p[..., 0], p[..., 1]
-        left = _det(p, w) > 0.0
+        side = np.where(px * wy - py * wx > 0.0, 1.0, -1.0)  # the left leg, or the right
         inv_d2 = 1.0 / np.where(dist2 > 0.0, dist2, 1.0)
-        left_dir = np.stack((px * leg - py * r, px * r + py * leg), axis=-1)
-        right_dir = -np.stack((px * leg + py * r, -px * r + py * leg), axis=-1)
-        leg_dir = np.where(left[..., None], left_dir, right_dir) * inv_d2[..., None]
-        leg_u = _dot(rv, leg_dir)[..., None] * leg_dir - rv
+        lx, ly = (side * px * leg - py * r) * inv_d2, (px * r + side * py * leg) * inv_d2
+        along = rx * lx + ry * ly
         # already overlapping: the cut-off disc of one control period
         inv_dt = 1.0 / dt
-        wc = rv - inv_dt * p
-        wc_len = np.sqrt(_dot(wc, wc))
-        unit_c = wc / np.where(wc_len > 0.0, wc_len, 1.0)[..., None]
-        col_dir = np.stack((unit_c[..., 1], -unit_c[..., 0]), axis=-1)
-        col_u = ((r * inv_dt - wc_len)[..., None]) * unit_c
-    apart = (dist2 > r2)[..., None]
-    direction = np.where(apart, np.where(cutoff[..., None], cut_dir, leg_dir), col_dir)
-    u = np.where(apart, np.where(cutoff[..., None], cut_u, leg_u), col_u)
-    return velocity[:, None, :] + 0.5 * u, direction
+        cx, cy = rx - inv_dt * px, ry - inv_dt * py
+        c_len = np.sqrt(cx * cx + cy * cy)
+        inv_c = 1.0 / np.where(c_len > 0.0, c_len, 1.0)
+        ucx, ucy = cx * inv_c, cy * inv_c
+        col = r * inv_dt - c_len
+    apart = dist2 > r2
+    on_cut = apart & cutoff
+    on_leg = apart & ~cutoff
+    dx = np.where(on_leg, lx, np.where(on_cut, uwy, ucy))
+    dy = np.where(on_leg, ly, np.where(on_cut, -uwx, -ucx))
+    ux = np.where(on_leg, along * lx - rx, np.where(on_cut, cut * uwx, col * ucx))
+    uy = np.where(on_leg, along * ly - ry, np.where(on_cut, cut * uwy, col * ucy))
+    return vx + 0.5 * ux, vy + 0.5 * uy, dx, dy
 
 
 def _line_optima(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
@@ -115,17 +125,21 @@ def _line_optima(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
     ok = disc >= 0.0
     root = np.sqrt(np.maximum(disc, 0.0))
     t_left, t_right = -dot - root, -dot + root
-    if lines > 1:  # line j bounds line i (j < i): denominator, numerator (n, i, j)
-        den = dx[:, :, None] * dy[:, None, :] - dy[:, :, None] * dx[:, None, :]
-        num = (dx[:, None, :] * (py[:, :, None] - py[:, None, :])
-               - dy[:, None, :] * (px[:, :, None] - px[:, None, :]))
-        earlier = valid[:, None, :] & np.tri(lines, k=-1, dtype=bool)[None]
+    if lines > 1:  # line j bounds line i, j < i: the pairs in order of i, then j
+        i, j = np.tril_indices(lines, -1)
+        starts = (np.arange(1, lines) * np.arange(lines - 1)) // 2  # line i's first pair
+        den = dx[:, i] * dy[:, j] - dy[:, i] * dx[:, j]
+        num = dx[:, j] * (py[:, i] - py[:, j]) - dy[:, j] * (px[:, i] - px[:, j])
+        earlier = valid[:, j]
         parallel = np.abs(den) <= EPSILON
-        ok &= ~(earlier & parallel & (num < 0.0)).any(axis=2)
+        blocked = np.logical_or.reduceat(earlier & parallel & (num < 0.0), starts, axis=1)
         t = num / np.where(parallel, 1.0, den)
         use = earlier & ~parallel
-        t_right = np.minimum(t_right, np.where(use & (den >= 0.0), t, np.inf).min(axis=2))
-        t_left = np.maximum(t_left, np.where(use & (den < 0.0), t, -np.inf).max(axis=2))
+        right = np.minimum.reduceat(np.where(use & (den >= 0.0), t, np.inf), starts, axis=1)
+        left = np.maximum.reduceat(np.where(use & (den < 0.0), t, -np.inf), starts, axis=1)
+        ok[:, 1:] &= ~blocked
+        t_right[:, 1:] = np.minimum(t_right[:, 1:], right)
+        t_left[:, 1:] = np.maximum(t_left[:, 1:], left)
         ok &= t_left <= t_right
     if along:
         t = np.where(ox[:, None] * dx + oy[:, None] * dy > 0.0, t_right, t_left)
@@ -234,10 +248,11 @@ def orca_velocity(velocity: FloatArray, preferred: FloatArray, rel_position: Flo
         empty = np.zeros((len(velocity), 0))
         _, rx, ry = _program(empty, empty, empty, empty, valid, radius, ox, oy, False)
         return np.column_stack((rx, ry))
-    point, direction = orca_lines(velocity, rel_position, other_velocity, combined_radius,
-                                  time_horizon, dt)
-    px, py = np.where(valid, point[..., 0], 0.0), np.where(valid, point[..., 1], 0.0)
-    dx, dy = np.where(valid, direction[..., 0], 0.0), np.where(valid, direction[..., 1], 0.0)
+    qx, qy, ex, ey = _lines_xy(velocity[:, 0:1], velocity[:, 1:2], rel_position[..., 0],
+                               rel_position[..., 1], other_velocity[..., 0],
+                               other_velocity[..., 1], combined_radius, time_horizon, dt)
+    px, py = np.where(valid, qx, 0.0), np.where(valid, qy, 0.0)
+    dx, dy = np.where(valid, ex, 0.0), np.where(valid, ey, 0.0)
     failed, rx, ry = _program(px, py, dx, dy, valid, radius, ox, oy, False)
     rows = np.flatnonzero(failed < valid.shape[1])
     if len(rows):
