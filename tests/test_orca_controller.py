@@ -86,3 +86,14 @@ def test_without_its_neighbours_orca_cannot_avoid_them(tmp_path: Path) -> None:
                                           "duration=8.0"])
     result = run_scenario(blind, tmp_path / "run")
     assert sum(r["collisions"] for r in result.summary["robots"].values()) > 0
+
+
+def test_straight_at_their_goals_the_robots_lock_into_a_ring(tmp_path: Path) -> None:
+    """Without the clockwise turn the same swap locks up: by the time every robot of
+    orca_circle has arrived (17 s), none of these has."""
+    straight = load_scenario("orca_circle", ["defaults.control.params.keep_right=0.0",
+                                             "duration=18.0"])
+    result = run_scenario(straight, tmp_path / "run")
+    robots = result.summary["robots"].values()
+    assert not [r for r in robots if r["status"] == "completed"]
+    assert all(r["collisions"] == 0 for r in robots)

@@ -1,11 +1,12 @@
 name: orca_circle
 description: >-
-  Sixteen robots evenly on a circle of radius 2 m swap to the antipodal places straight
-  through the centre, each running the shipped ORCA controller
-  (robotarena.control.examples.ORCA: optimal reciprocal collision avoidance over its 10
-  nearest neighbours, time horizon 2 s, every robot a disc 5 cm wider than its body). The
-  velocity obstacles turn the crowd at the centre into a roundabout: all arrive, and no
-  two robots touch.
+  Sixteen robots evenly on a circle of radius 3 m swap to the antipodal places through the
+  centre, each running the shipped ORCA controller (robotarena.control.examples.ORCA:
+  optimal reciprocal collision avoidance over its 10 nearest neighbours, time horizon 2 s,
+  steering a point 0.1 m ahead of the robot inside a disc 0.15 m wider than the body).
+  Straight at their goals they would lock into a ring round the centre, every velocity
+  obstacle mirrored by another (RVO2 does the same); turning each preferred velocity
+  0.8 rad clockwise makes the ring a roundabout: all arrive, and no two robots touch.
 dt: 0.001
 control_dt: 0.01
 duration: 40.0
