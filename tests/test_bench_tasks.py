@@ -26,7 +26,8 @@ def test_bench_planner_and_orca_print_their_tables_and_write_json(
     assert [r["orca"]["n"] for r in rows if "orca" in r] == [3, 5]
     assert all(r["planner"]["ms"] > 0 and r["planner"]["waypoints"] >= 1
                for r in rows if "planner" in r)
-    assert all(r["orca"]["ms"] > 0 and 0 <= r["orca"]["infeasible"] <= 1
+    assert all(r["orca"]["ms"] > 0 and r["orca"]["cpu_ms"] > 0
+               and 0 <= r["orca"]["infeasible"] <= 1
                for r in rows if "orca" in r)
 
 

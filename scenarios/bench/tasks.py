@@ -91,11 +91,13 @@ def plan_time(n: int, repeats: int) -> PlannerRow:
 
 @dataclass(frozen=True)
 class OrcaRow:
-    """One robot count: the median ms of one ORCA control period, and the share of robots
-    whose linear program was infeasible."""
+    """One robot count: the median ms of one ORCA control period (wall time, and the
+    thread's processor time, which does not count other processes' turns on the core),
+    and the share of robots whose linear program was infeasible."""
 
     n: int
     ms: float
+    cpu_ms: float
     infeasible: float
 
     def as_json(self) -> dict[str, Any]:
@@ -149,17 +151,19 @@ def orca_time(n: int, seconds: float, repeats: int) -> OrcaRow:
     ctrl.reset(obs.names, obs.spec, obs.dt, np.random.default_rng(0),
                ArenaInfo.empty((1.0, 1.0)))
     ctrl.compute(obs)  # warm up
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        calls, start = 0, time.perf_counter()
+        calls, start, start_cpu = 0, time.perf_counter(), time.thread_time()
         while True:
             ctrl.compute(obs)
             calls += 1
             elapsed = time.perf_counter() - start
             if elapsed >= seconds:
                 break
-        times.append(elapsed / calls)
-    return OrcaRow(n, float(statistics.median(times)) * 1e3, _infeasible_share(obs, ctrl))
+        wall.append(elapsed / calls)
+        cpu.append((time.thread_time() - start_cpu) / calls)
+    return OrcaRow(n, float(statistics.median(wall)) * 1e3, float(statistics.median(cpu)) * 1e3,
+                   _infeasible_share(obs, ctrl))
 
 
 def run_task_bench(robots: Sequence[int], seconds: float, repeats: int, planner: bool,
@@ -190,8 +194,8 @@ def format_tasks(plans: Sequence[PlannerRow], laws: Sequence[OrcaRow], repeats: 
     if laws:
         lines += [f"orca: one control period of ORCA, a crowd {ORCA_SPACING:g} m apart at "
                   f"{ORCA_SPEED:g} m/s, {ORCA_K} neighbours within {ORCA_RANGE:g} m, ms "
-                  f"(median of {repeats})",
-                  f"{'N':>6} {'ms':>9} {'us/robot':>9} {'infeasible':>10}"]
-        lines += [f"{r.n:>6} {r.ms:>9.2f} {r.ms * 1e3 / r.n:>9.1f} {r.infeasible:>10.1%}"
-                  for r in laws]
+                  f"(median of {repeats}; wall, and the thread's processor time)",
+                  f"{'N':>6} {'ms':>9} {'cpu ms':>9} {'us/robot':>9} {'infeasible':>10}"]
+        lines += [f"{r.n:>6} {r.ms:>9.2f} {r.cpu_ms:>9.2f} {r.cpu_ms * 1e3 / r.n:>9.1f} "
+                  f"{r.infeasible:>10.1%}" for r in laws]
     return "\n".join(lines)
