@@ -1,0 +1,118 @@
+"""What an agent observes: one flat float32 vector per agent, in its own frame.
+
+Layout (``ObservationLayout``), every part in the agent's frame (x forward along its
+heading, y to its left), SI units:
+
+====================  =====  ==========================================================
+part                  size   meaning
+====================  =====  ==========================================================
+goal                  2      the goal's position relative to the robot, m
+speed                 2      the robot's heading speed v (m/s) and turn rate w (rad/s)
+neighbours            5 k    per neighbour, nearest first: present (1, or 0 for padding),
+                             relative position (m), relative velocity (m/s)
+lidar                 R      the latest lidar ranges (m), when the agents carry a lidar
+====================  =====  ==========================================================
+
+``k`` is ``neighbours`` (default: the robots' ``sensors.neighbours.k`` when set, else up
+to 4, never more than the other robots there are); neighbours farther than their
+``sensors.neighbours.range`` (inf when not set) are padding.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_NEIGHBOURS = 4
+NEIGHBOUR_WIDTH = 5
+
+
+@dataclass(frozen=True)
+class ObservationLayout:
+    """Sizes and bounds of the observation vector (see the module docstring)."""
+
+    neighbours: int
+    rays: int
+    reach: float
+    """Largest relative distance, m (the arena's diagonal plus 1 m)."""
+    lidar_range: float
+    neighbour_range: float
+
+    @property
+    def size(self) -> int:
+        """Length of one agent's vector."""
+        return 4 + NEIGHBOUR_WIDTH * self.neighbours + self.rays
+
+    def bounds(self) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """``(low, high)`` of one agent's vector (float32; speeds are unbounded)."""
+        inf = np.inf
+        reach = self.reach
+        low = [-reach, -reach, -inf, -inf]
+        high = [reach, reach, inf, inf]
+        for _ in range(self.neighbours):
+            low += [0.0, -reach, -reach, -inf, -inf]
+            high += [1.0, reach, reach, inf, inf]
+        low += [0.0] * self.rays
+        high += [self.lidar_range] * self.rays
+        return np.array(low, dtype=np.float32), np.array(high, dtype=np.float32)
+
+
+def to_frame(dx: FloatArray, dy: FloatArray, theta: FloatArray
+             ) -> tuple[FloatArray, FloatArray]:
+    """World-frame vectors (dx, dy) in the frames of robots with headings ``theta`` rad."""
+    c, s = np.cos(theta), np.sin(theta)
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+def observe(layout: ObservationLayout, agents: NDArray[np.int64], state: tuple[FloatArray, ...],
+            goals: FloatArray, lidar: FloatArray | None) -> NDArray[np.float32]:
+    """The (A, size) observations of the robots ``agents`` from the world's state arrays
+    ``(x, y, theta, v, w)`` (N,) each, their goals (A, 2) m and lidar readings (A, R)."""
+    x, y, theta, v, w = state
+    ax, ay, at = x[agents], y[agents], theta[agents]
+    out = np.zeros((agents.size, layout.size))
+    gx, gy = to_frame(goals[:, 0] - ax, goals[:, 1] - ay, at)
+    out[:, 0], out[:, 1] = gx, gy
+    out[:, 2], out[:, 3] = v[agents], w[agents]
+    k = layout.neighbours
+    if k:
+        dx = x[None, :] - ax[:, None]
+        dy = y[None, :] - ay[:, None]
+        dist = np.hypot(dx, dy)
+        dist[np.arange(agents.size), agents] = np.inf  # never its own neighbour
+        order = np.argsort(dist, axis=1, kind="stable")[:, :k]
+        rows = np.arange(agents.size)[:, None]
+        near = dist[rows, order]
+        present = near <= layout.neighbour_range
+        vx, vy = v * np.cos(theta), v * np.sin(theta)
+        rvx = vx[order] - (v[agents] * np.cos(at))[:, None]
+        rvy = vy[order] - (v[agents] * np.sin(at))[:, None]
+        px, py = to_frame(dx[rows, order], dy[rows, order], at[:, None])
+        qx, qy = to_frame(rvx, rvy, at[:, None])
+        block = np.stack([present.astype(np.float64), px, py, qx, qy], axis=2)
+        block[~present] = 0.0
+        out[:, 4:4 + NEIGHBOUR_WIDTH * k] = block.reshape(agents.size, -1)
+    if layout.rays and lidar is not None:
+        out[:, 4 + NEIGHBOUR_WIDTH * k:] = lidar
+    reach = layout.reach
+    np.clip(out[:, :2], -reach, reach, out=out[:, :2])
+    return out.astype(np.float32)
+
+
+def layout_for(n_robots: int, neighbours: int | None, sensors_k: int | None,
+               sensors_range: float | None, rays: int, lidar_range: float,
+               size: tuple[float, float]) -> ObservationLayout:
+    """The layout for a scenario of ``n_robots`` robots (see the module docstring)."""
+    if neighbours is None:
+        neighbours = sensors_k if sensors_k is not None else DEFAULT_NEIGHBOURS
+    if isinstance(neighbours, bool) or not isinstance(neighbours, int) or neighbours < 0:
+        raise ValueError(f"neighbours must be an integer >= 0, got {neighbours!r}")
+    k = min(neighbours, n_robots - 1)
+    reach = math.hypot(*size) + 1.0
+    return ObservationLayout(k, rays, reach, lidar_range,
+                             math.inf if sensors_range is None else float(sensors_range))

@@ -1,0 +1,150 @@
+"""``ArenaVectorEnv``: ``num_envs`` independent worlds of one scenario stepped together, a
+``gymnasium.vector.VectorEnv`` with Gymnasium 1.x's next-step autoreset.
+
+Shapes (M = ``num_envs``, A = agents per world, D = one agent's observation size):
+
+- one agent (A = 1): observations (M, D), actions (M, 2), rewards (M,);
+- several agents: observations (M, A, D), actions (M, A, 2), rewards (M, A);
+- ``terminations`` and ``truncations`` (M,): the world's episode is over (every agent's
+  episode ended; or the scenario's duration); ``infos["agent_terminated"]`` (M, A) says
+  which agents are done; an agent that is done is held still and its actions are ignored
+  until its world resets.
+
+Autoreset (``metadata["autoreset_mode"]`` NEXT_STEP): the ``step`` after a world's episode
+ended resets that world (its action is ignored) and returns its first observation with
+reward 0 and both flags False. ``reset(seed=s)`` seeds world m with ``s + m``, so world m
+replays ``ArenaEnv(...).reset(seed=s + m)`` bit for bit.
+
+Each world is its own Simulation (its own engine space): measured against one space
+holding every world side by side, see docs/LEARNING.md for the numbers and the choice.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+
+from robotarena.scenarios.envs.episode import World, check_action
+from robotarena.scenarios.envs.frames import LiveFrames
+from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
+from robotarena.scenarios.envs.spaces import action_box, observation_box
+
+MAX_ENVS = 1 << 20
+
+
+class ArenaVectorEnv(VectorEnv):
+    """``num_envs`` worlds of ``scenario``, ``agents`` (names or indices; None: every robot)
+    driven; keyword arguments as :class:`~robotarena.scenarios.envs.options.EnvOptions`."""
+
+    metadata = {"render_modes": list(RENDER_MODES), "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, scenario: Any = "crossing", num_envs: int = 1, agents: Any = None,
+                 action_dt: float = 0.1, action: str = "speed", randomize: bool = False,
+                 render_mode: str | None = None, **options: Any) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or not (
+                1 <= num_envs <= MAX_ENVS):
+            raise ValueError(f"num_envs must be an integer from 1 to {MAX_ENVS}, "
+                             f"got {num_envs!r}")
+        self.options = EnvOptions(action_dt=action_dt, action=action, randomize=randomize,
+                                  render_mode=render_mode, **options)
+        self.prepared = self.options.prepared(scenario, agents)
+        self.num_envs = num_envs
+        self.worlds: list[World] = [self.options.world(self.prepared, f"world_{m:04d}")
+                                    for m in range(num_envs)]
+        self.agents = list(self.prepared.agent_names)
+        self.n_agents = len(self.agents)
+        self.render_mode = render_mode
+        layout = self.worlds[0].layout
+        low, high = self.prepared.low, self.prepared.high
+        if self.n_agents == 1:
+            self.single_observation_space = observation_box(layout)
+            self.single_action_space = action_box(low[0], high[0])
+            self._low, self._high = np.broadcast_to(low[0], (num_envs, 2)), np.broadcast_to(
+                high[0], (num_envs, 2))
+        else:
+            self.single_observation_space = observation_box(layout, (self.n_agents,))
+            self.single_action_space = action_box(low, high)
+            self._low = np.broadcast_to(low, (num_envs, *low.shape))
+            self._high = np.broadcast_to(high, (num_envs, *high.shape))
+        self.observation_space = observation_box(
+            layout, (num_envs,) if self.n_agents == 1 else (num_envs, self.n_agents))
+        self.action_space = action_box(np.array(self._low), np.array(self._high))
+        self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
+        self._autoreset = np.zeros(num_envs, dtype=bool)
+        self._obs = np.zeros((num_envs, self.n_agents, layout.size), dtype=np.float32)
+        self._frames = LiveFrames()
+
+    def _shaped(self, per_agent: np.ndarray) -> np.ndarray:
+        return per_agent[:, 0] if self.n_agents == 1 else per_agent
+
+    def reset(self, *, seed: int | list[int | None] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset every world (``seed``: an int seeds world m with seed + m; a list gives
+        each world's seed); ``(observations, infos)``. ``options`` is unused."""
+        if seed is not None:
+            seeds = [seed + m for m in range(self.num_envs)] if isinstance(seed, int) else (
+                list(seed))
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for "
+                                 f"{self.num_envs} worlds")
+            self._rngs = [seeding.np_random(s)[0] for s in seeds]
+        for m, world in enumerate(self.worlds):
+            self._obs[m] = world.reset(self._rngs[m])
+        self._autoreset[:] = False
+        return self._shaped(self._obs.copy()), self._infos()
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                         dict[str, Any]]:
+        """One action step of every world (see the module docstring for shapes)."""
+        checked = check_action(actions, np.asarray(self._low), np.asarray(self._high),
+                               "actions")
+        per_agent = checked.reshape(self.num_envs, self.n_agents, 2)
+        rewards = np.zeros((self.num_envs, self.n_agents))
+        terminated = np.zeros(self.num_envs, dtype=bool)
+        truncated = np.zeros(self.num_envs, dtype=bool)
+        for m, world in enumerate(self.worlds):
+            if self._autoreset[m]:
+                self._obs[m] = world.reset(self._rngs[m])
+                continue
+            result = world.step(per_agent[m])
+            self._obs[m] = result.obs
+            rewards[m] = result.rewards
+            terminated[m] = bool(result.terminated.all())
+            truncated[m] = result.truncated
+        self._autoreset = terminated | truncated
+        return (self._shaped(self._obs.copy()), self._shaped(rewards), terminated, truncated,
+                self._infos())
+
+    def _infos(self) -> dict[str, Any]:
+        """Per world: ``t`` (M,), and per agent ``distance``, ``is_success``, ``collisions``
+        (M, A; (M,) with one agent), ``goal`` (M, A, 2), ``pose`` (M, A, 3),
+        ``agent_terminated`` (M, A); each with its all-True ``_key`` mask."""
+        parts = [w.info() for w in self.worlds]
+        infos: dict[str, Any] = {
+            "t": np.array([p["t"] for p in parts]),
+            "distance": self._shaped(np.stack([p["distance"] for p in parts])),
+            "is_success": self._shaped(np.stack([p["is_success"] for p in parts])),
+            "collisions": self._shaped(np.stack([p["collisions"] for p in parts])),
+            "goal": self._shaped(np.stack([p["goal"] for p in parts])),
+            "pose": self._shaped(np.stack([p["pose"] for p in parts])),
+            "agent_terminated": self._shaped(np.stack([w.done for w in self.worlds])),
+        }
+        mask = np.ones(self.num_envs, dtype=bool)
+        for key in list(infos):
+            infos[f"_{key}"] = mask
+        return infos
+
+    def render(self) -> np.ndarray | None:
+        """With ``render_mode="rgb_array"``: world 0's frame now, (height, width, 3) uint8."""
+        sim = self.worlds[0].sim
+        if self.render_mode is None or sim is None:
+            return None
+        return self._frames.frame(sim)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Finish the episodes still being recorded."""
+        for world in self.worlds:
+            world.close_recording("interrupted", "the environment was closed mid-episode")
