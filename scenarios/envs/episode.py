@@ -64,7 +64,8 @@ def check_action(action: object, low: FloatArray, high: FloatArray, label: str) 
     if bad.any():
         at = tuple(int(i) for i in np.argwhere(bad)[0])
         raise ValueError(f"{label} {arr.tolist()} is outside the action space: entry {at} "
-                         f"= {arr[at]!r} is not in [{low[at]!r}, {high[at]!r}]")
+                         f"= {float(arr[at])!r} is not in "
+                         f"[{float(low[at])!r}, {float(high[at])!r}]")
     return np.clip(arr, low, high)
 
 

@@ -75,7 +75,7 @@ class ArenaVectorEnv(VectorEnv):
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._autoreset = np.zeros(num_envs, dtype=bool)
         self._obs = np.zeros((num_envs, self.n_agents, layout.size), dtype=np.float32)
-        self._frames = LiveFrames()
+        self._frames: list[LiveFrames] = []
 
     def _shaped(self, per_agent: np.ndarray) -> np.ndarray:
         return per_agent[:, 0] if self.n_agents == 1 else per_agent
@@ -137,12 +137,15 @@ class ArenaVectorEnv(VectorEnv):
             infos[f"_{key}"] = mask
         return infos
 
-    def render(self) -> np.ndarray | None:
-        """With ``render_mode="rgb_array"``: world 0's frame now, (height, width, 3) uint8."""
-        sim = self.worlds[0].sim
-        if self.render_mode is None or sim is None:
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """With ``render_mode="rgb_array"``: every world's frame now, a tuple of
+        (height, width, 3) uint8 arrays (one renderer each, built on first use)."""
+        if self.render_mode is None or any(w.sim is None for w in self.worlds):
             return None
-        return self._frames.frame(sim)
+        if len(self._frames) != self.num_envs:
+            self._frames = [LiveFrames() for _ in self.worlds]
+        return tuple(f.frame(w.sim) for f, w in zip(self._frames, self.worlds, strict=True)
+                     if w.sim is not None)
 
     def close_extras(self, **kwargs: Any) -> None:
         """Finish the episodes still being recorded."""

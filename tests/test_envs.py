@@ -1,0 +1,219 @@
+"""The learning environments: Gymnasium's and PettingZoo's own checkers, vector worlds equal
+to single ones, episodes that replay through ``run``, bad arguments said clearly."""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+pytest.importorskip("pettingzoo")
+
+import robotarena.scenarios.envs as envs  # noqa: E402
+from robotarena.scenarios import load_scenario, read_run, render_frame, run_scenario  # noqa: E402
+from robotarena.scenarios.envs.registry import NAVIGATION  # noqa: E402
+
+FAST = {"dt": 0.01, "duration": 2.0,
+        "defaults.control.angular_speed": {"kp": 0.8, "ki": 1.0, "kd": 0.0, "saturation": 4.0}}
+
+
+def steer(obs: np.ndarray) -> np.ndarray:
+    """A proportional policy toward the goal (obs[..., :2] is the goal in the robot frame)."""
+    gx, gy = obs[..., 0], obs[..., 1]
+    return np.stack([np.clip(gx, -1.0, 1.0), np.clip(3.0 * np.arctan2(gy, gx), -2.0, 2.0)],
+                    axis=-1)
+
+
+def test_gymnasium_check_env_passes_on_arena_env() -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # advice on unbounded speeds and action scaling
+        check_env(envs.ArenaEnv("crossing", overrides=FAST, randomize=True))
+        check_env(envs.ArenaEnv("crossing", overrides=FAST, action="wrench"))
+
+
+def test_pettingzoo_parallel_api_and_seed_tests_pass() -> None:
+    from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+    parallel_api_test(envs.ArenaParallelEnv("crossing", overrides=FAST), num_cycles=30)
+    parallel_seed_test(lambda: envs.ArenaParallelEnv("crossing", overrides=FAST,
+                                                     randomize=True))
+
+
+def test_registered_ids_make_working_envs() -> None:
+    env = gymnasium.make("robotarena/Navigation-v0")
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (4,) and info["distance"] >= 0.5
+    env2 = gymnasium.make("robotarena/Crossing-v0")
+    obs2, _ = env2.reset(seed=0)
+    assert obs2.shape == (4 + 5 * 3,)  # goal, v, w and the three other robots
+
+
+def test_vector_worlds_equal_single_envs_bit_for_bit() -> None:
+    """World m of the vector env steps exactly as ArenaParallelEnv seeded with seed + m,
+    through autoresets; byte-identical, as each world is its own Simulation."""
+    m_envs, kw = 3, {"overrides": FAST, "randomize": True}
+    vec = envs.ArenaVectorEnv("crossing", m_envs, **kw)
+    singles = [envs.ArenaParallelEnv("crossing", **kw) for _ in range(m_envs)]
+    obs, _ = vec.reset(seed=11)
+    for m, single in enumerate(singles):
+        first, _ = single.reset(seed=11 + m)
+        assert np.array_equal(np.stack([first[a] for a in single.possible_agents]), obs[m])
+    rng = np.random.default_rng(3)
+    resets = 0
+    for _ in range(45):  # 2 s episodes of 20 steps: two autoresets per world
+        act = rng.uniform(-1.0, 1.0, (m_envs, 4, 2))
+        obs, rewards, term, trunc, info = vec.step(act)
+        for m, single in enumerate(singles):
+            if not single.agents:
+                again, _ = single.reset()
+                resets += 1
+                assert np.array_equal(np.stack([again[a] for a in single.possible_agents]),
+                                      obs[m])
+                continue
+            live = list(single.agents)
+            o, r, _, _, inf = single.step({a: act[m, k] for k, a in
+                                           enumerate(single.possible_agents) if a in live})
+            for k, a in enumerate(single.possible_agents):
+                if a in o:
+                    assert np.array_equal(o[a], obs[m, k])
+                    assert r[a] == rewards[m, k]
+                    assert np.array_equal(inf[a]["pose"], info["pose"][m, k])
+    assert resets == 2 * m_envs
+
+
+def test_recorded_episode_replays_through_run_identically(tmp_path: Path) -> None:
+    env = envs.ArenaEnv("crossing", overrides=FAST, randomize=True, record_to=tmp_path / "rec")
+    env.reset(seed=4)
+    env.action_space.seed(4)
+    done = False
+    while not done:
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        done = term or trunc
+    episode = env.last_recording
+    assert episode is not None and (episode / "summary.json").is_file()
+    replay = run_scenario(load_scenario(episode / "scenario.yaml"), tmp_path / "replay")
+    a, b = read_run(episode).trajectory(), read_run(replay.run_dir).trajectory()
+    rows = a["t"].shape[0]
+    for column in a:
+        assert np.array_equal(a[column], b[column][:rows]), column
+    frame = render_frame(episode)  # render and report read it like any run
+    assert frame.ndim == 3 and frame.shape[2] == 3
+
+
+def test_navigation_reaches_goal_terminates_with_bonus() -> None:
+    env = envs.ArenaEnv(NAVIGATION, randomize=True)
+    obs, info = env.reset(seed=1)
+    total, term, trunc = 0.0, False, False
+    while not (term or trunc):
+        obs, reward, term, trunc, info = env.step(steer(obs))
+        total += reward
+    assert term and not trunc and info["is_success"]
+    assert reward > 0.9  # the success bonus of 1 on the last step
+    assert info["distance"] < 0.2
+
+
+def test_randomized_starts_and_goals_are_free_and_seeded() -> None:
+    env = envs.ArenaParallelEnv("warehouse_lidar", agents=[0, 1, 2],
+                                overrides={"dt": 0.01}, randomize=True)
+    from robotarena.scenarios.envs.sampling import obstacle_clearance
+
+    for seed in range(5):
+        _, infos = env.reset(seed=seed)
+        poses = np.array([infos[a]["pose"][:2] for a in env.possible_agents])
+        goals = np.array([infos[a]["goal"] for a in env.possible_agents])
+        sim = env.world.sim
+        assert sim is not None
+        every = np.stack([sim.world.x, sim.world.y], axis=1)
+        gaps = np.hypot(*(every[:, None, :] - every[None, :, :]).transpose(2, 0, 1))
+        np.fill_diagonal(gaps, np.inf)
+        assert gaps.min() >= 0.3 + 0.05  # two radii of 0.15 m and the clearance
+        for point in np.vstack([poses, goals]):
+            for obstacle in env.prepared.obstacles:
+                assert obstacle_clearance(point[:1], point[1:], obstacle)[0] >= 0.2 - 1e-12
+        env.reset(seed=seed + 100)
+        other = env.world.goals.copy()
+        env.reset(seed=seed)
+        assert np.array_equal(env.world.goals, goals) and not np.array_equal(other, goals)
+
+
+def test_render_returns_the_live_frame() -> None:
+    env = envs.ArenaEnv(NAVIGATION, randomize=True, render_mode="rgb_array")
+    obs, _ = env.reset(seed=0)
+    first = env.render()
+    assert first is not None and first.shape == (400, 400, 3) and first.dtype == np.uint8
+    for _ in range(10):
+        obs, *_ = env.step(steer(obs))
+    assert not np.array_equal(first, env.render())
+    assert envs.ArenaEnv(NAVIGATION, randomize=True).render() is None
+
+
+def test_custom_reward_function_by_name() -> None:
+    env = envs.ArenaEnv(NAVIGATION, randomize=True, reward=f"{__name__}:distance_reward")
+    env.reset(seed=0)
+    _, reward, *_, info = env.step(np.zeros(2))
+    assert reward == pytest.approx(-info["distance"])
+
+
+def distance_reward(inputs: object) -> np.ndarray:
+    return -inputs.distance  # type: ignore[attr-defined, no-any-return]
+
+
+def test_wrench_actions_stay_within_limits() -> None:
+    scenario = {**NAVIGATION, "defaults": {"radius": 0.15, "max_force": 2.0, "max_torque": 0.5}}
+    env = envs.ArenaEnv(scenario, randomize=True, action="wrench")
+    assert np.allclose(env.action_space.high, [2.0, 0.5])
+    env.reset(seed=0)
+    env.step(np.array([2.0, 0.5]))
+    sim = env.world.sim
+    assert sim is not None and sim.force[0] == 2.0 and sim.torque[0] == 0.5
+
+
+def test_bad_arguments_are_named() -> None:
+    with pytest.raises(ValueError, match="unknown agent 'nobody'.*'west'"):
+        envs.ArenaEnv("crossing", agent="nobody")
+    with pytest.raises(ValueError, match="num_envs must be an integer from 1"):
+        envs.ArenaVectorEnv("crossing", 0)
+    with pytest.raises(ValueError, match="action_dt"):
+        envs.ArenaEnv("crossing", action_dt=0.0105, overrides={"dt": 0.01})
+    with pytest.raises(ValueError, match="action 'torque' is not one of speed, wrench"):
+        envs.ArenaEnv("crossing", action="torque")
+    env = envs.ArenaEnv("crossing", overrides=FAST)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        env.step(np.array([np.nan, 0.0]))
+    with pytest.raises(ValueError, match=r"outside the action space: entry \(0,\) = 5.0"):
+        env.step(np.array([5.0, 0.0]))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3))
+
+
+def test_an_agent_that_left_cannot_act() -> None:
+    env = envs.ArenaParallelEnv(NAVIGATION, randomize=True)
+    obs, _ = env.reset(seed=1)
+    while env.agents:
+        obs, *_ = env.step({"robot": steer(obs["robot"])})
+    with pytest.raises(RuntimeError, match="every agent left"):
+        env.step({"robot": np.zeros(2)})
+    crossing = envs.ArenaParallelEnv("crossing", overrides=FAST)
+    crossing.reset(seed=0)
+    with pytest.raises(KeyError, match="unknown agent 'x'"):
+        crossing.step({"x": np.zeros(2)})
+    with pytest.raises(ValueError, match="no action for agent"):
+        crossing.step({"west": np.zeros(2)})
+    crossing.agents.remove("north")  # as if it had left
+    with pytest.raises(ValueError, match="agent 'north' has left"):
+        crossing.step({a: np.zeros(2) for a in crossing.possible_agents})
+
+
+def test_missing_extra_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "gymnasium", None)
+    monkeypatch.delitem(sys.modules, "robotarena.scenarios.envs.single", raising=False)
+    monkeypatch.delattr(envs, "ArenaEnv", raising=False)
+    with pytest.raises(ImportError, match=r"pip install 'robotarena\[rl\]'"):
+        _ = envs.ArenaEnv
