@@ -28,6 +28,42 @@ def parse_robots(text: str) -> list[int]:
     return counts
 
 
+def parse_pairs(text: str | None) -> list[tuple[int, int]] | None:
+    """``"1x1,4x64"`` -> [(1, 1), (4, 64)] (None stays None); UserError unless every entry
+    is AGENTSxWORLDS with integers >= 1."""
+    if text is None:
+        return None
+    pairs = []
+    for part in text.split(","):
+        agents, _, worlds = part.strip().partition("x")
+        try:
+            pair = (int(agents), int(worlds))
+        except ValueError:
+            pair = (0, 0)
+        if min(pair) < 1:
+            raise UserError(f"--env-pairs {text!r}: {part.strip()!r} is not AGENTSxWORLDS; "
+                            "give pairs of integers >= 1 such as 1x1,4x1024")
+        pairs.append(pair)
+    return pairs
+
+
+def _bench_envs(pairs: list[tuple[int, int]] | None, seconds: float, repeats: int,
+                say: Any) -> list[dict[str, Any]]:
+    """``--envs``: print the environments' tables; their rows as plain data."""
+    from robotarena.scenarios.bench.envs import (
+        PAIRS,
+        envs_available,
+        format_envs,
+        run_env_bench,
+    )
+
+    if not envs_available():
+        raise UserError("bench --envs needs gymnasium: pip install 'robotarena[rl]'")
+    rows, layouts = run_env_bench(pairs or PAIRS, seconds=seconds, repeats=repeats, log=say)
+    typer.echo(format_envs(rows, layouts, repeats))
+    return [r.as_json() for r in rows] + [r.as_json() for r in layouts]
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``bench`` command to ``app``."""
 
@@ -54,6 +90,13 @@ def register(app: typer.Typer) -> None:
         controllers: Annotated[bool, typer.Option(
             "--controllers", help="Also compare the built-in controller with a trivial "
                                   "custom one and time the neighbour query.")] = False,
+        envs: Annotated[bool, typer.Option(
+            "--envs", help="Time the learning environments (ArenaVectorEnv): env-steps/s "
+                           "and agent-steps/s for 1x1, 1x1024, 4x1024, 16x256 agents x "
+                           "worlds at dt 0.01 and 0.05 s; needs robotarena[rl].")] = False,
+        env_pairs: Annotated[str | None, typer.Option(
+            help="With --envs: the agents x worlds pairs, e.g. 1x1,4x64 (default: "
+                 "1x1,1x1024,4x1024,16x256).")] = None,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
         lidar scan of every robot (ms); with --controllers, the built-in against a trivial
@@ -64,7 +107,7 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
         if robots is None:
-            counts = [] if commands else list(DEFAULT_ROBOTS)
+            counts = [] if commands or envs else list(DEFAULT_ROBOTS)
         else:
             counts = parse_robots(robots)
         if not seconds > 0:
@@ -100,6 +143,8 @@ def register(app: typer.Typer) -> None:
             for entry, law in zip(found, laws, strict=False):
                 entry["controllers"] = law.as_json()
             entries += found
+        if envs:
+            entries += _bench_envs(parse_pairs(env_pairs), seconds, repeats, say)
         if commands:
             from robotarena.scenarios.bench.commands import format_commands, run_commands
 

@@ -1,0 +1,204 @@
+"""``robotarena bench --envs``: the learning environments' throughput and memory.
+
+For each (agents per world, worlds) pair and each physics dt, an
+:class:`~robotarena.scenarios.envs.ArenaVectorEnv` of :func:`env_scenario` (every robot an
+agent, starts and goals drawn per episode) is stepped with uniform random actions held for
+``action_dt`` s: env-steps per second (one world advancing one action step) and
+agent-steps per second (that times the agents per world), autoresets included.
+``memory_per_world`` is the growth of the process's resident memory while the worlds were
+built and reset, divided by their number (MB).
+
+The ``layout`` rows time the choice behind the vector env: one :class:`Simulation` holding
+every world's robots side by side in one engine space, against one Simulation (one
+space) per world, both on the built-in controller: robot-steps per second of
+``Simulation.step``.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from robotarena.scenarios.loader import scenario_from_dict
+from robotarena.scenarios.run.simulation import Simulation
+
+PAIRS = ((1, 1), (1, 1024), (4, 1024), (16, 256))
+"""(agents per world, worlds) measured by default."""
+DTS = (0.01, 0.05)
+ACTION_DT = 0.1
+SPACING = 1.0
+"""Distance between robots' start places, m (a world is ceil(sqrt(A)) places wide, plus
+one)."""
+LAYOUT_WORLDS = 64
+"""Worlds in the layout comparison."""
+CONTROL = {"angular_speed": {"kp": 0.2, "ki": 0.5, "kd": 0.0, "saturation": 4.0}}
+"""A turn-rate loop stable at dt 0.05 s for the 1 kg, 0.15 m robot."""
+DEFAULTS = {"radius": 0.15, "mass": 1.0, "angular_friction": 0.1, "control": CONTROL}
+"""beta dt / Iz < 1 at dt 0.05 s needs a smaller angular friction than the default."""
+
+
+@dataclass(frozen=True)
+class EnvRow:
+    """One measurement: ``agents`` per world, ``worlds``, ``dt`` s; rates per s (medians)."""
+
+    agents: int
+    worlds: int
+    dt: float
+    env_steps_per_s: float
+    agent_steps_per_s: float
+    memory_per_world_mb: float
+
+    def as_json(self) -> dict[str, Any]:
+        """The row as plain data."""
+        return {"kind": "envs", **asdict(self)}
+
+
+@dataclass(frozen=True)
+class LayoutRow:
+    """Robot-steps per second of one space holding every world vs one space each."""
+
+    agents: int
+    worlds: int
+    dt: float
+    one_space: float
+    space_each: float
+
+    def as_json(self) -> dict[str, Any]:
+        """The row as plain data."""
+        return {"kind": "envs_layout", **asdict(self)}
+
+
+def env_scenario(agents: int, dt: float, worlds_across: int = 1) -> dict[str, Any]:
+    """``agents`` robots on a grid of start places SPACING m apart, goals mirrored across
+    the arena; with ``worlds_across`` > 1, that many copies side by side in one arena."""
+    cols = math.ceil(math.sqrt(agents))
+    side = (cols + 1) * SPACING
+    robots = []
+    for m in range(worlds_across):
+        for a in range(agents):
+            x, y = (a % cols + 1) * SPACING, (a // cols + 1) * SPACING
+            robots.append({"name": f"w{m}r{a}", "start": [x + m * side, y, 0.0],
+                           "path": [[side - x + m * side, side - y]]})
+    return {"name": "bench_envs", "dt": dt, "duration": 10.0, "seed": 0,
+            "arena": {"size": [side * worlds_across, side]}, "defaults": DEFAULTS,
+            "robots": robots, "record": {"rate": 10}}
+
+
+def rss_mb() -> float:
+    """The process's resident memory now, MB (Linux /proc; 0 elsewhere)."""
+    try:
+        with open("/proc/self/statm", encoding="ascii") as f:
+            pages = int(f.read().split()[1])
+    except (OSError, ValueError, IndexError):
+        return 0.0
+    import os
+
+    return pages * os.sysconf("SC_PAGE_SIZE") / 1e6
+
+
+def _rate(step: Callable[[], object], seconds: float) -> tuple[float, int]:
+    calls = 0
+    start = time.perf_counter()
+    while True:
+        step()
+        calls += 1
+        now = time.perf_counter()
+        if now - start >= seconds:
+            return calls / (now - start), calls
+
+
+def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int) -> EnvRow:
+    """Env-steps/s and agent-steps/s of one vector env (median of ``repeats``)."""
+    from robotarena.scenarios.envs import ArenaVectorEnv
+
+    before = rss_mb()
+    env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True)
+    env.reset(seed=0)
+    memory = max(0.0, rss_mb() - before) / worlds
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(8)]
+    k = [0]
+
+    def step() -> None:
+        env.step(actions[k[0] % len(actions)])
+        k[0] += 1
+
+    step()  # warm up
+    rates = [_rate(step, seconds)[0] for _ in range(repeats)]
+    env.close()
+    per_s = statistics.median(rates) * worlds
+    return EnvRow(agents, worlds, dt, per_s, per_s * agents, memory)
+
+
+def bench_layout(agents: int, worlds: int, dt: float, seconds: float,
+                 repeats: int) -> LayoutRow:
+    """Simulation.step of ``worlds`` worlds in one space vs one space each."""
+    one = Simulation(scenario_from_dict(env_scenario(agents, dt, worlds), "<bench>"))
+    each = [Simulation(scenario_from_dict(env_scenario(agents, dt), "<bench>"))
+            for _ in range(worlds)]
+
+    def step_each() -> None:
+        for sim in each:
+            sim.step()
+
+    robots = agents * worlds
+    one_rate = statistics.median(_rate(one.step, seconds)[0] for _ in range(repeats))
+    each_rate = statistics.median(_rate(step_each, seconds)[0] for _ in range(repeats))
+    return LayoutRow(agents, worlds, dt, one_rate * robots, each_rate * robots)
+
+
+def run_env_bench(pairs: Sequence[tuple[int, int]] = PAIRS, dts: Sequence[float] = DTS,
+                  seconds: float = 1.0, repeats: int = 3,
+                  log: Callable[[str], None] | None = None
+                  ) -> tuple[list[EnvRow], list[LayoutRow]]:
+    """Every pair at every dt, then the layout comparison at each pair's agent count."""
+    bench_env(1, 1, dts[0], 0.0, 1)  # the imports and first allocations, not a world's
+    rows: list[EnvRow] = []
+    for dt in dts:
+        for agents, worlds in pairs:
+            if log is not None:
+                log(f"envs: {agents} agents x {worlds} worlds, dt {dt:g} s ...")
+            rows.append(bench_env(agents, worlds, dt, seconds, repeats))
+    layouts = []
+    for agents in sorted({a for a, _ in pairs}):
+        if log is not None:
+            log(f"envs layout: {agents} agents x {LAYOUT_WORLDS} worlds ...")
+        layouts.append(bench_layout(agents, LAYOUT_WORLDS, dts[0], seconds, repeats))
+    return rows, layouts
+
+
+def format_envs(rows: Sequence[EnvRow], layouts: Sequence[LayoutRow], repeats: int) -> str:
+    """The printed tables."""
+    lines = [f"learning environments: ArenaVectorEnv, random actions held {ACTION_DT:g} s, "
+             f"median of {repeats}",
+             f"{'agents':>6} {'worlds':>6} {'dt s':>6} {'env-steps/s':>12} "
+             f"{'agent-steps/s':>14} {'MB/world':>9}"]
+    for r in rows:
+        lines.append(f"{r.agents:>6} {r.worlds:>6} {r.dt:>6g} {r.env_steps_per_s:>12,.0f} "
+                     f"{r.agent_steps_per_s:>14,.0f} {r.memory_per_world_mb:>9.3f}")
+    if layouts:
+        lines.append("")
+        lines.append("layout: Simulation.step robot-steps/s, every world in one engine space "
+                     "vs one space per world (built-in controller)")
+        lines.append(f"{'agents':>6} {'worlds':>6} {'dt s':>6} {'one space':>12} "
+                     f"{'space each':>12} {'ratio':>6}")
+        for lr in layouts:
+            ratio = lr.one_space / lr.space_each if lr.space_each > 0 else float("nan")
+            lines.append(f"{lr.agents:>6} {lr.worlds:>6} {lr.dt:>6g} {lr.one_space:>12,.0f} "
+                         f"{lr.space_each:>12,.0f} {ratio:>6.1f}")
+    return "\n".join(lines)
+
+
+def envs_available() -> bool:
+    """Whether Gymnasium is installed (the vector env needs it)."""
+    try:
+        import gymnasium  # noqa: F401
+    except ImportError:
+        return False
+    return bool(np.__version__)
