@@ -53,6 +53,8 @@ class EnvRow:
     env_steps_per_s: float
     agent_steps_per_s: float
     memory_per_world_mb: float
+    agent_steps_per_cpu_s: float
+    """Per second of the process's processor time: the rate on one free core."""
 
     def as_json(self) -> dict[str, Any]:
         """The row as plain data."""
@@ -102,15 +104,18 @@ def rss_mb() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 1e6
 
 
-def _rate(step: Callable[[], object], seconds: float) -> tuple[float, int]:
+def _rate(step: Callable[[], object], seconds: float) -> tuple[float, float]:
+    """Calls per second of wall time and per second of this process's processor time
+    (about ``seconds`` of wall time, at least one call)."""
     calls = 0
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     while True:
         step()
         calls += 1
         now = time.perf_counter()
         if now - start >= seconds:
-            return calls / (now - start), calls
+            used = max(time.process_time() - cpu, 1e-9)
+            return calls / (now - start), calls / used
 
 
 def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int) -> EnvRow:
@@ -130,10 +135,11 @@ def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int)
         k[0] += 1
 
     step()  # warm up
-    rates = [_rate(step, seconds)[0] for _ in range(repeats)]
+    rates = [_rate(step, seconds) for _ in range(repeats)]
     env.close()
-    per_s = statistics.median(rates) * worlds
-    return EnvRow(agents, worlds, dt, per_s, per_s * agents, memory)
+    per_s = statistics.median(r[0] for r in rates) * worlds
+    per_cpu_s = statistics.median(r[1] for r in rates) * worlds
+    return EnvRow(agents, worlds, dt, per_s, per_s * agents, memory, per_cpu_s * agents)
 
 
 def bench_layout(agents: int, worlds: int, dt: float, seconds: float,
@@ -178,10 +184,11 @@ def format_envs(rows: Sequence[EnvRow], layouts: Sequence[LayoutRow], repeats: i
     lines = [f"learning environments: ArenaVectorEnv, random actions held {ACTION_DT:g} s, "
              f"median of {repeats}",
              f"{'agents':>6} {'worlds':>6} {'dt s':>6} {'env-steps/s':>12} "
-             f"{'agent-steps/s':>14} {'MB/world':>9}"]
+             f"{'agent-steps/s':>14} {'per CPU s':>10} {'MB/world':>9}"]
     for r in rows:
         lines.append(f"{r.agents:>6} {r.worlds:>6} {r.dt:>6g} {r.env_steps_per_s:>12,.0f} "
-                     f"{r.agent_steps_per_s:>14,.0f} {r.memory_per_world_mb:>9.3f}")
+                     f"{r.agent_steps_per_s:>14,.0f} {r.agent_steps_per_cpu_s:>10,.0f} "
+                     f"{r.memory_per_world_mb:>9.3f}")
     if layouts:
         lines.append("")
         lines.append("layout: Simulation.step robot-steps/s, every world in one engine space "
