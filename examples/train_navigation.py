@@ -6,8 +6,8 @@ a goal drawn per episode; success is the robot's centre within 0.05 m of the goa
 goal in the robot's frame, m, and its v, w), 10 parameters. Each generation the
 cross-entropy method draws ``population`` parameter vectors from a Gaussian, runs each on
 the same ``episodes`` episodes (all candidates' episodes are worlds of one vector env,
-stepped as one batch), and refits the Gaussian to the best quarter (plus a decaying noise); the mean policy's success rate on held-out
-episodes is the learning curve.
+stepped as one batch), and refits the Gaussian to the best quarter (plus a decaying
+noise); the mean policy's success rate on held-out episodes is the learning curve.
 
     python examples/train_navigation.py --out docs/learning_curve.png
 """
@@ -77,8 +77,8 @@ def train(generations: int = 12, population: int = 16, episodes: int = 4, eval_e
     high = train_env.single_action_space.high.astype(np.float64)
     history = History()
     start = time.process_time()
-    random_returns, random_success = rollout(eval_env, lambda o: rng.uniform(-high, high, (len(o), ACT)),
-                                EVAL_SEED)
+    random_returns, random_success = rollout(
+        eval_env, lambda o: rng.uniform(-high, high, (len(o), ACT)), EVAL_SEED)
     history.random_success = float(random_success.mean())
     history.random_return = float(random_returns.mean())
     if log is not None:
