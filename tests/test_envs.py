@@ -217,3 +217,29 @@ def test_missing_extra_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delattr(envs, "ArenaEnv", raising=False)
     with pytest.raises(ImportError, match=r"pip install 'robotarena\[rl\]'"):
         _ = envs.ArenaEnv
+
+
+def test_a_goal_task_gives_the_goal_and_its_tolerance() -> None:
+    scenario = {**NAVIGATION, "robots": [{"name": "robot", "start": [1.0, 1.0, 0.0],
+                                          "task": {"kind": "goal", "goal": [3.0, 1.5],
+                                                   "tolerance": 0.3}}]}
+    env = envs.ArenaEnv(scenario)
+    assert env.prepared.tolerances.tolist() == [0.3]
+    obs, info = env.reset(seed=0)
+    assert info["goal"].tolist() == [3.0, 1.5]
+    term = False
+    while not term:
+        obs, _, term, trunc, info = env.step(steer(obs))
+        assert not trunc
+    sim = env.world.sim
+    assert sim is not None and info["is_success"]
+    assert 0.05 < sim.metrics.completion_time[0] < 10.0
+    assert envs.ArenaEnv(scenario, tolerance=0.1).prepared.tolerances.tolist() == [0.1]
+    maze = envs.ArenaEnv("maze", overrides={"dt": 0.01})
+    task = maze.prepared.base.robots_resolved()[0].task
+    assert maze.prepared.goals[0].tolist() == list(task.goal)
+    free = {**scenario, "robots": [{"name": "robot", "start": [1.0, 1.0, 0.0],
+                                    "task": {"kind": "free"}}]}
+    with pytest.raises(ValueError, match="agent 'robot' has no goal"):
+        envs.ArenaEnv(free)
+    assert envs.ArenaEnv(free, randomize=True).reset(seed=0)[0].shape == (4,)

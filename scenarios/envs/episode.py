@@ -10,7 +10,6 @@ contacts begun and the path follower's statuses.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -220,8 +219,3 @@ class World:
                 "pose": np.stack([w.x[a], w.y[a], w.theta[a]], axis=1),
                 "collisions": self.collisions.copy(),
                 "is_success": (sim.status[a] == Path2D.COMPLETED)}
-
-    def episode_seconds(self) -> float:
-        """The scenario's duration, s."""
-        return float(self.prepared.base.duration) if math.isfinite(
-            float(self.prepared.base.duration)) else 0.0

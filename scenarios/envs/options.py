@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.envs.episode import World
-from robotarena.scenarios.envs.prepare import DEFAULT_TOLERANCE, Prepared
+from robotarena.scenarios.envs.prepare import Prepared
 from robotarena.scenarios.envs.reward import RewardFunction, load_reward
 
 RENDER_MODES = ("rgb_array",)
@@ -19,8 +19,9 @@ class EnvOptions:
     """What ``ArenaEnv``, ``ArenaParallelEnv`` and ``ArenaVectorEnv`` share.
 
     ``action_dt`` s per action (a whole number of control periods); ``action`` ``speed``
-    or ``wrench``; ``randomize`` draws starts and goals per episode; ``tolerance`` m;
-    ``neighbours`` k in the observation; ``reward`` ``module:function`` or a callable
+    or ``wrench``; ``randomize`` draws starts and goals per episode; ``tolerance`` m
+    (None: the goal task's, else 0.05); ``neighbours`` k in the observation; ``reward``
+    ``module:function`` or a callable
     (None: the default); ``terminate_on_collision`` / ``terminate_on_stall``;
     ``record_to`` a directory for the episodes' run directories; ``overrides`` applied
     to the scenario (``{"dt": 0.01}``); ``render_mode`` None or ``rgb_array``.
@@ -29,7 +30,7 @@ class EnvOptions:
     action_dt: float = 0.1
     action: str = "speed"
     randomize: bool = False
-    tolerance: float = DEFAULT_TOLERANCE
+    tolerance: float | None = None
     neighbours: int | None = None
     reward: str | RewardFunction | None = None
     terminate_on_collision: bool = False

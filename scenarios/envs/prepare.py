@@ -5,13 +5,14 @@
 
 - ``control: {mode: custom, controller: robotarena-agent}``: one controller group drives
   every agent and returns the actions set from outside (:mod:`.slot`);
-- ``path: [goal]``: the agent's goal is the final waypoint of its path (or, with
-  ``randomize``, a point drawn per episode), and ``motion.threshold`` is the goal
-  tolerance, so the path follower marks the agent ``completed`` exactly when the
-  environment counts a success (the robot's centre within ``tolerance`` m of the goal at
-  a control period);
-- ``stall_timeout``: the episode's duration plus one second unless stalls terminate
-  (``terminate_on_stall``), so a slow policy is never frozen by the stall detector.
+- ``task: {kind: goal, goal: G, tolerance: T, plan: none}``, ``path: [G]``: the agent's goal
+  G is its goal task's goal, else the final waypoint of its path (with ``randomize``, a
+  point drawn per episode); T is the task's tolerance unless ``tolerance`` is given. The
+  run's completion rule then marks the agent ``completed`` exactly when the environment
+  counts a success (the robot's centre within T m of G at a control period); a task's
+  ``success`` function, if any, still completes it too;
+- ``task.stall: null`` unless stalls terminate (``terminate_on_stall``), so a slow policy
+  is never frozen by the stall detector.
 
 Every episode is then a scenario of its own (:meth:`Prepared.episode`: new starts and
 goals when randomized, the seed drawn from the environment's RNG), validated like a file
@@ -92,6 +93,29 @@ def pick_agents(names: Sequence[str], agents: Sequence[str | int] | None) -> lis
     return sorted(picked)
 
 
+def task_goal(robot: Any) -> tuple[tuple[float, float] | None, float]:
+    """A resolved robot's goal (m; None when it has none) and goal tolerance (m): its goal
+    task's, else its path's last waypoint with the default tolerance."""
+    task = getattr(robot, "task", None)
+    if task is not None and task.kind == "goal" and task.goal is not None:
+        return (float(task.goal[0]), float(task.goal[1])), float(task.tolerance)
+    if task is not None and task.kind == "free":
+        return None, DEFAULT_TOLERANCE
+    if robot.path:
+        last = robot.path[-1]
+        return (float(last[0]), float(last[1])), DEFAULT_TOLERANCE
+    return None, DEFAULT_TOLERANCE
+
+
+def set_goal(entry: dict[str, Any], task: dict[str, Any], goal: Any) -> None:
+    """Make a robot entry's task the goal ``goal`` (x, y) m, reached straight (its path
+    that one point)."""
+    point = [float(goal[0]), float(goal[1])]
+    task["goal"] = point
+    entry["task"] = task
+    entry["path"] = [point]
+
+
 class Prepared:
     """A scenario with its agents rewritten (see the module docstring).
 
@@ -105,18 +129,18 @@ class Prepared:
 
     def __init__(self, scenario: str | Path | Mapping[str, Any] | Scenario,
                  agents: Sequence[str | int] | str | int | None, *, action_dt: float,
-                 action: str, randomize: bool, tolerance: float,
+                 action: str, randomize: bool, tolerance: float | None,
                  terminate_on_stall: bool, overrides: Mapping[str, Any] | None = None
                  ) -> None:
         if action not in ACTIONS:
             raise ValueError(f"action {action!r} is not one of {', '.join(ACTIONS)}")
-        if not (isinstance(tolerance, int | float) and math.isfinite(tolerance)
-                and tolerance > 0):
+        if tolerance is not None and not (isinstance(tolerance, int | float)
+                                          and math.isfinite(tolerance) and tolerance > 0):
             raise ValueError(f"tolerance must be a positive number of m, got {tolerance!r}")
         self.base = load_any(scenario, overrides)
         self.action = action
         self.randomize = bool(randomize)
-        self.tolerance = float(tolerance)
+        self.tolerance = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
         self.terminate_on_stall = bool(terminate_on_stall)
         robots = self.base.robots_resolved()
         self.names = [r.name for r in robots]
@@ -127,13 +151,16 @@ class Prepared:
         self.steps_per_action = self._steps(action_dt)
         self.action_dt = self.steps_per_action * float(self.base.dt)
         self.goals = np.zeros((len(self.agents), 2))
+        self.tolerances = np.zeros(len(self.agents))
         for k, i in enumerate(self.agents):
-            path = robots[i].path
-            if path:
-                self.goals[k] = path[-1]
+            goal, task_tolerance = task_goal(robots[i])
+            self.tolerances[k] = task_tolerance if tolerance is None else self.tolerance
+            if goal is not None:
+                self.goals[k] = goal
             elif not self.randomize:
-                raise ValueError(f"agent {self.names[i]!r} has no path, so no goal; give it "
-                                 "a path or use randomize=True")
+                raise ValueError(f"agent {self.names[i]!r} has no goal (a free task or no "
+                                 "path); give it a goal task or a path, or use "
+                                 "randomize=True")
         self.low, self.high = self._bounds(robots)
         self.obstacles = [obstacle_from_dict(o.model_dump()) for o in self.base.arena.obstacles]
         self.size = (float(self.base.arena.size[0]), float(self.base.arena.size[1]))
@@ -168,17 +195,17 @@ class Prepared:
         return -high, high
 
     def _rewritten(self, data: dict[str, Any]) -> dict[str, Any]:
-        stall = float(self.base.duration) + 1.0
         for k, i in enumerate(self.agents):
             entry = data["robots"][i]
             control = entry["control"]
             control["mode"] = "custom"
             control["controller"] = AGENT_CONTROLLER
             control["params"] = {}
-            control["motion"]["threshold"] = self.tolerance
+            task = dict(entry.get("task") or {})
+            task.update(kind="goal", tolerance=float(self.tolerances[k]), plan="none")
             if not self.terminate_on_stall:
-                control["stall_timeout"] = max(float(control["stall_timeout"]), stall)
-            entry["path"] = [[float(v) for v in self.goals[k]]]
+                task["stall"] = None
+            set_goal(entry, task, self.goals[k])
         return data
 
     def _validated(self, data: dict[str, Any]) -> Scenario:
@@ -200,5 +227,5 @@ class Prepared:
             for k, i in enumerate(self.agents):
                 entry = data["robots"][i]
                 entry["start"] = [float(v) for v in starts[k]]
-                entry["path"] = [[float(v) for v in goals[k]]]
+                set_goal(entry, entry["task"], goals[k])
         return self._validated(data), goals
