@@ -5,8 +5,10 @@ For each (agents per world, worlds) pair and each physics dt, an
 agent, starts and goals drawn per episode) is stepped with uniform random actions held for
 ``action_dt`` s: env-steps per second (one world advancing one action step) and
 agent-steps per second (that times the agents per world), autoresets included.
-``memory_per_world`` is the growth of the process's resident memory while the worlds were
-built and reset, divided by their number (MB).
+``memory_per_world`` is the growth of a fresh process's resident memory while up to
+MEMORY_WORLDS worlds are built and reset, divided by their number (MB): measured in a
+child process, because memory freed by earlier measurements is reused without growing
+this one's.
 
 The ``layout`` rows time the choice behind the vector env: one :class:`Simulation` holding
 every world's robots side by side in one engine space, against one Simulation (one
@@ -35,6 +37,7 @@ ACTION_DT = 0.1
 SPACING = 1.0
 """Distance between robots' start places, m (a world is ceil(sqrt(A)) places wide, plus
 one)."""
+MEMORY_WORLDS = 256
 LAYOUT_WORLDS = 64
 """Worlds in the layout comparison."""
 CONTROL = {"angular_speed": {"kp": 0.2, "ki": 0.5, "kd": 0.0, "saturation": 4.0}}
@@ -104,6 +107,28 @@ def rss_mb() -> float:
     return pages * os.sysconf("SC_PAGE_SIZE") / 1e6
 
 
+def memory_per_world(agents: int, worlds: int, dt: float) -> float:
+    """MB of resident memory per world of a vector env built and reset in a fresh process
+    (0 where /proc is missing or the child fails)."""
+    import subprocess
+    import sys
+
+    code = ("from robotarena.scenarios.bench.envs import rss_mb, env_scenario, ACTION_DT\n"
+            "from robotarena.scenarios.envs import ArenaVectorEnv\n"
+            f"ArenaVectorEnv(env_scenario({agents}, {dt!r}), 1, randomize=True).reset(seed=0)\n"
+            "before = rss_mb()\n"
+            f"env = ArenaVectorEnv(env_scenario({agents}, {dt!r}), {worlds}, "
+            "action_dt=ACTION_DT, randomize=True)\n"
+            "env.reset(seed=0)\n"
+            "print(rss_mb() - before)\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=False)
+    try:
+        return max(0.0, float(done.stdout.strip().splitlines()[-1])) / worlds
+    except (ValueError, IndexError):
+        return 0.0
+
+
 def _rate(step: Callable[[], object], seconds: float) -> tuple[float, float]:
     """Calls per second of wall time and per second of this process's processor time
     (about ``seconds`` of wall time, at least one call)."""
@@ -122,10 +147,9 @@ def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int)
     """Env-steps/s and agent-steps/s of one vector env (median of ``repeats``)."""
     from robotarena.scenarios.envs import ArenaVectorEnv
 
-    before = rss_mb()
     env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True)
     env.reset(seed=0)
-    memory = max(0.0, rss_mb() - before) / worlds
+    memory = memory_per_world(agents, min(worlds, MEMORY_WORLDS), dt)
     env.action_space.seed(0)
     actions = [env.action_space.sample() for _ in range(8)]
     k = [0]
