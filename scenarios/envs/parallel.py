@@ -13,12 +13,16 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from pettingzoo import ParallelEnv
 
 from robotarena.scenarios.envs.episode import check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
-from robotarena.scenarios.envs.spaces import action_box, need, observation_box
+from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, need, observation_box
+
+try:
+    from pettingzoo import ParallelEnv
+except ImportError as exc:  # the rl extra
+    raise ImportError(f"{__name__} needs the rl extra: {EXTRA_HINT}") from exc
 
 
 class ArenaParallelEnv(ParallelEnv):

@@ -16,13 +16,17 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import gymnasium
 import numpy as np
 
 from robotarena.scenarios.envs.episode import check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
-from robotarena.scenarios.envs.spaces import action_box, observation_box
+from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
+
+try:
+    import gymnasium
+except ImportError as exc:  # the rl extra
+    raise ImportError(f"{__name__} needs the rl extra: {EXTRA_HINT}") from exc
 
 
 class ArenaEnv(gymnasium.Env):

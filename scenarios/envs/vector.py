@@ -13,7 +13,8 @@ Shapes (M = ``num_envs``, A = agents per world, D = one agent's observation size
 Autoreset (``metadata["autoreset_mode"]`` NEXT_STEP): the ``step`` after a world's episode
 ended resets that world (its action is ignored) and returns its first observation with
 reward 0 and both flags False. ``reset(seed=s)`` seeds world m with ``s + m``, so world m
-replays ``ArenaEnv(...).reset(seed=s + m)`` bit for bit.
+replays the single env (``ArenaEnv``, or ``ArenaParallelEnv`` with several agents) reset
+with ``seed=s + m`` bit for bit.
 
 Each world is its own Simulation (its own engine space): measured against one space
 holding every world side by side, see docs/LEARNING.md for the numbers and the choice.
@@ -24,13 +25,17 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from gymnasium.utils import seeding
-from gymnasium.vector import AutoresetMode, VectorEnv
 
 from robotarena.scenarios.envs.episode import World, check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
-from robotarena.scenarios.envs.spaces import action_box, observation_box
+from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
+
+try:
+    from gymnasium.utils import seeding
+    from gymnasium.vector import AutoresetMode, VectorEnv
+except ImportError as exc:  # the rl extra
+    raise ImportError(f"{__name__} needs the rl extra: {EXTRA_HINT}") from exc
 
 MAX_ENVS = 1 << 20
 
