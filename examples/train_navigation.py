@@ -68,7 +68,7 @@ class History:
     """Processor time used so far, s (one core's work, whatever else the machine runs)."""
 
 
-def train(generations: int = 12, population: int = 16, episodes: int = 4, eval_episodes: int = 32,
+def train(generations: int = 10, population: int = 16, episodes: int = 6, eval_episodes: int = 32,
           seed: int = 0, log: Callable[[str], None] | None = print) -> tuple[np.ndarray, History]:
     """Cross-entropy method; returns the final mean parameters and the history."""
     rng = np.random.default_rng(seed)
@@ -131,9 +131,9 @@ def plot(history: History, out: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--generations", type=int, default=12)
+    parser.add_argument("--generations", type=int, default=10)
     parser.add_argument("--population", type=int, default=16)
-    parser.add_argument("--episodes", type=int, default=4, help="episodes per candidate")
+    parser.add_argument("--episodes", type=int, default=6, help="episodes per candidate")
     parser.add_argument("--eval-episodes", type=int, default=32)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=None, help="learning curve PNG")

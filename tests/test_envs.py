@@ -106,6 +106,23 @@ def test_recorded_episode_replays_through_run_identically(tmp_path: Path) -> Non
     assert frame.ndim == 3 and frame.shape[2] == 3
 
 
+def test_an_episode_of_agents_among_controlled_robots_replays(tmp_path: Path) -> None:
+    """Two agents of warehouse_lidar (whose defaults give every robot a controller with
+    params), the four others on their lidar controller: the replay is bitwise the episode."""
+    env = envs.ArenaParallelEnv("warehouse_lidar", agents=[0, 3],
+                                overrides={"dt": 0.01, "duration": 1.5},
+                                record_to=tmp_path / "rec")
+    env.reset(seed=3)
+    rng = np.random.default_rng(0)
+    while env.agents:
+        env.step({a: rng.uniform(-0.5, 0.5, 2) for a in env.agents})
+    episode = tmp_path / "rec" / "episode_000000"
+    replay = run_scenario(load_scenario(episode / "scenario.yaml"), tmp_path / "replay")
+    a, b = read_run(episode).trajectory(), read_run(replay.run_dir).trajectory()
+    rows = a["t"].shape[0]
+    assert rows > 10 and all(np.array_equal(a[c], b[c][:rows]) for c in a)
+
+
 def test_navigation_reaches_goal_terminates_with_bonus() -> None:
     env = envs.ArenaEnv(NAVIGATION, randomize=True)
     obs, info = env.reset(seed=1)

@@ -43,6 +43,9 @@ def replay_scenario(scenario: Any, agents: list[int], kind: str, every: int,
     data = copy.deepcopy(scenario.resolved_dict())
     names = [data["robots"][i]["name"] for i in agents]
     params = replay_params(kind, every, names, actions)
+    # every robot of resolved data carries its whole control; the defaults' params would
+    # otherwise merge key by key into the agents' (a non-empty mapping merges)
+    data["defaults"].setdefault("control", {})["params"] = {}
     for i in agents:
         control = data["robots"][i]["control"]
         control["controller"] = REPLAY_CONTROLLER
