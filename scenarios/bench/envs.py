@@ -5,8 +5,8 @@ For each (agents per world, worlds) pair and each physics dt, an
 agent, starts and goals drawn per episode) is stepped with uniform random actions held for
 ``action_dt`` s: env-steps per second (one world advancing one action step) and
 agent-steps per second (that times the agents per world), autoresets included.
-``memory_per_world`` is the growth of a fresh process's resident memory while up to
-MEMORY_WORLDS worlds are built and reset, divided by their number (MB): measured in a
+``memory_per_world`` is the growth of a fresh process's resident memory while MEMORY_MIN
+to MEMORY_WORLDS worlds are built and reset, divided by their number (MB): measured in a
 child process, because memory freed by earlier measurements is reused without growing
 this one's.
 
@@ -38,6 +38,9 @@ SPACING = 1.0
 """Distance between robots' start places, m (a world is ceil(sqrt(A)) places wide, plus
 one)."""
 MEMORY_WORLDS = 256
+MEMORY_MIN = 64
+"""Memory is measured over MEMORY_MIN to MEMORY_WORLDS worlds (a few are below the
+resident memory's page granularity)."""
 LAYOUT_WORLDS = 64
 """Worlds in the layout comparison."""
 CONTROL = {"angular_speed": {"kp": 0.2, "ki": 0.5, "kd": 0.0, "saturation": 4.0}}
@@ -149,7 +152,7 @@ def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int)
 
     env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True)
     env.reset(seed=0)
-    memory = memory_per_world(agents, min(worlds, MEMORY_WORLDS), dt)
+    memory = memory_per_world(agents, min(max(worlds, MEMORY_MIN), MEMORY_WORLDS), dt)
     env.action_space.seed(0)
     actions = [env.action_space.sample() for _ in range(8)]
     k = [0]
