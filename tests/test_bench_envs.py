@@ -24,7 +24,7 @@ def test_bench_envs_prints_both_tables_and_writes_json(
     assert [(r["agents"], r["worlds"], r["dt"]) for r in envs] == [
         (1, 1, 0.01), (2, 3, 0.01), (1, 1, 0.05), (2, 3, 0.05)]
     for r in envs:
-        assert r["env_steps_per_s"] > 0
+        assert r["env_steps_per_s"] > 0 and r["memory_per_world_mb"] > 0
         assert r["agent_steps_per_s"] == pytest.approx(r["env_steps_per_s"] * r["agents"])
     layouts = [r for r in rows if r["kind"] == "envs_layout"]
     assert [r["agents"] for r in layouts] == [1, 2]

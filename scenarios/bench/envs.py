@@ -146,13 +146,16 @@ def _rate(step: Callable[[], object], seconds: float) -> tuple[float, float]:
             return calls / (now - start), calls / used
 
 
-def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int) -> EnvRow:
-    """Env-steps/s and agent-steps/s of one vector env (median of ``repeats``)."""
+def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int,
+              memory: bool = True) -> EnvRow:
+    """Env-steps/s and agent-steps/s of one vector env (median of ``repeats``); with
+    ``memory``, the memory per world too (else 0)."""
     from robotarena.scenarios.envs import ArenaVectorEnv
 
     env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True)
     env.reset(seed=0)
-    memory = memory_per_world(agents, min(max(worlds, MEMORY_MIN), MEMORY_WORLDS), dt)
+    mb = memory_per_world(agents, min(max(worlds, MEMORY_MIN), MEMORY_WORLDS), dt) if (
+        memory) else 0.0
     env.action_space.seed(0)
     actions = [env.action_space.sample() for _ in range(8)]
     k = [0]
@@ -166,7 +169,7 @@ def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int)
     env.close()
     per_s = statistics.median(r[0] for r in rates) * worlds
     per_cpu_s = statistics.median(r[1] for r in rates) * worlds
-    return EnvRow(agents, worlds, dt, per_s, per_s * agents, memory, per_cpu_s * agents)
+    return EnvRow(agents, worlds, dt, per_s, per_s * agents, mb, per_cpu_s * agents)
 
 
 def bench_layout(agents: int, worlds: int, dt: float, seconds: float,
@@ -191,7 +194,7 @@ def run_env_bench(pairs: Sequence[tuple[int, int]] = PAIRS, dts: Sequence[float]
                   log: Callable[[str], None] | None = None
                   ) -> tuple[list[EnvRow], list[LayoutRow]]:
     """Every pair at every dt, then the layout comparison at each pair's agent count."""
-    bench_env(1, 1, dts[0], 0.0, 1)  # the imports and first allocations, not a world's
+    bench_env(1, 1, dts[0], 0.0, 1, memory=False)  # imports and first allocations
     rows: list[EnvRow] = []
     for dt in dts:
         for agents, worlds in pairs:
