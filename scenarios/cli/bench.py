@@ -93,7 +93,7 @@ def register(app: typer.Typer) -> None:
         envs: Annotated[bool, typer.Option(
             "--envs", help="Time the learning environments (ArenaVectorEnv): env-steps/s "
                            "and agent-steps/s for 1x1, 1x1024, 4x1024, 16x256 agents x "
-                           "worlds at dt 0.01 and 0.05 s; needs robotarena[rl].")] = False,
+                           "worlds at dt 0.01 and 0.05 s; needs the rl extra.")] = False,
         env_pairs: Annotated[str | None, typer.Option(
             help="With --envs: the agents x worlds pairs, e.g. 1x1,4x64 (default: "
                  "1x1,1x1024,4x1024,16x256).")] = None,
