@@ -47,6 +47,15 @@ def parse_pairs(text: str | None) -> list[tuple[int, int]] | None:
     return pairs
 
 
+def _write_json(json_out: Path, entries: list[dict[str, Any]]) -> None:
+    """``--json``: the rows as a JSON list."""
+    try:
+        json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
+    typer.echo(f"wrote {json_out}", err=True)
+
+
 def _bench_envs(pairs: list[tuple[int, int]] | None, seconds: float, repeats: int,
                 say: Any) -> list[dict[str, Any]]:
     """``--envs``: print the environments' tables; their rows as plain data."""
@@ -90,13 +99,10 @@ def register(app: typer.Typer) -> None:
         controllers: Annotated[bool, typer.Option(
             "--controllers", help="Also compare the built-in controller with a trivial "
                                   "custom one and time the neighbour query.")] = False,
-        envs: Annotated[bool, typer.Option(
-            "--envs", help="Time the learning environments (ArenaVectorEnv): env-steps/s "
-                           "and agent-steps/s for 1x1, 1x1024, 4x1024, 16x256 agents x "
-                           "worlds at dt 0.01 and 0.05 s; needs the rl extra.")] = False,
-        env_pairs: Annotated[str | None, typer.Option(
-            help="With --envs: the agents x worlds pairs, e.g. 1x1,4x64 (default: "
-                 "1x1,1x1024,4x1024,16x256).")] = None,
+        envs: Annotated[bool, typer.Option("--envs", help="Time the learning environments "
+                    "(env-steps/s, agent-steps/s); needs the rl extra.")] = False,
+        env_pairs: Annotated[str | None, typer.Option(help="With --envs: the agents x "
+                             "worlds pairs, e.g. 1x1,4x64.")] = None,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
         lidar scan of every robot (ms); with --controllers, the built-in against a trivial
@@ -106,10 +112,8 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.bench.stages import format_stages
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
-        if robots is None:
-            counts = [] if commands or envs else list(DEFAULT_ROBOTS)
-        else:
-            counts = parse_robots(robots)
+        default = [] if commands or envs else list(DEFAULT_ROBOTS)
+        counts = default if robots is None else parse_robots(robots)
         if not seconds > 0:
             raise UserError(f"--seconds must be > 0, got {seconds!r}")
         if repeats < 1:
@@ -152,8 +156,4 @@ def register(app: typer.Typer) -> None:
             typer.echo(format_commands(timed, repeats))
             entries += [r.as_json() for r in timed]
         if json_out is not None:
-            try:
-                json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
-            except OSError as exc:
-                raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
-            typer.echo(f"wrote {json_out}", err=True)
+            _write_json(json_out, entries)
