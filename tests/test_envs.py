@@ -106,6 +106,33 @@ def test_recorded_episode_replays_through_run_identically(tmp_path: Path) -> Non
     assert frame.ndim == 3 and frame.shape[2] == 3
 
 
+def test_the_run_command_replays_a_recorded_episode(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    env = envs.ArenaEnv(NAVIGATION, randomize=True, record_to=tmp_path / "rec")
+    obs, _ = env.reset(seed=2)
+    done = False
+    while not done:
+        obs, _, term, trunc, _ = env.step(steer(obs))
+        done = term or trunc
+    episode = tmp_path / "rec" / "episode_000000"
+    code, _, err = run_cli(["run", str(episode / "scenario.yaml"), "--out",
+                            str(tmp_path / "again"), "--no-progress"], monkeypatch, capsys)
+    assert code == 0, err
+    a, b = read_run(episode), read_run(tmp_path / "again")
+    first, second = a.summary["robots"]["robot"], b.summary["robots"]["robot"]
+    assert first["status"] == second["status"] == "completed"
+    assert first["completion_time"] == second["completion_time"] > 0
+    # the run stops at the step its robot completes, the episode at the end of that action:
+    # every row before those two last ones is the same
+    ta, tb = a.trajectory(), b.trajectory()
+    rows = ta["t"].shape[0] - 1
+    assert rows > 10 and tb["t"][-1] <= ta["t"][-1]
+    assert all(np.array_equal(v[:rows], tb[k][:rows]) for k, v in ta.items())
+
+
 def test_an_episode_of_agents_among_controlled_robots_replays(tmp_path: Path) -> None:
     """Two agents of warehouse_lidar (whose defaults give every robot a controller with
     params), the four others on their lidar controller: the replay is bitwise the episode."""
