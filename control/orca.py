@@ -65,128 +65,172 @@ def orca_lines(velocity: FloatArray, rel_position: FloatArray, other_velocity: F
         the left of the line through ``point`` along the unit ``direction``,
         ``det(direction, point - u) <= 0`` (RVO2's convention).
     """
-    p = rel_position
-    rv = velocity[:, None, :] - other_velocity
-    dist2 = _dot(p, p)
-    r = combined_radius
+    qx, qy, dx, dy = _lines_xy(velocity[:, 0:1], velocity[:, 1:2], rel_position[..., 0],
+                               rel_position[..., 1], other_velocity[..., 0],
+                               other_velocity[..., 1], combined_radius, time_horizon, dt)
+    return np.stack((qx, qy), axis=-1), np.stack((dx, dy), axis=-1)
+
+
+def _lines_xy(vx: FloatArray, vy: FloatArray, px: FloatArray, py: FloatArray,
+              ox: FloatArray, oy: FloatArray, r: FloatArray, time_horizon: float, dt: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`orca_lines` on components: own velocity (N, 1), the neighbours' relative
+    positions and velocities (N, k); returns the points' and directions' x and y."""
+    rx, ry = vx - ox, vy - oy  # relative velocity
+    dist2 = px * px + py * py
     r2 = r * r
     inv_tau = 1.0 / time_horizon
     with np.errstate(divide="ignore", invalid="ignore"):
-        w = rv - inv_tau * p
-        w_len2 = _dot(w, w)
-        dot1 = _dot(w, p)
+        wx, wy = rx - inv_tau * px, ry - inv_tau * py
+        w_len2 = wx * wx + wy * wy
+        dot1 = wx * px + wy * py
         cutoff = (dot1 < 0.0) & (dot1 * dot1 > r2 * w_len2)
         w_len = np.sqrt(w_len2)
-        unit_w = w / np.where(w_len > 0.0, w_len, 1.0)[..., None]
-        cut_dir = np.stack((unit_w[..., 1], -unit_w[..., 0]), axis=-1)
-        cut_u = ((r * inv_tau - w_len)[..., None]) * unit_w
+        inv_w = 1.0 / np.where(w_len > 0.0, w_len, 1.0)
+        uwx, uwy = wx * inv_w, wy * inv_w
+        cut = r * inv_tau - w_len
         leg = np.sqrt(np.maximum(dist2 - r2, 0.0))
-        px, py = p[..., 0], p[..., 1]
-        left = _det(p, w) > 0.0
+        side = np.where(px * wy - py * wx > 0.0, 1.0, -1.0)  # the left leg, or the right
         inv_d2 = 1.0 / np.where(dist2 > 0.0, dist2, 1.0)
-        left_dir = np.stack((px * leg - py * r, px * r + py * leg), axis=-1)
-        right_dir = -np.stack((px * leg + py * r, -px * r + py * leg), axis=-1)
-        leg_dir = np.where(left[..., None], left_dir, right_dir) * inv_d2[..., None]
-        leg_u = _dot(rv, leg_dir)[..., None] * leg_dir - rv
+        lx, ly = (side * px * leg - py * r) * inv_d2, (px * r + side * py * leg) * inv_d2
+        along = rx * lx + ry * ly
         # already overlapping: the cut-off disc of one control period
         inv_dt = 1.0 / dt
-        wc = rv - inv_dt * p
-        wc_len = np.sqrt(_dot(wc, wc))
-        unit_c = wc / np.where(wc_len > 0.0, wc_len, 1.0)[..., None]
-        col_dir = np.stack((unit_c[..., 1], -unit_c[..., 0]), axis=-1)
-        col_u = ((r * inv_dt - wc_len)[..., None]) * unit_c
-    apart = (dist2 > r2)[..., None]
-    direction = np.where(apart, np.where(cutoff[..., None], cut_dir, leg_dir), col_dir)
-    u = np.where(apart, np.where(cutoff[..., None], cut_u, leg_u), col_u)
-    return velocity[:, None, :] + 0.5 * u, direction
+        cx, cy = rx - inv_dt * px, ry - inv_dt * py
+        c_len = np.sqrt(cx * cx + cy * cy)
+        inv_c = 1.0 / np.where(c_len > 0.0, c_len, 1.0)
+        ucx, ucy = cx * inv_c, cy * inv_c
+        col = r * inv_dt - c_len
+    apart = dist2 > r2
+    on_cut = apart & cutoff
+    on_leg = apart & ~cutoff
+    dx = np.where(on_leg, lx, np.where(on_cut, uwy, ucy))
+    dy = np.where(on_leg, ly, np.where(on_cut, -uwx, -ucx))
+    ux = np.where(on_leg, along * lx - rx, np.where(on_cut, cut * uwx, col * ucx))
+    uy = np.where(on_leg, along * ly - ry, np.where(on_cut, cut * uwy, col * ucy))
+    return vx + 0.5 * ux, vy + 0.5 * uy, dx, dy
 
 
-def _program_on_line(point: FloatArray, direction: FloatArray, valid: BoolArray, line: int,
-                     radius: FloatArray, optimum: FloatArray, along: bool
-                     ) -> tuple[BoolArray, FloatArray]:
-    """RVO2's ``linearProgram1`` for rows (n,): the best point on line ``line`` inside the
-    speed disc and every earlier valid half-plane; ``along``: the farthest point in the
-    direction ``optimum`` instead of the nearest to it. Returns (feasible, result)."""
-    p, d = point[:, line], direction[:, line]
-    dot = _dot(p, d)
-    disc = dot * dot + radius * radius - _dot(p, p)
+def _line_optima(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+                 valid: BoolArray, radius: FloatArray, ox: FloatArray, oy: FloatArray,
+                 along: bool) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """RVO2's ``linearProgram1`` for every line of every row at once, (n, L) each: the best
+    point on line i inside the speed disc and every earlier valid half-plane (nearest the
+    optimum ``(ox, oy)`` (n,), or with ``along`` the farthest in its direction); it does not
+    depend on the program's current result, so one table serves the whole program.
+    Returns (feasible, x, y)."""
+    lines = valid.shape[1]
+    dot = px * dx + py * dy
+    disc = dot * dot + (radius * radius)[:, None] - (px * px + py * py)
     ok = disc >= 0.0
     root = np.sqrt(np.maximum(disc, 0.0))
     t_left, t_right = -dot - root, -dot + root
-    if line:
-        dj, pj, vj = direction[:, :line], point[:, :line], valid[:, :line]
-        denominator = _det(d[:, None, :], dj)
-        numerator = _det(dj, p[:, None, :] - pj)
-        parallel = np.abs(denominator) <= EPSILON
-        ok &= ~(vj & parallel & (numerator < 0.0)).any(axis=1)
-        t = numerator / np.where(parallel, 1.0, denominator)
-        use = vj & ~parallel
-        t_right = np.minimum(t_right, np.where(use & (denominator >= 0.0), t, np.inf).min(axis=1))
-        t_left = np.maximum(t_left, np.where(use & (denominator < 0.0), t, -np.inf).max(axis=1))
+    if lines > 1:  # line j bounds line i, j < i: the pairs in order of i, then j
+        i, j = np.tril_indices(lines, -1)
+        starts = (np.arange(1, lines) * np.arange(lines - 1)) // 2  # line i's first pair
+        den = dx[:, i] * dy[:, j] - dy[:, i] * dx[:, j]
+        num = dx[:, j] * (py[:, i] - py[:, j]) - dy[:, j] * (px[:, i] - px[:, j])
+        earlier = valid[:, j]
+        parallel = np.abs(den) <= EPSILON
+        blocked = np.logical_or.reduceat(earlier & parallel & (num < 0.0), starts, axis=1)
+        t = num / np.where(parallel, 1.0, den)
+        use = earlier & ~parallel
+        right = np.minimum.reduceat(np.where(use & (den >= 0.0), t, np.inf), starts, axis=1)
+        left = np.maximum.reduceat(np.where(use & (den < 0.0), t, -np.inf), starts, axis=1)
+        ok[:, 1:] &= ~blocked
+        t_right[:, 1:] = np.minimum(t_right[:, 1:], right)
+        t_left[:, 1:] = np.maximum(t_left[:, 1:], left)
         ok &= t_left <= t_right
     if along:
-        t = np.where(_dot(optimum, d) > 0.0, t_right, t_left)
+        t = np.where(ox[:, None] * dx + oy[:, None] * dy > 0.0, t_right, t_left)
     else:
-        t = np.minimum(np.maximum(_dot(d, optimum - p), t_left), t_right)
-    return ok, p + t[:, None] * d
+        t = dx * (ox[:, None] - px) + dy * (oy[:, None] - py)
+        t = np.minimum(np.maximum(t, t_left), t_right)
+    return ok, px + t * dx, py + t * dy
 
 
-def _program(point: FloatArray, direction: FloatArray, valid: BoolArray, radius: FloatArray,
-             optimum: FloatArray, along: bool) -> tuple[IntArray, FloatArray]:
-    """RVO2's ``linearProgram2`` for rows (n,) over lines (n, L): the velocity nearest
-    ``optimum`` (``along``: farthest in its direction) in the speed disc and every valid
-    half-plane. Returns (the first line that made it infeasible, L if none; result)."""
+def _program(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+             valid: BoolArray, radius: FloatArray, ox: FloatArray, oy: FloatArray,
+             along: bool) -> tuple[IntArray, FloatArray, FloatArray]:
+    """RVO2's ``linearProgram2`` for rows (n,) over lines (n, L): the velocity nearest the
+    optimum (``along``: farthest in its direction) in the speed disc and every valid
+    half-plane. Returns (the first line that made it infeasible, L if none; x; y)."""
     n, lines = valid.shape
     if along:
-        result = optimum * radius[:, None]
+        rx, ry = ox * radius, oy * radius
     else:
-        speed2 = _dot(optimum, optimum)
+        speed2 = ox * ox + oy * oy
         scale = np.where(speed2 > radius * radius,
                          radius / np.sqrt(np.where(speed2 > 0.0, speed2, 1.0)), 1.0)
-        result = optimum * scale[:, None]
+        rx, ry = ox * scale, oy * scale
     failed = np.full(n, lines, dtype=np.int64)
+    # rows whose start violates no half-plane keep it: the program changes nothing there
+    need = np.flatnonzero((valid & (dx * (py - ry[:, None]) - dy * (px - rx[:, None]) > 0.0))
+                          .any(axis=1))
+    if len(need) == 0:
+        return failed, rx, ry
+    px, py, dx, dy, valid = px[need], py[need], dx[need], dy[need], valid[need]
+    ok, tx, ty = _line_optima(px, py, dx, dy, valid, radius[need], ox[need], oy[need], along)
+    sx, sy = rx[need], ry[need]
+    stopped = np.full(len(need), lines, dtype=np.int64)
+    running = np.ones(len(need), dtype=bool)
     for i in range(lines):
-        outside = (valid[:, i] & (failed == lines)
-                   & (_det(direction[:, i], point[:, i] - result) > 0.0))
-        if not outside.any():
-            continue
-        rows = np.flatnonzero(outside)
-        ok, new = _program_on_line(point[rows], direction[rows], valid[rows], i, radius[rows],
-                                   optimum[rows], along)
-        result[rows[ok]] = new[ok]
-        failed[rows[~ok]] = i
-    return failed, result
+        outside = running & valid[:, i] & (dx[:, i] * (py[:, i] - sy)
+                                           - dy[:, i] * (px[:, i] - sx) > 0.0)
+        move = outside & ok[:, i]
+        sx, sy = np.where(move, tx[:, i], sx), np.where(move, ty[:, i], sy)
+        stop = outside & ~ok[:, i]
+        stopped[stop] = i
+        running &= ~stop
+    rx, ry = rx.copy(), ry.copy()
+    rx[need], ry[need], failed[need] = sx, sy, stopped
+    return failed, rx, ry
 
 
-def _least_violation(point: FloatArray, direction: FloatArray, valid: BoolArray,
-                     begin: IntArray, radius: FloatArray, result: FloatArray) -> FloatArray:
+def _least_violation(px: FloatArray, py: FloatArray, dx: FloatArray, dy: FloatArray,
+                     valid: BoolArray, begin: IntArray, radius: FloatArray, rx: FloatArray,
+                     ry: FloatArray) -> tuple[FloatArray, FloatArray]:
     """RVO2's ``linearProgram3`` for rows (n,): from line ``begin`` on, the velocity that
     minimises the largest violation of the half-planes (no obstacle lines)."""
-    result = result.copy()
-    distance = np.zeros(len(result))
+    rx, ry = rx.copy(), ry.copy()
+    distance = np.zeros(len(rx))
     for i in range(valid.shape[1]):
-        pi, di = point[:, i], direction[:, i]
-        worse = valid[:, i] & (i >= begin) & (_det(di, pi - result) > distance)
+        worse = valid[:, i] & (i >= begin) & (dx[:, i] * (py[:, i] - ry)
+                                              - dy[:, i] * (px[:, i] - rx) > distance)
         if not worse.any():
             continue
         rows = np.flatnonzero(worse)
-        pi, di = pi[rows], di[rows]
-        pj, dj = point[rows, :i], direction[rows, :i]
-        determinant = _det(di[:, None, :], dj)
+        pix, piy = px[rows, i:i + 1], py[rows, i:i + 1]
+        dix, diy = dx[rows, i:i + 1], dy[rows, i:i + 1]
+        pjx, pjy, djx, djy = px[rows, :i], py[rows, :i], dx[rows, :i], dy[rows, :i]
+        determinant = dix * djy - diy * djx
         parallel = np.abs(determinant) <= EPSILON
-        keep = valid[rows, :i] & ~(parallel & (_dot(di[:, None, :], dj) > 0.0))
-        shift = _det(dj, pi[:, None, :] - pj) / np.where(parallel, 1.0, determinant)
-        proj_point = np.where(parallel[..., None], 0.5 * (pi[:, None, :] + pj),
-                              pi[:, None, :] + shift[..., None] * di[:, None, :])
-        proj_dir = dj - di[:, None, :]
-        norm = np.sqrt(_dot(proj_dir, proj_dir))
-        proj_dir = proj_dir / np.where(norm > 0.0, norm, 1.0)[..., None]
-        optimum = np.stack((-di[:, 1], di[:, 0]), axis=-1)
-        failed, new = _program(proj_point, proj_dir, keep, radius[rows], optimum, True)
+        keep = valid[rows, :i] & ~(parallel & (dix * djx + diy * djy > 0.0))
+        shift = (djx * (piy - pjy) - djy * (pix - pjx)) / np.where(parallel, 1.0, determinant)
+        qx = np.where(parallel, 0.5 * (pix + pjx), pix + shift * dix)
+        qy = np.where(parallel, 0.5 * (piy + pjy), piy + shift * diy)
+        ex, ey = djx - dix, djy - diy
+        norm = np.sqrt(ex * ex + ey * ey)
+        norm = np.where(norm > 0.0, norm, 1.0)
+        failed, nx, ny = _program(qx, qy, ex / norm, ey / norm, keep, radius[rows],
+                                  -diy[:, 0], dix[:, 0], True)
         ok = failed >= i
-        result[rows[ok]] = new[ok]
-        distance[rows] = _det(di, pi - result[rows])
-    return result
+        rx[rows] = np.where(ok, nx, rx[rows])
+        ry[rows] = np.where(ok, ny, ry[rows])
+        distance[rows] = dix[:, 0] * (piy[:, 0] - ry[rows]) - diy[:, 0] * (pix[:, 0] - rx[rows])
+    return rx, ry
+
+
+def feasible(point: FloatArray, direction: FloatArray, valid: BoolArray,
+             max_speed: FloatArray, preferred: FloatArray) -> BoolArray:
+    """Whether the valid half-planes (N, k) of :func:`orca_lines` and the speed disc have a
+    common velocity (RVO2's ``linearProgram2`` succeeds from ``preferred`` (N, 2)), (N,)."""
+    radius = np.broadcast_to(np.asarray(max_speed, dtype=np.float64), (len(valid),))
+    px, py = np.where(valid, point[..., 0], 0.0), np.where(valid, point[..., 1], 0.0)
+    dx, dy = np.where(valid, direction[..., 0], 0.0), np.where(valid, direction[..., 1], 0.0)
+    failed, _, _ = _program(px, py, dx, dy, valid, radius, preferred[:, 0], preferred[:, 1],
+                            False)
+    return np.asarray(failed == valid.shape[1])
 
 
 def orca_velocity(velocity: FloatArray, preferred: FloatArray, rel_position: FloatArray,
@@ -199,17 +243,20 @@ def orca_velocity(velocity: FloatArray, preferred: FloatArray, rel_position: Flo
     velocity = np.asarray(velocity, dtype=np.float64)
     preferred = np.asarray(preferred, dtype=np.float64)
     radius = np.broadcast_to(np.asarray(max_speed, dtype=np.float64), (len(velocity),))
+    ox, oy = preferred[:, 0], preferred[:, 1]
     if valid.shape[1] == 0:
-        return _program(np.zeros((len(velocity), 0, 2)), np.zeros((len(velocity), 0, 2)),
-                        valid, radius, preferred, False)[1]
-    point, direction = orca_lines(velocity, rel_position, other_velocity, combined_radius,
-                                  time_horizon, dt)
-    point = np.where(valid[..., None], point, 0.0)
-    direction = np.where(valid[..., None], direction, 0.0)
-    failed, result = _program(point, direction, valid, radius, preferred, False)
-    infeasible = failed < valid.shape[1]
-    if infeasible.any():
-        rows = np.flatnonzero(infeasible)
-        result[rows] = _least_violation(point[rows], direction[rows], valid[rows],
-                                        failed[rows], radius[rows], result[rows])
-    return result
+        empty = np.zeros((len(velocity), 0))
+        _, rx, ry = _program(empty, empty, empty, empty, valid, radius, ox, oy, False)
+        return np.column_stack((rx, ry))
+    qx, qy, ex, ey = _lines_xy(velocity[:, 0:1], velocity[:, 1:2], rel_position[..., 0],
+                               rel_position[..., 1], other_velocity[..., 0],
+                               other_velocity[..., 1], combined_radius, time_horizon, dt)
+    px, py = np.where(valid, qx, 0.0), np.where(valid, qy, 0.0)
+    dx, dy = np.where(valid, ex, 0.0), np.where(valid, ey, 0.0)
+    failed, rx, ry = _program(px, py, dx, dy, valid, radius, ox, oy, False)
+    rows = np.flatnonzero(failed < valid.shape[1])
+    if len(rows):
+        rx[rows], ry[rows] = _least_violation(px[rows], py[rows], dx[rows], dy[rows],
+                                              valid[rows], failed[rows], radius[rows],
+                                              rx[rows], ry[rows])
+    return np.column_stack((rx, ry))
