@@ -355,16 +355,22 @@ class RecordConfig(StrictModel):
 
 
 class RenderConfig(StrictModel):
-    """Frames: ``fps`` (1/s), ``size`` (px), background colour, ``trail`` length (s, 0 = none),
-    ``flash`` (s a contact flash stays visible), colours of border, obstacles, text and
-    flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius),
-    whether planned ``paths`` and moving ``targets`` are drawn, a ``legend`` of the marks,
-    and from ``sensors.parquet`` each robot's ``lidar`` hits and ``odometry`` pose.
+    """Frames: ``fps`` (1/s), ``size`` (px: the bound the frame fits inside with the arena's
+    aspect ratio, or exactly with ``fit: exact``), background colour, ``trail`` length (s,
+    0 = none), ``flash`` (s a contact flash stays visible), colours of border, obstacles,
+    text and flashes, robot ``labels`` (auto: only when a robot is at least 6 px in radius
+    and where no two names overlap), whether planned ``paths`` and moving ``targets`` are
+    drawn, a ``legend`` of the marks, and from ``sensors.parquet`` each robot's ``lidar``
+    hits and ``odometry`` pose.
     Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
 
     fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = described(
         "Frames per simulated second", "1/s", _STYLE.fps)
-    size: tuple[FrameSide, FrameSide] = described("Frame width and height", "px", _STYLE.size)
+    size: tuple[FrameSide, FrameSide] = described(
+        "Frame width and height: a bound the frame fits inside (see fit)", "px", _STYLE.size)
+    fit: Literal["arena", "exact"] = described(
+        "Frame shape: arena (the arena's aspect ratio, inside size) or exact (size itself)",
+        "", "arena")
     background: Color = described("Background colour '#rrggbb'", "", _STYLE.background)
     trail: NonNegative = described(
         "Length of the trail behind each robot (0: none)", "s", _STYLE.trail)
@@ -375,7 +381,8 @@ class RenderConfig(StrictModel):
     text_color: Color = described("Label and clock colour '#rrggbb'", "", _STYLE.text_color)
     flash_color: Color = described("Contact flash colour '#rrggbb'", "", _STYLE.flash_color)
     labels: Literal["auto", "all", "none"] = described(
-        "Robot name labels: auto (only robots at least 6 px in radius), all or none", "",
+        "Robot name labels: auto (robots at least 6 px in radius, where no two names "
+        "overlap), all or none", "",
         "auto")
     paths: bool = described("Draw each robot's planned path", "", _STYLE.paths)
     targets: bool = described("Draw each robot's moving target", "", _STYLE.targets)

@@ -85,7 +85,8 @@ def test_render_frame_is_the_frame_render_run_writes(crossing_run: Path, tmp_pat
     t_last = float(run.frame_times(5.0)[-1])
     image = ra.render_frame(run, t=t_last)
     assert np.array_equal(image, np.asarray(Image.open(written[-1]).convert("RGB")))
-    assert ra.render_frame(crossing_run, size=(120, 90)).shape == (90, 120, 3)
+    # size is a bound: the square arena's frame is the largest square inside it
+    assert ra.render_frame(crossing_run, size=(120, 90)).shape == (90, 90, 3)
 
 
 def test_simulation_steps_by_hand() -> None:

@@ -155,7 +155,8 @@ def test_border_frames_the_arena_and_scale_bar_is_one_metre() -> None:
     dark = np.flatnonzero(np.all(img[bar_y] == parse_color("#111111"), axis=-1))
     bar = dark[: np.flatnonzero(np.diff(dark) > 1)[0] + 1]  # the label "1 m" follows a gap
     assert bar.min() == 20 and bar.max() == pytest.approx(20 + 90, abs=1)
-    assert scale_bar_length(0.5) == 0.5 and scale_bar_length(30.0) == 1.0
+    assert scale_bar_length(0.5) == 0.5 and scale_bar_length(16.0) == 1.0
+    assert scale_bar_length(30.0) == 2.0  # a wide arena: an eighth of it, rounded down
 
 
 def test_path_target_trail_and_flash_are_drawn() -> None:

@@ -53,7 +53,8 @@ def test_a_stall_at_the_end_shares_the_end_frame(tmp_path: Path) -> None:
 
 
 def test_frames_are_the_runs_own_size_with_the_legend(tmp_path: Path) -> None:
-    rec = RunRecording(moving_pair(tmp_path / "run", render={"size": [300, 240], "trail": 0.5}))
+    rec = RunRecording(moving_pair(tmp_path / "run", render={"size": [300, 240], "fit": "exact",
+                                                              "trail": 0.5}))
     shots = report_frames(rec)
     assert [caption for caption, _ in shots][-1] == "end (t = 1.00 s)"
     (tmp_path / "f.png").write_bytes(shots[-1][1])

@@ -105,14 +105,15 @@ def test_mp4_opens_with_frame_count_and_size(pair: Path, tmp_path: Path) -> None
     [path] = run(pair, fmt="mp4", fps=10, size=(160, 120), out_dir=tmp_path)
     assert path.name == "animation.mp4"
     frames = _read_ffmpeg(path)
-    assert len(frames) == 10 and frames[0].shape == (120, 160, 3)
-    tf = fit_arena((4.0, 4.0), (160, 120), default_margin((160, 120)))
+    # --size is a bound: the square arena's frame is the largest square inside 160 x 120
+    assert len(frames) == 10 and frames[0].shape == (120, 120, 3)
+    tf = fit_arena((4.0, 4.0), (120, 120), default_margin((160, 120)))
     px, py = tf.to_pixel(0.5 + 2.0 * 0.5, 1.0)  # red robot in frame 5 (t = 0.5 s)
     decoded = frames[5][int(py) - 2, int(px)].astype(int)
     assert np.abs(decoded - hex_rgb(RED)).max() < 40  # lossy, but clearly the robot's colour
     odd = run(pair, fmt="mp4", fps=10, size=(161, 121), out_dir=tmp_path / "odd")[0]
     frames = _read_ffmpeg(odd)
-    assert len(frames) == 10 and frames[0].shape == (122, 162, 3)  # padded to even for yuv420p
+    assert len(frames) == 10 and frames[0].shape == (122, 122, 3)  # padded to even for yuv420p
 
 
 def _read_ffmpeg(path: Path) -> list[np.ndarray]:
@@ -239,7 +240,7 @@ def test_render_cli_writes_frames(pair: Path, tmp_path: Path, monkeypatch: pytes
     assert cli(argv, monkeypatch) == 0
     assert "frames: 5 PNG files" in capsys.readouterr().out
     with Image.open(tmp_path / "frames" / "frame_000004.png") as image:
-        assert image.size == (120, 90)
+        assert image.size == (90, 90)  # --size is a bound; the arena is square
     argv = ["render", str(pair), "--format", "gif", "--fps", "5", "--out", str(tmp_path)]
     assert cli(argv, monkeypatch) == 0  # with the progress bar (on stderr)
     out, err = capsys.readouterr()

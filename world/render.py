@@ -12,7 +12,11 @@ per frame only trails, targets, robots, stall marks, flashes and the time are dr
 with ``pygame.draw`` (a few calls per robot, no per-pixel Python).
 
 Text scales with the image, not with the robots: names are :func:`label_size` px
-high whatever the arena's size in m, so they stay readable in a 10 x 8 m arena.
+high whatever the arena's size in m, so they stay readable in a 10 x 8 m arena; with
+``labels: auto`` a name is drawn only where it overlaps no other name
+(:mod:`robotarena.world.render_labels`). A robot is at least ``MIN_ROBOT_RADIUS_PX`` in
+radius however small the scale; the time stamp is drawn last on a cleared box, and names
+keep off it and off the scale bar.
 Every mark is drawn by :mod:`robotarena.world.render_marks`, which the legend
 (:mod:`robotarena.world.render_legend`, ``render: {legend: true}``) uses too.
 """
@@ -31,6 +35,8 @@ import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.render_labels import Box as LabelBox  # noqa: E402
+from robotarena.world.render_labels import place_labels  # noqa: E402
 from robotarena.world.render_legend import Legend  # noqa: E402
 from robotarena.world.render_marks import (  # noqa: E402
     PATH_ALPHA,
@@ -54,6 +60,8 @@ from robotarena.world.render_scene import (  # noqa: E402
     WorldToPixel,
     default_margin,
     fit_arena,
+    fitted_size,
+    scale_bar_length,
 )
 from robotarena.world.render_style import (  # noqa: E402
     RGB,
@@ -68,6 +76,7 @@ __all__ = ["PATH_ALPHA", "TRAIL_BANDS", "Renderer", "init_pygame_headless", "lab
 
 MAX_TRAIL_POINTS = 48  # longer trails are subsampled to this many points
 LABEL_MIN_RADIUS_PX = 6  # labels="auto" shows names only for robots at least this large
+MIN_ROBOT_RADIUS_PX = 3  # a robot smaller than this in the image is drawn this large
 LABEL_FRACTION = 0.028  # robot names: this fraction of the image's smaller side, in px
 TEXT_FRACTION = 0.035  # the time, scale bar and legend text: a little larger
 # 24-bit surfaces whose bytes are R, G, B in memory: frames leave as numpy views, no conversion.
@@ -92,39 +101,31 @@ def label_size(image_size: tuple[int, int]) -> int:
     return int(min(32, max(12, round(LABEL_FRACTION * min(image_size)))))
 
 
-def scale_bar_length(arena_width: float) -> float:
-    """Length (m) of the scale bar: 1 m, or a shorter round length when the arena is narrower.
-
-    >>> scale_bar_length(4.0), scale_bar_length(0.8), scale_bar_length(0.15)
-    (1.0, 0.5, 0.1)
-    """
-    for length in (1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01):
-        if length <= arena_width:
-            return length
-    return 0.01
-
-
 class Renderer:
     """Draws frames of one scene in one style; reuse it for every frame of a video.
 
     ``draw(state)`` returns the renderer's own surface (overwritten by the next
     call); ``rgb()`` copies the last frame out as an (height, width, 3) uint8 array.
-    With ``style.legend`` the key takes a strip at the bottom and the arena fits above it.
+    ``size`` is the frame's (width, height) in px: ``style.size`` with ``fit: exact``, else
+    the largest frame inside it with the arena's aspect ratio (margins and text sizes come
+    from ``style.size`` either way). With ``style.legend`` the key takes a strip at the
+    bottom and the arena fits above it.
     """
 
     def __init__(self, scene: RenderScene, style: RenderStyle, *, margin: int | None = None):
         init_pygame_headless()
         self.scene = scene
         self.style = style
-        self.size = style.size
-        self.margin = default_margin(style.size) if margin is None else margin
-        self._text_font = pygame.font.Font(None, max(12, round(TEXT_FRACTION * min(style.size))))
+        bound = style.size  # margins and text follow the bound, so fitting keeps them
+        self.margin = default_margin(bound) if margin is None else margin
+        self._text_font = pygame.font.Font(None, max(12, round(TEXT_FRACTION * min(bound))))
+        self._label_font = pygame.font.Font(None, label_size(bound))
+        self.size = bound if style.fit == "exact" else self._fitted(bound)
         self.legend: Legend | None = None
-        arena_box = style.size
+        arena_box = self.size
         if style.legend:
-            self.legend = Legend(style, pygame.font.Font(None, label_size(style.size)),
-                                 style.size[0], self.margin)  # fmt: skip
-            arena_box = (style.size[0], style.size[1] - self.legend.height)
+            self.legend = Legend(style, self._label_font, self.size[0], self.margin)
+            arena_box = (self.size[0], self.size[1] - self.legend.height)
         self.transform: WorldToPixel = fit_arena(scene.arena_size, arena_box, self.margin)
         self.surface = self._new_surface()
         self._background = style.rgb("background")
@@ -138,7 +139,8 @@ class Renderer:
         shades = [trail_shades(c, self._background) for c in self._colors]
         self._trail_colors = [[s[b] for s in shades] for b in range(TRAIL_BANDS)]
         scale = self.transform.scale
-        self._radius_px = [max(2, round(r.radius * scale)) for r in scene.robots]
+        self._label_radius = [r.radius * scale for r in scene.robots]  # px, before the floor
+        self._radius_px = [max(MIN_ROBOT_RADIUS_PX, round(r)) for r in self._label_radius]
         self._radius_arr = np.array(self._radius_px, dtype=np.float64).reshape(n)
         mean_r = float(np.mean(self._radius_arr)) if n else 5.0
         self._line_width = max(1, min(4, round(mean_r / 6)))
@@ -146,7 +148,21 @@ class Renderer:
         self._dot_size = lidar_dot_size(mean_r)
         self._lidar_colors = [lidar_shade(c, self._background) for c in self._colors]
         self._labels = self._make_labels()
+        self._scale_box = (0, 0, 0, 0)  # the scale bar and its text, px: no name covers it
+        self.label_boxes: list[LabelBox] = []
+        """The last frame's robot names: (left, top, width, height) px each."""
+        self.clock_box: LabelBox = (0, 0, 0, 0)
+        """The last frame's time stamp box, px (cleared to the background, then written)."""
         self._static = self._draw_static()
+
+    def _fitted(self, bound: tuple[int, int]) -> tuple[int, int]:
+        """The frame size inside ``bound`` with the arena's aspect ratio (and the legend)."""
+        def legend_height(width: int) -> int:
+            return Legend(self.style, self._label_font, width, self.margin).height
+
+        room = self._text_font.size("t = 0000.00 s")[0] + 2 * self.margin
+        return fitted_size(self.scene.arena_size, bound, self.margin,
+                           legend_height if self.style.legend else None, room)
 
     # ----------------------------------------------------------------- static layer
     def _new_surface(self) -> pygame.Surface:
@@ -154,10 +170,10 @@ class Renderer:
 
     def _make_labels(self) -> list[pygame.Surface | None]:
         mode = self.style.labels
-        font = pygame.font.Font(None, label_size(self.size))
+        font = self._label_font
         labels: list[pygame.Surface | None] = []
-        for robot, r_px in zip(self.scene.robots, self._radius_px, strict=True):
-            show = mode == "all" or (mode == "auto" and r_px >= LABEL_MIN_RADIUS_PX)
+        for robot, r_px in zip(self.scene.robots, self._label_radius, strict=True):
+            show = mode == "all" or (mode == "auto" and round(r_px) >= LABEL_MIN_RADIUS_PX)
             labels.append(font.render(robot.name, True, self._text_color) if show else None)
         return labels
 
@@ -229,7 +245,10 @@ class Renderer:
                          (x0 + length_px, y + tick), 2)  # fmt: skip
         label = f"{length:g} m"
         text = self._text_font.render(label, True, self._text_color)
-        layer.blit(text, (x0 + length_px + 8, y - text.get_height() // 2))
+        top = y - text.get_height() // 2
+        layer.blit(text, (x0 + length_px + 8, top))
+        self._scale_box = (x0 - 2, min(top, y - tick) - 2, length_px + 12 + text.get_width(),
+                           max(text.get_height(), 2 * tick) + 4)
 
     # ----------------------------------------------------------------- per frame
     def draw(self, state: FrameState) -> pygame.Surface:
@@ -251,15 +270,22 @@ class Renderer:
             self._draw_lidar(state)
         if self.style.odometry and state.odo_x.size == n:
             self._draw_odometry(state)
-        self._draw_robots(state)
+        text = self._text_font.render(f"t = {state.t:.2f} s", True, self._text_color)
+        arena = self.arena_rect()
+        top = max(2, arena.top - max(6, self.margin // 2) - text.get_height() // 2)
+        clock = pygame.Rect(arena.left - 2, top - 1, text.get_width() + 4, text.get_height() + 2)
+        names = self._draw_robots(state, (clock.x, clock.y, clock.w, clock.h))
         if state.stalled.size == n and state.stalled.any():
             self._draw_stalls(state)
         if state.flash_age.size and self.style.flash > 0:
             self._draw_flashes(state)
-        text = self._text_font.render(f"t = {state.t:.2f} s", True, self._text_color)
-        arena = self.arena_rect()
-        top = arena.top - max(6, self.margin // 2) - text.get_height() // 2
-        surface.blit(text, (arena.left, max(2, top)))
+        if names:
+            surface.blits(names, doreturn=False)
+        self.label_boxes = [(x, y, label.get_width(), label.get_height())
+                            for label, (x, y) in names]
+        self.clock_box = (clock.x, clock.y, clock.w, clock.h)
+        surface.fill(self._background, clock)  # on top of everything: always legible
+        surface.blit(text, (arena.left, top))
         return surface
 
     def rgb(self) -> np.ndarray:
@@ -302,7 +328,9 @@ class Renderer:
         for j in ok:
             target_cross(surface, colors[j], (xs[j], ys[j]), radii[j])
 
-    def _draw_robots(self, state: FrameState) -> None:
+    def _draw_robots(self, state: FrameState, clock: LabelBox
+                     ) -> list[tuple[pygame.Surface, tuple[int, int]]]:
+        """Draw the robots; return their names and where they go (drawn last, on top)."""
         px, py = self._pixels(state.x, state.y)
         ok_pos = np.isfinite(px) & np.isfinite(py)
         theta = np.where(np.isfinite(state.theta), state.theta, np.nan)
@@ -311,7 +339,7 @@ class Renderer:
         ok_heading = (np.isfinite(hx) & np.isfinite(hy)).tolist()
         xs, ys, hxs, hys = px.tolist(), py.tolist(), hx.tolist(), hy.tolist()
         surface = self.surface
-        labels: list[tuple[pygame.Surface, tuple[float, float]]] = []
+        named: list[tuple[int, float, float, float]] = []
         for j in np.flatnonzero(ok_pos).tolist():
             r = self._radius_px[j]
             center = (xs[j], ys[j])
@@ -319,11 +347,23 @@ class Renderer:
             if ok_heading[j]:  # robot_disc's drawing, inlined: this loop runs per robot
                 pygame.draw.line(surface, self._heading_colors[j], center, (hxs[j], hys[j]),
                                  heading_width(r))  # fmt: skip
-            label = self._labels[j]
-            if label is not None:
-                labels.append((label, (xs[j] + 0.8 * r, ys[j] - 0.8 * r - label.get_height())))
-        if labels:
-            surface.blits(labels, doreturn=False)
+            if self._labels[j] is not None:
+                named.append((j, xs[j], ys[j], float(r)))
+        return self._place_names(named, clock)
+
+    def _place_names(self, named: list[tuple[int, float, float, float]], clock: LabelBox
+                     ) -> list[tuple[pygame.Surface, tuple[int, int]]]:
+        labels = self._labels
+        if self.style.labels == "all":  # every name, above right, overlapping or not
+            out = []
+            for j, x, y, r in named:
+                label = labels[j]
+                assert label is not None
+                out.append((label, (round(x + 0.8 * r), round(y - 0.8 * r - label.get_height()))))
+            return out
+        sizes = [labels[j].get_size() for j, *_ in named]  # type: ignore[union-attr]
+        places = place_labels(named, sizes, self.size, (clock, self._scale_box))
+        return [(labels[j], (x, y)) for j, x, y in places]  # type: ignore[misc]
 
     def _draw_lidar(self, state: FrameState) -> None:
         px, py = self._pixels(state.lidar_x, state.lidar_y)

@@ -10,6 +10,7 @@ origin at the image's top-left corner; pixel (i, j) covers [i, i+1) x [j, j+1).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TypeVar
 
@@ -149,3 +150,52 @@ def fit_arena(
     left = (w_img - aw * scale) / 2
     bottom = (h_img + ah * scale) / 2
     return WorldToPixel(scale=scale, origin_px=(left, bottom))
+
+
+def fitted_size(arena_size: Point, bound: tuple[int, int], margin: int,
+                extra_height: Callable[[int], int] | None = None,
+                min_width: int = 0) -> tuple[int, int]:
+    """The frame (width, height) in px that fits inside ``bound`` with the arena's aspect
+    ratio: the arena as large as the bound allows, a ``margin`` px on every side and
+    ``extra_height(width)`` px below (a legend that wraps with the width); at least
+    ``min_width`` px wide (the time stamp's room), never wider or taller than ``bound``.
+
+    A square arena in a square bound fills the bound exactly:
+
+    >>> fitted_size((4.0, 4.0), (800, 800), 48), fitted_size((24.0, 14.0), (800, 800), 48)
+    ((800, 800), (800, 507))
+    >>> fitted_size((1.0, 3.0), (800, 800), 48)
+    (331, 800)
+    """
+    bound_w, bound_h = bound
+    aw, ah = arena_size
+    extra = extra_height or (lambda _width: 0)
+    scale = min((bound_w - 2 * margin) / aw, (bound_h - extra(bound_w) - 2 * margin) / ah)
+    if not scale > 0:
+        return bound  # fit_arena says why it does not fit
+    width = min(bound_w, max(min_width, 2 * margin + 1, round(aw * scale + 2 * margin)))
+    height = min(bound_h, round(ah * scale + 2 * margin) + extra(width))
+    return (width, height)
+
+
+def scale_bar_length(arena_width: float) -> float:
+    """Length (m) of the scale bar: 1 m; a shorter round length when the arena is narrower;
+    in an arena more than 16 m wide, the longest of 2, 5, 10, 20, 50, ... m that is at most
+    an eighth of its width, so the bar stays a readable part of the image.
+
+    >>> scale_bar_length(4.0), scale_bar_length(0.8), scale_bar_length(0.15)
+    (1.0, 0.5, 0.1)
+    >>> scale_bar_length(24.0), scale_bar_length(60.0), scale_bar_length(1000.0)
+    (2.0, 5.0, 100.0)
+    """
+    if arena_width > 16.0:
+        length = 1.0
+        for decade in (1.0, 10.0, 100.0, 1000.0, 10000.0):
+            for step in (2.0, 5.0, 10.0):
+                if step * decade <= arena_width / 8:
+                    length = step * decade
+        return length
+    for length in (1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01):
+        if length <= arena_width:
+            return length
+    return 0.01

@@ -7,7 +7,11 @@ mapping). Keys, their defaults and meaning:
 key                 default       meaning
 ==================  ============  ==============================================
 fps                 30            frames per second of simulated time (> 0)
-size                [800, 800]    image width, height in pixels (positive ints)
+size                [800, 800]    the frame's bound, width and height in pixels
+                                  (positive ints): the frame fits inside it
+fit                 "arena"       "arena": the frame takes the arena's aspect ratio
+                                  (a square arena fills the whole bound), "exact":
+                                  the frame is exactly ``size``
 background          "#ffffff"     image and arena floor colour
 trail               2.0           seconds of recent positions drawn as a trail
                                   (0 disables trails)
@@ -17,7 +21,8 @@ obstacle_color      "#9e9e9e"     static obstacles
 text_color          "#111111"     robot names, time, scale bar, stalled mark
 flash_color         "#ff3b1f"     contact flashes
 labels              "auto"        robot names: "all", "none", or "auto" (only
-                                  when a robot is at least 6 px in radius)
+                                  when a robot is at least 6 px in radius, and
+                                  only where a name overlaps no other name)
 paths               true          draw planned paths and their waypoints
 targets             true          draw each controller's moving target point
 legend              false         a key of the marks in a strip under the arena
@@ -48,6 +53,7 @@ DEFAULT_PALETTE: tuple[str, ...] = (
 )  # fmt: skip
 
 LABEL_MODES = ("auto", "all", "none")
+FIT_MODES = ("arena", "exact")
 
 RGB = tuple[int, int, int]
 
@@ -112,6 +118,7 @@ class RenderStyle:
 
     fps: float = 30.0
     size: tuple[int, int] = (800, 800)
+    fit: str = "arena"
     background: str = "#ffffff"
     trail: float = 2.0
     flash: float = 0.3
@@ -144,6 +151,9 @@ class RenderStyle:
                 raise ValueError(f"render.{name}: {value!r} is not allowed; use seconds >= 0")
         for name in ("background", "border_color", "obstacle_color", "text_color", "flash_color"):
             parse_color(getattr(self, name), f"render.{name}")
+        if self.fit not in FIT_MODES:
+            raise ValueError(f"render.fit: {self.fit!r} is not allowed; use one of "
+                             f"{', '.join(FIT_MODES)}")
         if self.labels not in LABEL_MODES:
             allowed = ", ".join(LABEL_MODES)
             raise ValueError(f"render.labels: {self.labels!r} is not allowed; use one of {allowed}")

@@ -1,0 +1,80 @@
+"""Where robot names go in a frame: greedy placement so that no two names overlap.
+
+Pixel frame (x right, y down). Each robot offers four spots for its name, tried in order:
+above right of the disc (the usual one), above left, below right, below left. Robots are
+taken in scene order; a robot whose four spots all overlap a name already placed, a
+blocked box (the time stamp, the scale bar) or the image's edge gets no name in that
+frame. Boxes are kept in a grid of cells as large as the largest name, so each test looks
+at a few neighbours: a frame of N labelled robots costs O(N).
+
+>>> boxes = place_labels([(0, 10.0, 30.0, 5.0), (1, 12.0, 30.0, 5.0)], [(20, 10)] * 2,
+...                      (100, 100))
+>>> boxes  # robot 1's first spot overlaps robot 0's name, its second leaves the image
+[(0, 14, 16), (1, 16, 34)]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+Box = tuple[int, int, int, int]  # left, top, width, height in px
+Anchor = tuple[int, float, float, float]  # robot index, centre x, centre y, radius (px)
+
+__all__ = ["Box", "overlaps", "place_labels"]
+
+
+def overlaps(a: Box, b: Box) -> bool:
+    """Whether two boxes share any pixel (touching edges do not overlap).
+
+    >>> overlaps((0, 0, 10, 10), (9, 9, 5, 5)), overlaps((0, 0, 10, 10), (10, 0, 5, 5))
+    (True, False)
+    """
+    return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
+
+
+def _spots(cx: float, cy: float, r: float, w: int, h: int) -> list[tuple[int, int]]:
+    near, off = 0.8 * r, 0.8 * r
+    return [(round(cx + near), round(cy - off - h)), (round(cx - near - w), round(cy - off - h)),
+            (round(cx + near), round(cy + off)), (round(cx - near - w), round(cy + off))]
+
+
+def place_labels(anchors: Sequence[Anchor], sizes: Sequence[tuple[int, int]],
+                 image: tuple[int, int], blocked: Sequence[Box] = ()
+                 ) -> list[tuple[int, int, int]]:
+    """The (robot index, left, top) of each name that found a free spot, in anchor order.
+
+    ``anchors`` are the labelled robots (index, centre and radius in px), ``sizes`` the
+    (width, height) of each one's rendered name, ``image`` the frame's (width, height);
+    no placed name overlaps another, a ``blocked`` box or the frame's edge.
+    """
+    if not anchors:
+        return []
+    cell_w = max(1, max(w for w, _ in sizes))
+    cell_h = max(1, max(h for _, h in sizes))
+    grid: dict[tuple[int, int], list[Box]] = {}
+    width, height = image
+
+    def cells(box: Box) -> list[tuple[int, int]]:
+        x0, y0 = box[0] // cell_w, box[1] // cell_h
+        x1, y1 = (box[0] + box[2] - 1) // cell_w, (box[1] + box[3] - 1) // cell_h
+        return [(i, k) for i in range(x0, x1 + 1) for k in range(y0, y1 + 1)]
+
+    def free(box: Box) -> bool:
+        return all(not overlaps(box, other) for c in cells(box) for other in grid.get(c, ()))
+
+    def add(box: Box) -> None:
+        for c in cells(box):
+            grid.setdefault(c, []).append(box)
+
+    for box in blocked:
+        add(box)
+    placed: list[tuple[int, int, int]] = []
+    for (j, cx, cy, r), (w, h) in zip(anchors, sizes, strict=True):
+        for left, top in _spots(cx, cy, r, w, h):
+            box = (left, top, w, h)
+            inside = left >= 0 and top >= 0 and left + w <= width and top + h <= height
+            if inside and free(box):
+                add(box)
+                placed.append((j, left, top))
+                break
+    return placed
