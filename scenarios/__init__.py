@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from robotarena.scenarios.api import (
+        LiveTrack,
         RunRecording,
         RunResult,
         Scenario,
@@ -34,6 +35,7 @@ if TYPE_CHECKING:
     )
 
 __all__ = [
+    "LiveTrack",
     "RunRecording",
     "RunResult",
     "Scenario",

@@ -14,7 +14,8 @@ arena's lower-left corner, theta counter-clockwise from +x.
   (an object with ``reset`` and ``compute``, or a class built with ``control.params``;
   see :mod:`robotarena.control.contract` and docs/CONTROLLERS.md);
 - :func:`read_run`: a run directory back as numpy arrays (:class:`RunRecording`);
-- :func:`render_run` (frames, MP4 or GIF files) and :func:`render_frame` (one RGB array);
+- :func:`render_run` (frames, MP4 or GIF files) and :func:`render_frame` (one RGB array, of
+  a run directory or of a running :class:`Simulation`; a :class:`LiveTrack` adds its trails);
 - :func:`write_report`: ``report.html`` for a run (or a ``compare`` output directory).
 """
 
@@ -27,12 +28,14 @@ from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import builtin_names, load_scenario, with_overrides
 from robotarena.scenarios.report.frames import render_frame, render_run
 from robotarena.scenarios.report.page import write_report as write_run_report
+from robotarena.scenarios.run.live import LiveTrack
 from robotarena.scenarios.run.recording import RunRecording
 from robotarena.scenarios.run.runner import RunResult, run_scenario
 from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.schema import Scenario
 
 __all__ = [
+    "LiveTrack",
     "RunRecording",
     "RunResult",
     "Scenario",

@@ -36,7 +36,7 @@ import pygame  # noqa: E402
 
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
 from robotarena.world.render_labels import Box as LabelBox  # noqa: E402
-from robotarena.world.render_labels import place_labels  # noqa: E402
+from robotarena.world.render_labels import arrange_names  # noqa: E402
 from robotarena.world.render_legend import Legend  # noqa: E402
 from robotarena.world.render_marks import (  # noqa: E402
     PATH_ALPHA,
@@ -55,6 +55,7 @@ from robotarena.world.render_marks import (  # noqa: E402
 )
 from robotarena.world.render_scene import (  # noqa: E402
     FloatArray,
+    FrameSource,
     FrameState,
     RenderScene,
     WorldToPixel,
@@ -251,8 +252,14 @@ class Renderer:
                            max(text.get_height(), 2 * tick) + 4)
 
     # ----------------------------------------------------------------- per frame
-    def draw(self, state: FrameState) -> pygame.Surface:
-        """Draw ``state`` and return the (reused) surface."""
+    def draw(self, state: FrameState | FrameSource, t: float | None = None) -> pygame.Surface:
+        """Draw ``state`` and return the (reused) surface.
+
+        ``state`` is a snapshot, or anything that gives one at ``t`` (s) with this style's
+        trail and flash times: a recorded run, a running simulation, its live track.
+        """
+        if not isinstance(state, FrameState):
+            state = state.frame_state(t, self.style.trail, self.style.flash)
         n = len(self.scene.robots)
         for name in ("x", "y", "theta"):
             if getattr(state, name).shape != (n,):
@@ -349,21 +356,8 @@ class Renderer:
                                  heading_width(r))  # fmt: skip
             if self._labels[j] is not None:
                 named.append((j, xs[j], ys[j], float(r)))
-        return self._place_names(named, clock)
-
-    def _place_names(self, named: list[tuple[int, float, float, float]], clock: LabelBox
-                     ) -> list[tuple[pygame.Surface, tuple[int, int]]]:
-        labels = self._labels
-        if self.style.labels == "all":  # every name, above right, overlapping or not
-            out = []
-            for j, x, y, r in named:
-                label = labels[j]
-                assert label is not None
-                out.append((label, (round(x + 0.8 * r), round(y - 0.8 * r - label.get_height()))))
-            return out
-        sizes = [labels[j].get_size() for j, *_ in named]  # type: ignore[union-attr]
-        places = place_labels(named, sizes, self.size, (clock, self._scale_box))
-        return [(labels[j], (x, y)) for j, x, y in places]  # type: ignore[misc]
+        return arrange_names(self._labels, named, self.style.labels == "all", self.size,
+                             (clock, self._scale_box))
 
     def _draw_lidar(self, state: FrameState) -> None:
         px, py = self._pixels(state.lidar_x, state.lidar_y)

@@ -16,11 +16,12 @@ at a few neighbours: a frame of N labelled robots costs O(N).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 Box = tuple[int, int, int, int]  # left, top, width, height in px
 Anchor = tuple[int, float, float, float]  # robot index, centre x, centre y, radius (px)
 
-__all__ = ["Box", "overlaps", "place_labels"]
+__all__ = ["Box", "arrange_names", "overlaps", "place_labels"]
 
 
 def overlaps(a: Box, b: Box) -> bool:
@@ -78,3 +79,17 @@ def place_labels(anchors: Sequence[Anchor], sizes: Sequence[tuple[int, int]],
                 placed.append((j, left, top))
                 break
     return placed
+
+
+def arrange_names(labels: Sequence[Any], named: Sequence[Anchor], every: bool,
+                  image: tuple[int, int], blocked: Sequence[Box] = ()
+                  ) -> list[tuple[Any, tuple[int, int]]]:
+    """(name surface, top-left px) of each name to draw: with ``every``, all of them above
+    right of their robots, overlapping or not; else those :func:`place_labels` finds room
+    for. ``labels[j]`` is robot j's rendered name (a ``pygame.Surface``), ``named`` the
+    robots that have one, in drawing order."""
+    if every:
+        return [(labels[j], (round(x + 0.8 * r), round(y - 0.8 * r - labels[j].get_height())))
+                for j, x, y, r in named]
+    sizes = [labels[j].get_size() for j, *_ in named]
+    return [(labels[j], (x, y)) for j, x, y in place_labels(named, sizes, image, blocked)]

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TypeVar
+from typing import Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -98,6 +98,16 @@ class FrameState:
     odo_x: FloatArray = field(default_factory=_empty)
     odo_y: FloatArray = field(default_factory=_empty)
     odo_theta: FloatArray = field(default_factory=_empty)
+
+
+class FrameSource(Protocol):
+    """Anything that gives snapshots: a recorded run (``RunRecording``), a running
+    simulation (``Simulation``) or its ``LiveTrack``; ``t`` None means its latest time."""
+
+    def frame_state(self, t: float | None = None, trail: float = 2.0,
+                    flash: float = 0.3) -> FrameState:
+        """The snapshot at ``t`` (s) with ``trail`` s of trail and ``flash`` s of flashes."""
+        ...
 
 
 @dataclass(frozen=True)

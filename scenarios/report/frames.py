@@ -37,8 +37,10 @@ from robotarena.scenarios.report.writers import (
     PngFrameWriter,
     RGBFrame,
 )
+from robotarena.scenarios.run.live import LiveTrack, live_scene, live_style
 from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
+from robotarena.scenarios.run.simulation import Simulation
 from robotarena.world.render import Renderer
 from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
@@ -265,15 +267,30 @@ def written_lines(written: Sequence[Path]) -> list[str]:
     return lines
 
 
-def render_frame(run: Path | str | RunRecording, t: float | None = None, *,
-                 size: tuple[int, int] | None = None) -> RGBFrame:
-    """One frame of a recorded run as an RGB array of shape (height, width, 3), uint8.
+def render_frame(run: Path | str | RunRecording | Simulation | LiveTrack,
+                 t: float | None = None, *, size: tuple[int, int] | None = None) -> RGBFrame:
+    """One frame as an RGB array of shape (height, width, 3), uint8.
 
-    ``run`` is a run directory or a :class:`RunRecording`; ``t`` (s) picks the recorded tick
-    at or before it (default: the run's last tick); ``size`` (width, height in px) defaults
-    to the scenario's ``render.size``. The pixels equal the frame ``render_run`` writes for
-    that tick, so a notebook can ``plt.imshow`` what a video would show.
+    ``run`` is a run directory or a :class:`RunRecording`: ``t`` (s) picks the recorded tick
+    at or before it (default: the run's last tick), and the pixels equal the frame
+    ``render_run`` writes for that tick, so a notebook can ``plt.imshow`` what a video
+    would show. Or a running :class:`Simulation`, drawn as it is now (``t`` None or its
+    ``t``; no trail, the pairs touching now as contact flashes), or its
+    :class:`~robotarena.scenarios.run.live.LiveTrack`, which adds the trail and the
+    flashes of the recent past: at a record tick, the frame of the recorded run at that
+    time. ``size`` (width, height in px, a bound) defaults to the scenario's
+    ``render.size``.
     """
+    if size is not None and frame_size_problem(size):
+        raise UserError(f"size: {frame_size_problem(size)}")
+    if isinstance(run, Simulation | LiveTrack):
+        sim = run if isinstance(run, Simulation) else run.sim
+        try:
+            renderer = Renderer(live_scene(sim), live_style(sim, size))
+            renderer.draw(run, t)
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+        return renderer.rgb()
     recording = run if isinstance(run, RunRecording) else RunRecording(run)
     style = recording.style(None, size)
     try:

@@ -364,11 +364,12 @@ class RunRecording:
             self._sensors = SensorTrack(path, self.robot_names, self.ticks)
         return self._sensors
 
-    def frame_state(self, t: float, trail: float = 2.0, flash: float = 0.3) -> FrameState:
-        """The snapshot at ``t`` (s): the tick at or before ``t``, its last ``trail`` s of
-        positions, the contacts that began within ``flash`` s before it, the robots
-        stalled by then, and the sensors recorded at that tick (if recorded)."""
-        i = self.tick_at(t)
+    def frame_state(self, t: float | None = None, trail: float = 2.0,
+                    flash: float = 0.3) -> FrameState:
+        """The snapshot at ``t`` (s; None: the end): the tick at or before ``t``, its last
+        ``trail`` s of positions, the contacts that began within ``flash`` s before it, the
+        robots stalled by then, and the sensors recorded at that tick (if recorded)."""
+        i = self.tick_at(self.t_end if t is None else t)
         ti = float(self.ticks[i])
         x, y, theta = self.column("x"), self.column("y"), self.column("theta")
         lo = int(np.searchsorted(self.ticks, ti - trail, side="right")) if trail > 0 else i + 1

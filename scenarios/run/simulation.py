@@ -32,10 +32,12 @@ from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
+from robotarena.scenarios.run.live import live_state
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
 from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
+from robotarena.world.render_scene import FrameState
 
 FloatArray = NDArray[np.float64]
 
@@ -285,6 +287,14 @@ class Simulation:
         if not math.isfinite(sum(xs) + sum(ys) + sum(ths) + sum(vs) + sum(ws)):
             return False
         return low <= min(xs) and max(xs) <= high_x and low <= min(ys) and max(ys) <= high_y
+
+    def frame_state(self, t: float | None = None, trail: float = 0.0,
+                    flash: float = 0.3) -> FrameState:
+        """The state now as the renderer's snapshot, so ``Renderer.draw(sim)`` and
+        ``render_frame(sim)`` draw a running simulation (see
+        :mod:`robotarena.scenarios.run.live`; ``t`` must be None or :attr:`t`; no trail:
+        a :class:`~robotarena.scenarios.run.live.LiveTrack` keeps one)."""
+        return live_state(self, t, flash)
 
     def tracking_error_rms(self) -> FloatArray:
         """Root-mean-square distance robot to controller target so far, m."""
