@@ -31,7 +31,8 @@ def _root() -> None:
 
 
 # Modules that define commands, in the order they appear in --help.
-COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "scenarios", "render", "sweep", "bench")
+COMMAND_MODULES: tuple[str, ...] = ("run", "compare", "scenarios", "render", "export", "sweep",
+                                     "bench")
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"robotarena.scenarios.cli.{_name}").register(app)

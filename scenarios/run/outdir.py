@@ -45,8 +45,9 @@ REPLACEABLE_KINDS = ("run", "compare")
 """Kinds of output directory that ``--force`` may replace (a sweep directory never is)."""
 
 RUN_FILES = frozenset({"scenario.yaml", "summary.json", "events.csv", "animation.mp4",
-                       "animation.gif", "report.html"})
-"""Plain files robotarena writes in a run directory (``run``, ``render``, ``report``)."""
+                       "animation.gif", "report.html", "run.mcap"})
+"""Plain files robotarena writes in a run directory (``run``, ``render``, ``report``,
+``export``)."""
 
 PARQUET_NAMES = frozenset({"trajectory.parquet", "sensors.parquet"})
 """A run's Parquet outputs: one file, or while (or if) the run is cut short a folder of
@@ -60,7 +61,7 @@ FRAMES_DIR = "frames"
 FRAME_RE = re.compile(r"^frame_\d{6,}\.png$")
 PART_RE = re.compile(r"^\.?part-\d{6,}\.parquet$")  # hidden while being written
 LEFTOVER_RE = re.compile(r"^\.(?:(?:trajectory|sensors)\.parquet\.(?:merged|parts)"
-                         r"|report\.html\.[^/]*\.tmp)$")
+                         r"|(?:report\.html|run\.mcap)\.[^/]*\.tmp)$")
 """What a run cut short may leave: a Parquet merge in progress, a report being written."""
 
 def data_names(kind: str) -> frozenset[str]:
