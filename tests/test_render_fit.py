@@ -149,3 +149,32 @@ def test_render_run_writes_frames_of_the_arenas_shape(tmp_path: Path) -> None:
     written = render_run(run, fmt="png", size=(400, 400), out_dir=tmp_path / "small")
     with Image.open(written[0]) as image:
         assert image.size == (400, 253)  # margins 24 px: 352 x 205 px of arena
+
+
+def test_render_takes_labels_and_fit_on_the_command_line(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from cli_support import run_cli
+
+    t = np.array([0.0, 0.1])
+    run = make_run_dir(tmp_path / "run", t=t, x=np.full((2, 1), 12.0), y=np.full((2, 1), 7.0),
+                       theta=np.zeros((2, 1)), robots=[{"name": "a", "radius": 0.6}],
+                       arena=(24.0, 14.0), render={"fps": 10, "size": [400, 400]})
+    base = ["render", str(run), "--format", "png", "--no-progress", "--out"]
+    assert run_cli(base + [str(tmp_path / "auto")], monkeypatch, capsys)[0] == 0
+    assert run_cli(base + [str(tmp_path / "bare"), "--labels", "none", "--fit", "exact"],
+                   monkeypatch, capsys)[0] == 0
+    with Image.open(tmp_path / "auto" / "frames" / "frame_000000.png") as image:
+        auto = np.asarray(image.convert("RGB"))
+    with Image.open(tmp_path / "bare" / "frames" / "frame_000000.png") as image:
+        bare = np.asarray(image.convert("RGB"))
+    assert auto.shape == (253, 400, 3) and bare.shape == (400, 400, 3)
+    unnamed = Renderer(RenderScene((24.0, 14.0), (), (RobotLook("a", BLUE, 0.6),)),
+                       RenderStyle(size=(400, 400), labels="none", trail=0.5))
+    unnamed.draw(FrameState(0.0, np.array([12.0]), np.array([7.0]), np.zeros(1),
+                            np.array([12.05]), np.array([7.0])))
+    assert auto.shape == unnamed.rgb().shape
+    changed = np.argwhere(np.any(auto != unnamed.rgb(), axis=-1))  # only the name differs
+    assert 10 <= len(changed) <= 60 and changed[:, 0].max() < 253 / 2  # above the robot
+    code, _, err = run_cli(base + [str(tmp_path / "bad"), "--labels", "some"], monkeypatch, capsys)
+    assert code == 2 and "--labels: 'some' is not allowed; use one of auto, all, none" in err

@@ -21,7 +21,16 @@ def register(app: typer.Typer) -> None:
             "--fps", help="Frames per second of simulated time (default: the scenario's)."
         )] = None,
         size: Annotated[str | None, typer.Option(
-            "--size", help="Image size WxH in pixels, e.g. 800x600 (default: the scenario's)."
+            "--size", help="Frame size bound WxH in pixels, e.g. 800x600: the frame keeps the "
+            "arena's aspect ratio inside it (default: the scenario's render.size)."
+        )] = None,
+        labels: Annotated[str | None, typer.Option(
+            "--labels", help="Robot names: auto (where no two overlap), all or none "
+            "(default: the scenario's)."
+        )] = None,
+        fit: Annotated[str | None, typer.Option(
+            "--fit", help="Frame shape: arena (its aspect ratio inside --size) or exact "
+            "(--size itself; default: the scenario's)."
         )] = None,
         fmt: Annotated[str, typer.Option(
             "--format", help=f"Output: {' | '.join(FORMATS)} (png writes frames/*.png)."
@@ -49,7 +58,8 @@ def register(app: typer.Typer) -> None:
             check_fps(fps)
         parsed = parse_size(size) if size is not None else None
         written = render_run(run_dir, fps=fps, size=parsed, fmt=fmt, frames=frames,
-                             t_from=t_from, t_to=t_to, out_dir=out, progress=progress)  # fmt: skip
+                             t_from=t_from, t_to=t_to, out_dir=out, progress=progress,
+                             labels=labels, fit=fit)  # fmt: skip
         for line in written_lines(written):
             typer.echo(line)
 

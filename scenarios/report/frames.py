@@ -10,6 +10,7 @@ their frames are identical by construction. Frame times follow
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import sys
 import tempfile
@@ -201,6 +202,8 @@ def render_run(
     t_to: float | None = None,
     out_dir: Path | str | None = None,
     progress: bool = False,
+    labels: str | None = None,
+    fit: str | None = None,
 ) -> list[Path]:
     """Render the recording in ``run_dir`` (no re-simulation); returns the files written.
 
@@ -209,6 +212,8 @@ def render_run(
     second) and ``size`` (width, height in px) default to the scenario's ``render``
     section; ``t_from``/``t_to`` (s) narrow the span. Output goes to ``out_dir`` (default
     ``run_dir``); ``progress`` draws a bar on stderr and prints where the files went.
+    ``labels`` (auto, all, none) and ``fit`` (arena, exact) replace the scenario's
+    ``render.labels`` and ``render.fit``.
     """
     check_format(fmt)
     if fps is not None:
@@ -219,6 +224,11 @@ def render_run(
         raise UserError(f"--size: {frame_size_problem(size)}")
     recording = RunRecording(run_dir)
     style = recording.style(fps, size)
+    try:
+        style = dataclasses.replace(style, **{k: v for k, v in (("labels", labels), ("fit", fit))
+                                              if v is not None})
+    except ValueError as exc:
+        raise UserError(str(exc).replace("render.", "--", 1)) from None
     if fps is None and not MIN_FPS <= style.fps <= MAX_FPS:
         raise UserError(f"{Path(run_dir) / 'scenario.yaml'} render.fps: {style.fps:g} is not "
                         f"allowed; give --fps from {MIN_FPS:g} to {MAX_FPS:g}")
