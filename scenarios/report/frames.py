@@ -225,8 +225,8 @@ def render_run(
     recording = RunRecording(run_dir)
     style = recording.style(fps, size)
     try:
-        style = dataclasses.replace(style, **{k: v for k, v in (("labels", labels), ("fit", fit))
-                                              if v is not None})
+        style = dataclasses.replace(style, labels=style.labels if labels is None else labels,
+                                    fit=style.fit if fit is None else fit)
     except ValueError as exc:
         raise UserError(str(exc).replace("render.", "--", 1)) from None
     if fps is None and not MIN_FPS <= style.fps <= MAX_FPS:
