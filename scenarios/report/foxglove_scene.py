@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 from robotarena.scenarios.run.events import Event
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
 from robotarena.world.render_scene import RenderScene
@@ -155,13 +157,14 @@ def transforms(t: float, names: tuple[str, ...], x: Any, y: Any, theta: Any) -> 
     with a non-finite pose at that tick are left out."""
     fm = _messages()
     when = stamp(t)
+    qz, qw = np.sin(theta / 2).tolist(), np.cos(theta / 2).tolist()  # the rotation about z
+    frame, vector, quaternion = fm.FrameTransform, fm.Vector3, fm.Quaternion
     out = []
-    for name, xi, yi, ti in zip(names, x.tolist(), y.tolist(), theta.tolist(), strict=True):
+    for k, (xi, yi, ti) in enumerate(zip(x.tolist(), y.tolist(), theta.tolist(), strict=True)):
         if math.isfinite(xi) and math.isfinite(yi) and math.isfinite(ti):
-            out.append(fm.FrameTransform(timestamp=when, parent_frame_id=WORLD,
-                                         child_frame_id=name,
-                                         translation=fm.Vector3(x=xi, y=yi, z=0.0),
-                                         rotation=rotation(ti)))  # fmt: skip
+            out.append(frame(timestamp=when, parent_frame_id=WORLD, child_frame_id=names[k],
+                             translation=vector(x=xi, y=yi, z=0.0),
+                             rotation=quaternion(x=0.0, y=0.0, z=qz[k], w=qw[k])))
     return fm.FrameTransforms(transforms=out)
 
 
