@@ -33,12 +33,6 @@ def overlaps(a: Box, b: Box) -> bool:
     return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
 
 
-def _spots(cx: float, cy: float, r: float, w: int, h: int) -> list[tuple[int, int]]:
-    near, off = 0.8 * r, 0.8 * r
-    return [(round(cx + near), round(cy - off - h)), (round(cx - near - w), round(cy - off - h)),
-            (round(cx + near), round(cy + off)), (round(cx - near - w), round(cy + off))]
-
-
 def place_labels(anchors: Sequence[Anchor], sizes: Sequence[tuple[int, int]],
                  image: tuple[int, int], blocked: Sequence[Box] = ()
                  ) -> list[tuple[int, int, int]]:
@@ -52,30 +46,36 @@ def place_labels(anchors: Sequence[Anchor], sizes: Sequence[tuple[int, int]],
         return []
     cell_w = max(1, max(w for w, _ in sizes))
     cell_h = max(1, max(h for _, h in sizes))
-    grid: dict[tuple[int, int], list[Box]] = {}
+    grid: dict[tuple[int, int], list[tuple[int, int, int, int]]] = {}
     width, height = image
 
-    def cells(box: Box) -> list[tuple[int, int]]:
-        x0, y0 = box[0] // cell_w, box[1] // cell_h
-        x1, y1 = (box[0] + box[2] - 1) // cell_w, (box[1] + box[3] - 1) // cell_h
-        return [(i, k) for i in range(x0, x1 + 1) for k in range(y0, y1 + 1)]
+    def add(left: int, top: int, right: int, bottom: int) -> None:
+        edges = (left, top, right, bottom)
+        for i in range(left // cell_w, (right - 1) // cell_w + 1):
+            for k in range(top // cell_h, (bottom - 1) // cell_h + 1):
+                grid.setdefault((i, k), []).append(edges)
 
-    def free(box: Box) -> bool:
-        return all(not overlaps(box, other) for c in cells(box) for other in grid.get(c, ()))
+    def free(left: int, top: int, right: int, bottom: int) -> bool:
+        for i in range(left // cell_w, (right - 1) // cell_w + 1):
+            for k in range(top // cell_h, (bottom - 1) // cell_h + 1):
+                for a0, b0, a1, b1 in grid.get((i, k), ()):
+                    if left < a1 and a0 < right and top < b1 and b0 < bottom:
+                        return False
+        return True
 
-    def add(box: Box) -> None:
-        for c in cells(box):
-            grid.setdefault(c, []).append(box)
-
-    for box in blocked:
-        add(box)
+    for bx, by, bw, bh in blocked:
+        if bw > 0 and bh > 0:
+            add(bx, by, bx + bw, by + bh)
     placed: list[tuple[int, int, int]] = []
     for (j, cx, cy, r), (w, h) in zip(anchors, sizes, strict=True):
-        for left, top in _spots(cx, cy, r, w, h):
-            box = (left, top, w, h)
-            inside = left >= 0 and top >= 0 and left + w <= width and top + h <= height
-            if inside and free(box):
-                add(box)
+        off = 0.8 * r  # the four spots: above right, above left, below right, below left
+        right_x, left_x = round(cx + off), round(cx - off - w)
+        up_y, down_y = round(cy - off - h), round(cy + off)
+        for left, top in ((right_x, up_y), (left_x, up_y), (right_x, down_y),
+                          (left_x, down_y)):
+            if (left >= 0 and top >= 0 and left + w <= width and top + h <= height
+                    and free(left, top, left + w, top + h)):
+                add(left, top, left + w, top + h)
                 placed.append((j, left, top))
                 break
     return placed
