@@ -92,6 +92,17 @@ def test_the_renderer_draws_a_simulation_itself() -> None:
     assert np.array_equal(state.x, sim.pose[:, 0]) and state.trail_age.size == 0
 
 
+def test_the_analytic_model_is_drawn_live_too() -> None:
+    scenario = ra.load_scenario("crossing", ["render.size=[120,120]"])
+    sim = ra.Simulation(scenario, model="analytic")
+    track = LiveTrack(sim)
+    for _ in range(50):
+        sim.step()
+        track.observe()
+    assert ra.render_frame(sim).shape == ra.render_frame(track).shape == (120, 120, 3)
+    assert track.frame_state().trail_age.size == 6  # 0, 0.01, ..., 0.05 s at 100 Hz
+
+
 def test_contacts_touching_now_are_drawn_as_fresh_flashes() -> None:
     sim = ra.Simulation(ra.load_scenario("pileup", ["duration=3.0"]))
     while not sim.world.contacts.a.size:
