@@ -85,8 +85,15 @@ def test_the_scene_the_events_and_the_metadata(pileup: Path) -> None:
         if event.kind == "contact_begin":
             assert f"impulse {event.impulse:.6g} N s" in log["message"]
     assert contacts > 0
+    import foxglove.messages as fm
+
     with open(path, "rb") as stream:
-        [meta] = list(make_reader(stream).iter_metadata())
+        reader = make_reader(stream)
+        schemas = reader.get_summary().schemas.values()  # the SDK's own, byte for byte
+        assert {s.name: bytes(s.data) for s in schemas} == {
+            f"foxglove.{n}": bytes(getattr(fm, n).get_schema().data)
+            for n in ("SceneUpdate", "FrameTransforms", "Log")}
+        [meta] = list(reader.iter_metadata())
     assert meta.name == "robotarena" and meta.metadata["scenario"] == "pileup"
     assert meta.metadata["robots"] == "6"
 
@@ -96,7 +103,18 @@ def test_lidar_scans_give_the_recorded_hits(tmp_path: Path) -> None:
     rec = ra.read_run(run.run_dir)
     track = rec.sensors()
     assert track is not None
-    scans = [m for m in read_messages(export_run(run.run_dir)) if m[0].startswith("/lidar/")]
+    messages = read_messages(export_run(run.run_dir))
+    scans = [m for m in messages if m[0].startswith("/lidar/")]
+    odometry = by_topic(messages, "/odometry")
+    assert len(odometry) == rec.ticks.size
+    for i, (_, _, _, message) in enumerate(odometry):
+        pose = track.odometry(i)
+        frames = {f["child_frame_id"]: f for f in message["transforms"]}
+        assert sorted(frames) == sorted(f"{n}/odometry" for n in rec.robot_names)
+        for j, name in enumerate(rec.robot_names):
+            f = frames[f"{name}/odometry"]
+            assert f["translation"].get("x", 0.0) == pose[j, 0]
+            assert f["translation"].get("y", 0.0) == pose[j, 1]
     names = {f"/lidar/{n}" for n in rec.robot_names}
     assert {m[0] for m in scans} == names and len(scans) == len(names) * rec.ticks.size
     i = rec.tick_at(0.4)

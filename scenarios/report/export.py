@@ -8,6 +8,8 @@ Channels (message encoding protobuf, schemas from ``foxglove-sdk``; frames and t
 - ``/tf`` (``foxglove.FrameTransforms``, every recorded tick): each robot's pose in ``world``;
 - ``/lidar/<robot>`` (``foxglove.LaserScan``, every recorded tick of a robot with a lidar,
   from ``sensors.parquet``): its latest scan, from the pose it was taken at;
+- ``/odometry`` (``foxglove.FrameTransforms``, with ``sensors.parquet``): each robot's
+  odometry pose as the frame ``<robot>/odometry`` in ``world``;
 - ``/events`` (``foxglove.Log``): every row of ``events.csv`` (contacts, waypoints,
   completions, stalls).
 
@@ -184,20 +186,28 @@ def _write(stream: Any, rec: RunRecording, writer_module: Any, scene: Any) -> No
 
 
 def _write_scans(channels: _Channels, path: Path, scene: Any) -> None:
-    """Each recorded lidar scan of ``sensors.parquet`` on ``/lidar/<robot>``."""
+    """Each recorded lidar scan of ``sensors.parquet`` on ``/lidar/<robot>``, and the
+    odometry poses of each tick on ``/odometry`` (frames ``<robot>/odometry`` in world)."""
     columns = ("t", "robot", "scan_x", "scan_y", "scan_theta", "angle_min", "angle_step",
-               "ranges")
+               "ranges", "odo_x", "odo_y", "odo_theta")
     try:
         table = pq.read_table(path, columns=list(columns))
     except Exception as exc:  # pyarrow raises several kinds; say which file
         raise UserError(f"cannot read {path}: {exc}") from None
+    poses: dict[float, list[tuple[str, float, float, float]]] = {}
     rows = zip(*(table.column(c).to_pylist() for c in columns), strict=True)
-    for t, robot, sx, sy, st, angle_min, angle_step, ranges in rows:
+    for t, robot, sx, sy, st, angle_min, angle_step, ranges, ox, oy, ot in rows:
+        if ox is not None and oy is not None and ot is not None:
+            poses.setdefault(t, []).append((f"{robot}/odometry", ox, oy, ot))
         if not ranges or not all(math.isfinite(v) for v in (sx, sy, st, angle_min)):
             continue
         channels.log(f"/lidar/{robot}", scene.laser_scan(t, (sx, sy, st), angle_min,
                                                          angle_step, list(ranges)),
                      scene.nanoseconds(t))  # fmt: skip
+    for t, found in sorted(poses.items()):
+        names, ox, oy, ot = zip(*found, strict=True)
+        channels.log("/odometry", scene.transforms(t, names, np.array(ox), np.array(oy),
+                                                   np.array(ot)), scene.nanoseconds(t))
 
 
 def _metadata(rec: RunRecording) -> dict[str, str]:
