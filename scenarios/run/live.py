@@ -222,8 +222,12 @@ class LiveTrack:
 
     def _take_contacts(self, sim: Running) -> None:
         contacts = sim.world.contacts
+        if not contacts.a.size:  # most steps of most runs: nothing touches
+            self._touching = contacts.a
+            self._prune_flashes(sim.t)
+            return
         key = np.asarray(contacts.key, dtype=np.int64)
-        began = ~np.isin(key, self._touching)
+        began = ~np.isin(key, self._touching) if self._touching.size else np.ones(key.size, bool)
         self._touching = key
         if began.any() and self.flash > 0 and self._poses:
             when = float(format_time(sim.t, self._decimals))  # as events.csv has it
@@ -232,7 +236,10 @@ class LiveTrack:
                                           self._obstacles)
             self._flashes.extend((when, float(a), float(b)) for a, b in zip(px, py,
                                                                              strict=True))
-        while self._flashes and self._flashes[0][0] <= sim.t - self.flash:
+        self._prune_flashes(sim.t)
+
+    def _prune_flashes(self, t: float) -> None:
+        while self._flashes and self._flashes[0][0] <= t - self.flash:
             self._flashes.popleft()
 
     def frame_state(self, t: float | None = None, trail: float | None = None,
