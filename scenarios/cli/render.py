@@ -8,7 +8,15 @@ from typing import Annotated
 import typer
 
 from robotarena.scenarios.cli.options import out_path
-from robotarena.scenarios.report.options import FORMATS, check_format, check_fps, parse_size
+from robotarena.scenarios.report.options import (
+    FIT_CHOICES,
+    FORMATS,
+    LABEL_CHOICES,
+    check_choice,
+    check_format,
+    check_fps,
+    parse_size,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -56,6 +64,10 @@ def register(app: typer.Typer) -> None:
         check_format(fmt)
         if fps is not None:
             check_fps(fps)
+        if labels is not None:
+            check_choice("--labels", labels, LABEL_CHOICES)
+        if fit is not None:
+            check_choice("--fit", fit, FIT_CHOICES)
         parsed = parse_size(size) if size is not None else None
         written = render_run(run_dir, fps=fps, size=parsed, fmt=fmt, frames=frames,
                              t_from=t_from, t_to=t_to, out_dir=out, progress=progress,

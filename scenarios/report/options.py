@@ -1,4 +1,5 @@
-"""The render options of the command line (``--format``, ``--size``, ``--fps``), checked.
+"""The render options of the command line (``--format``, ``--size``, ``--fps``, ``--labels``,
+``--fit``), checked.
 
 Kept apart from :mod:`robotarena.scenarios.report.frames` so that the command line can name
 and check them without importing the renderer, the encoders and the recording reader.
@@ -11,6 +12,7 @@ import re
 
 from robotarena.scenarios import limits
 from robotarena.scenarios.errors import UserError
+from robotarena.world.render_style import FIT_MODES, LABEL_MODES  # no pygame: only names
 
 FORMATS = ("mp4", "gif", "png")
 """Output formats of a rendered run: a video (mp4, gif) or frames (png)."""
@@ -57,3 +59,20 @@ def check_format(fmt: str) -> str:
     if fmt not in FORMATS:
         raise UserError(f"--format {fmt!r} is not allowed; use one of {', '.join(FORMATS)}")
     return fmt
+
+
+LABEL_CHOICES = LABEL_MODES
+"""``--labels``: names where no two overlap, every name, or none (``render.labels``)."""
+FIT_CHOICES = FIT_MODES
+"""``--fit``: the arena's aspect ratio inside ``--size``, or ``--size`` itself (``render.fit``)."""
+
+
+def check_choice(option: str, value: str, allowed: tuple[str, ...]) -> str:
+    """``value`` if it is one of ``allowed``, else a UserError naming ``option`` and them.
+
+    >>> check_choice("--fit", "exact", FIT_CHOICES)
+    'exact'
+    """
+    if value not in allowed:
+        raise UserError(f"{option}: {value!r} is not allowed; use one of {', '.join(allowed)}")
+    return value
