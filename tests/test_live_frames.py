@@ -157,3 +157,13 @@ def test_the_track_keeps_the_ticks_the_runner_records(rate: float) -> None:
     ages = track.frame_state().trail_age  # the record ticks, then the state now
     assert sorted(np.rint((sim.t - ages) / sim.dt).astype(int).tolist()) == sorted(
         kept | {sim.steps})
+
+
+@pytest.mark.parametrize("name", ["maze", "orca_circle"])
+def test_planned_paths_and_other_controllers_draw_the_same_live(name: str,
+                                                                tmp_path: Path) -> None:
+    recording, sim, _ = recorded_and_live(name, ["duration=1.2", "render.size=[300,300]"],
+                                          tmp_path)
+    track = LiveTrack(sim)
+    step_to(sim, 1.2, track)
+    assert np.array_equal(ra.render_frame(track), ra.render_frame(recording, t=1.2))
