@@ -28,6 +28,51 @@ def parse_robots(text: str) -> list[int]:
     return counts
 
 
+def parse_pairs(text: str | None) -> list[tuple[int, int]] | None:
+    """``"1x1,4x64"`` -> [(1, 1), (4, 64)] (None stays None); UserError unless every entry
+    is AGENTSxWORLDS with integers >= 1."""
+    if text is None:
+        return None
+    pairs = []
+    for part in text.split(","):
+        agents, _, worlds = part.strip().partition("x")
+        try:
+            pair = (int(agents), int(worlds))
+        except ValueError:
+            pair = (0, 0)
+        if min(pair) < 1:
+            raise UserError(f"--env-pairs {text!r}: {part.strip()!r} is not AGENTSxWORLDS; "
+                            "give pairs of integers >= 1 such as 1x1,4x1024")
+        pairs.append(pair)
+    return pairs
+
+
+def _write_json(json_out: Path, entries: list[dict[str, Any]]) -> None:
+    """``--json``: the rows as a JSON list."""
+    try:
+        json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
+    typer.echo(f"wrote {json_out}", err=True)
+
+
+def _bench_envs(pairs: list[tuple[int, int]] | None, seconds: float, repeats: int,
+                say: Any) -> list[dict[str, Any]]:
+    """``--envs``: print the environments' tables; their rows as plain data."""
+    from robotarena.scenarios.bench.envs import (
+        PAIRS,
+        envs_available,
+        format_envs,
+        run_env_bench,
+    )
+
+    if not envs_available():
+        raise UserError("bench --envs needs gymnasium: pip install 'robotarena[rl]'")
+    rows, layouts = run_env_bench(pairs or PAIRS, seconds=seconds, repeats=repeats, log=say)
+    typer.echo(format_envs(rows, layouts, repeats))
+    return [r.as_json() for r in rows] + [r.as_json() for r in layouts]
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``bench`` command to ``app``."""
 
@@ -54,17 +99,27 @@ def register(app: typer.Typer) -> None:
         controllers: Annotated[bool, typer.Option(
             "--controllers", help="Also compare the built-in controller with a trivial "
                                   "custom one and time the neighbour query.")] = False,
+        planner: Annotated[bool, typer.Option(
+            "--planner", help="Time the shortest-path planner for N robots in warehouse "
+                              "(default N: 100,1000).")] = False,
+        orca: Annotated[bool, typer.Option(
+            "--orca", help="Time one control period of the ORCA controller for N robots "
+                           "(default N: 100,1000).")] = False,
+        envs: Annotated[bool, typer.Option("--envs", help="Time the learning environments "
+                    "(env-steps/s, agent-steps/s); needs the rl extra.")] = False,
+        env_pairs: Annotated[str | None, typer.Option(help="With --envs: the agents x "
+                             "worlds pairs, e.g. 1x1,4x64.")] = None,
     ) -> None:
         """Measure arena, engine_only, seed_style (robot-steps/s), render (frames/s) and a
         lidar scan of every robot (ms); with --controllers, the built-in against a trivial
         custom controller and the neighbour query (us); with --commands, whole commands as
-        a user runs them (s)."""
+        a user runs them (s); with --planner and --orca, the planner and ORCA (ms)."""
         from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
         from robotarena.scenarios.bench.stages import format_stages
         from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
 
         if robots is None:
-            counts = [] if commands else list(DEFAULT_ROBOTS)
+            counts = [] if commands or planner or orca or envs else list(DEFAULT_ROBOTS)
         else:
             counts = parse_robots(robots)
         if not seconds > 0:
@@ -100,6 +155,16 @@ def register(app: typer.Typer) -> None:
             for entry, law in zip(found, laws, strict=False):
                 entry["controllers"] = law.as_json()
             entries += found
+        if planner or orca:
+            from robotarena.scenarios.bench.tasks import DEFAULT_ROBOTS as TASK_ROBOTS
+            from robotarena.scenarios.bench.tasks import format_tasks, run_task_bench
+
+            plans, orcas = run_task_bench(counts or list(TASK_ROBOTS), seconds, repeats,
+                                         planner, orca, log=say)
+            typer.echo(format_tasks(plans, orcas, repeats))
+            entries += [r.as_json() for r in plans] + [r.as_json() for r in orcas]
+        if envs:
+            entries += _bench_envs(parse_pairs(env_pairs), seconds, repeats, say)
         if commands:
             from robotarena.scenarios.bench.commands import format_commands, run_commands
 
@@ -107,8 +172,4 @@ def register(app: typer.Typer) -> None:
             typer.echo(format_commands(timed, repeats))
             entries += [r.as_json() for r in timed]
         if json_out is not None:
-            try:
-                json_out.write_text(json.dumps(entries, indent=2) + "\n", encoding="utf-8")
-            except OSError as exc:
-                raise UserError(f"cannot write --json {json_out}: {exc.strerror}") from None
-            typer.echo(f"wrote {json_out}", err=True)
+            _write_json(json_out, entries)
