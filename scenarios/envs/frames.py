@@ -1,10 +1,10 @@
 """``render()``: the live world drawn by the renderer that draws a recorded run.
 
-The static scene (arena, obstacles, robots' looks and planned paths) comes from the
-episode's scenario as :class:`~robotarena.world.render_scene.RenderScene`, the moment
-from the Simulation's state as a :class:`~robotarena.world.render_scene.FrameState`
-(poses, targets, stalled robots): the same data types ``render`` builds from a run
-directory, drawn by the same :class:`~robotarena.world.render.Renderer`.
+The static scene (arena, obstacles, robots' looks and planned paths), the style and the
+moment (poses, targets, stalled robots, the pairs touching now, lidar hits) come from the
+Simulation through :mod:`robotarena.scenarios.run.live`, as ``render_frame(sim)`` has
+them: the same data types ``render`` builds from a run directory, drawn by the same
+:class:`~robotarena.world.render.Renderer`.
 """
 
 from __future__ import annotations
@@ -14,30 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import Path2D
+from robotarena.scenarios.run.live import live_scene, live_style
 from robotarena.scenarios.run.simulation import Simulation
-from robotarena.world import obstacle_from_dict
-from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
-from robotarena.world.render_style import RenderStyle
-
-
-def scene_of(scenario: Any) -> RenderScene:
-    """The renderer's static scene of a loaded scenario."""
-    looks = tuple(RobotLook(r.name, r.color, float(r.radius), (r.start[0], r.start[1]),
-                            tuple((float(p[0]), float(p[1])) for p in r.path))
-                  for r in scenario.robots_resolved())
-    obstacles = tuple(obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles)
-    size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
-    return RenderScene(size, obstacles, looks)
-
-
-def live_state(sim: Simulation) -> FrameState:
-    """The Simulation's moment as a frame: poses, the controllers' targets, stalls."""
-    w = sim.world
-    return FrameState(sim.t, np.array(w.x), np.array(w.y), np.array(w.theta),
-                      np.asarray(sim.bank.target_x, dtype=np.float64),
-                      np.asarray(sim.bank.target_y, dtype=np.float64),
-                      stalled=sim.status == Path2D.STALLED)
 
 
 class LiveFrames:
@@ -48,12 +26,11 @@ class LiveFrames:
         self._scenario: Any = None
 
     def frame(self, sim: Simulation) -> NDArray[np.uint8]:
-        """An RGB array (height, width, 3) of ``sim`` now, at the scenario's render size."""
+        """An RGB array (height, width, 3) of ``sim`` now, inside the scenario's render size."""
         from robotarena.world.render import Renderer
 
         if self._scenario is not sim.scenario:
-            style = RenderStyle.from_mapping(sim.scenario.render.model_dump())
-            self._renderer = Renderer(scene_of(sim.scenario), style)
+            self._renderer = Renderer(live_scene(sim), live_style(sim))
             self._scenario = sim.scenario
-        self._renderer.draw(live_state(sim))
+        self._renderer.draw(sim)
         return np.asarray(self._renderer.rgb(), dtype=np.uint8)
