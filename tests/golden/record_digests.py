@@ -1,6 +1,6 @@
 """Record the stored digests of every built-in on both models (run once, before a change).
 
-    python tests/golden/record_digests.py [FILE]
+    python tests/golden/record_digests.py [--only NAME,NAME] [FILE]
 
 Runs ``robotarena run`` as a user would (so it works on any layout of the package, and on
 the code of an older commit installed in its own environment) and writes ``{scenario:
@@ -26,7 +26,7 @@ from trajectory_digest import (  # noqa: E402
     machine_kind,
 )
 
-DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0}
+DURATIONS = {"swarm": 2.0, "warehouse_lidar": 5.0, "maze": 6.0, "orca_circle": 6.0}
 """Built-ins run shorter than their own duration (s), to keep the test quick."""
 
 DT = 0.001
@@ -42,10 +42,14 @@ def builtin_names() -> list[str]:
     return names()
 
 
-def main(target: str) -> None:
+def main(target: str, only: list[str] | None = None) -> None:
+    """Record every built-in into ``target``; with ``only``, just those built-ins, keeping
+    the file's other entries (a built-in added later, recorded from the code of its commit)."""
     digests: dict[str, dict[str, dict[str, str]]] = {}
+    if only and Path(target).exists():
+        digests = json.loads(Path(target).read_text())
     with tempfile.TemporaryDirectory() as tmp:
-        for name in builtin_names():
+        for name in only or builtin_names():
             for model in ("engine", "analytic"):
                 out = Path(tmp) / f"{name}-{model}"
                 cmd = ["robotarena", "run", name, "--model", model, "--out", str(out),
@@ -60,4 +64,8 @@ def main(target: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else str(golden_path(machine_kind())))
+    args = sys.argv[1:]
+    names = None
+    if args and args[0] == "--only":
+        names, args = args[1].split(","), args[2:]
+    main(args[0] if args else str(golden_path(machine_kind())), names)
