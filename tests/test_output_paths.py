@@ -88,9 +88,10 @@ def test_a_255_byte_out_name_is_written(tmp_path: Path, monkeypatch: pytest.Monk
 def test_render_size_1x1_works(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                capsys: pytest.CaptureFixture[str]) -> None:
     run_dir = moving_pair(tmp_path / "run")
-    for size in ("1x1", "2x7", "40x33"):
+    for size, fit in (("1x1", []), ("1x1", ["--fit", "exact"]), ("2x7", ["--fit", "exact"]),
+                      ("40x33", ["--fit", "exact"])):
         code, _, err = run_cli(["render", str(run_dir), "--format", "png", "--size", size,
-                                "--no-progress"], monkeypatch, capsys)
+                                *fit, "--no-progress"], monkeypatch, capsys)
         assert code == 0, err
         w, h = (int(v) for v in size.split("x"))
         with Image.open(run_dir / "frames" / "frame_000000.png") as image:
