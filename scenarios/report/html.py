@@ -88,10 +88,11 @@ def swatch(color: str, name: str) -> str:
     return f'<span class="swatch" style="background:{escape(color)}"></span>{escape(name)}'
 
 
-def page(title: str, body: str) -> str:
-    """A complete HTML5 document."""
+def page(title: str, body: str, css: str = "") -> str:
+    """A complete HTML5 document; ``css`` adds a style sheet after the shared :data:`CSS`."""
+    extra = f"<style>{css}</style>\n" if css else ""
     return (f"{_HEAD}{GENERATOR_META}\n<title>{escape(title)}</title>\n<style>{CSS}</style>\n"
-            f"</head>\n<body>\n{body}\n</body>\n</html>\n")
+            f"{extra}</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
 def is_own_page(path: Path) -> bool:

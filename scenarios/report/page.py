@@ -1,14 +1,16 @@
 """``report.html``: one page per run; everything is embedded but the video, which is
 linked beside it (:func:`robotarena.scenarios.report.snapshots.video_html` says why).
 
-A run report holds the scenario's name, description and key parameters, a legend
-of the robots' colours, the per-robot status table from ``summary.json`` with the
-reason of each stall and time-out, the run's video when it has one (linked beside
-the page), frames at the moments that matter (:mod:`robotarena.scenarios.report.
-snapshots`) and plots (trajectories over the arena, speeds, force and torque with
-limits, tracking error, a contact timeline of every robot that touched something).
-A compare output directory has its own report (:mod:`robotarena.scenarios.compare.report`);
-:func:`robotarena.scenarios.api.write_report` picks the right one.
+A run report holds the scenario's name and description; a summary of how the robots
+ended, per status and group, with the reasons grouped (:mod:`robotarena.scenarios.report.
+summary`); the legend of the report's colours and the table of robots, sortable and
+filterable (:mod:`robotarena.scenarios.report.robot_table`); an interactive replay of the
+recorded trajectory (:mod:`robotarena.scenarios.report.replay`); the run's video when it
+has one; frames at the moments that matter (:mod:`robotarena.scenarios.report.snapshots`);
+plots (trajectories over the arena, speeds, force and torque with limits, tracking error,
+contacts); and the key parameters. A compare output directory has its own report
+(:mod:`robotarena.scenarios.compare.report`); :func:`robotarena.scenarios.api.write_report`
+picks the right one.
 """
 
 from __future__ import annotations
@@ -19,22 +21,27 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.report.html import image, page, swatch, table, write_page
+from robotarena.scenarios.report.replay import REPLAY_CSS, replay_html
+from robotarena.scenarios.report.robot_table import robots_table
 from robotarena.scenarios.report.snapshots import report_frames, video_html
-from robotarena.scenarios.report.status import robot_reasons
+from robotarena.scenarios.report.status import robot_explanations
+from robotarena.scenarios.report.styles import Styling
+from robotarena.scenarios.report.summary import summary_html
 from robotarena.scenarios.run.outdir import data_names
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.world.render_style import parse_color, to_hex
 
-LEGEND_ROBOTS_MAX = 60  # the legend names each robot up to this many, else each group
-ROBOT_COLUMNS = (
-    ("status", "status"),
-    ("reason", "why"),
-    ("completion_time", "completion time (s)"),
-    ("path_length", "path length (m)"),
-    ("collisions", "collisions"),
-    ("tracking_error_rms", "tracking error RMS (m)"),
-    ("max_speed", "peak speed (m/s)"),
-)
+REPORT_CSS = """
+th[data-type] { cursor: pointer; user-select: none; }
+th[aria-sort="ascending"]::after { content: " \\25B2"; font-size: 0.7em; }
+th[aria-sort="descending"]::after { content: " \\25BC"; font-size: 0.7em; }
+.controls { display: flex; flex-wrap: wrap; gap: 0.4em 1.2em; align-items: center;
+            font-size: 0.9em; }
+.headline { font-size: 1.1em; font-weight: 600; }
+tr.total td { font-weight: 600; }
+#robots table { max-height: 36em; overflow-y: auto; }
+#robots th { position: sticky; top: 0; }
+#robots td:first-child { white-space: nowrap; }
+"""
 
 
 def write_report(run_dir: Path, out: Path | None = None) -> Path:
@@ -85,34 +92,25 @@ def parameters_rows(rec: RunRecording) -> list[tuple[str, object]]:
     return [(k, v) for k, v in rows if v is not None]
 
 
-def robot_rows(rec: RunRecording) -> list[list[object]]:
-    """Per-robot rows (first cell: swatch HTML) in scenario order, from ``summary.json``,
-    with the reason of each robot's status."""
-    robots = rec.summary.get("robots") or {}
-    reasons = robot_reasons(rec)
-    rows: list[list[object]] = []
-    names = list(rec.robot_names) + [n for n in robots if n not in rec.robot_names]
-    colors = {look.name: to_hex(parse_color(look.color)) for look in rec.scene().robots}
-    for name in names:
-        entry = robots.get(name) if isinstance(robots, dict) else None
-        entry = dict(entry) if isinstance(entry, dict) else {}
-        entry["reason"] = reasons.get(name, "")
-        rows.append([swatch(colors.get(name, "#888888"), name)]
-                    + [entry.get(key) for key, _ in ROBOT_COLUMNS])  # fmt: skip
-    return rows
-
-
-def legend_html(rec: RunRecording) -> str:
-    """The robots' colours as a list (the plots shade robots that share a colour)."""
-    from robotarena.scenarios.report.plots import panels_of, styles_of
-
-    styles = styles_of(rec)
-    if len(styles) <= LEGEND_ROBOTS_MAX:
-        items = [swatch(s.color, s.name) for s in styles]
+def legend_html(colouring: Styling) -> str:
+    """The one legend of the page: each robot in its colour (few robots) or each group in
+    its colour, its robots in shades of it (many robots), as the rows and plots show them."""
+    if colouring.by_group:
+        items = [swatch(g.color, g.title) for g in colouring.groups]
     else:
-        items = [swatch(styles[p.robots[0]].color, p.title) for p in panels_of(rec)]
+        items = [swatch(s.color, s.name) for s in colouring.styles]
     entries = "".join(f"<li>{item}</li>" for item in items)
-    return f'<ul class="legend" aria-label="robots and their colours">{entries}</ul>'
+    label = "groups and their colours" if colouring.by_group else "robots and their colours"
+    return f'<ul class="legend" aria-label="{label}">{entries}</ul>'
+
+
+def _statuses(rec: RunRecording) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
+    """Each robot's summary.json entry and status ("not in summary.json" when missing)."""
+    robots = rec.summary.get("robots") or {}
+    entries = {n: dict(e) for n, e in robots.items() if isinstance(e, dict)}
+    status = {n: str((entries.get(n) or {}).get("status") or "not in summary.json")
+              for n in rec.robot_names}  # fmt: skip
+    return entries, status
 
 
 def run_report_html(rec: RunRecording, target: Path | None = None) -> str:
@@ -126,19 +124,25 @@ def run_report_html(rec: RunRecording, target: Path | None = None) -> str:
         parts.append(f"<p>{escape(description)}</p>")
     parts.append(f'<p class="note">Run directory: {escape(str(rec.run_dir.resolve()))}; '
                  "units and columns of its files: docs/DATA.md.</p>")  # fmt: skip
+    colouring, reasons = plots.styling_of(rec), robot_explanations(rec)
+    entries, status = _statuses(rec)
+    parts.append("<h2>Summary</h2>")
+    parts.append(summary_html(rec.robot_names, status, reasons, colouring))
     parts.append("<h2>Robots</h2>")
-    parts.append(legend_html(rec))
-    parts.append(table(["robot"] + [label for _, label in ROBOT_COLUMNS], robot_rows(rec),
-                       raw_first=True))  # fmt: skip
+    parts.append(legend_html(colouring))
+    parts.append(robots_table(rec.robot_names, entries, reasons, colouring))
     counts = Counter(e.kind for e in rec.events)
     if counts:
         parts.append('<p class="note">Events: ' + escape(", ".join(f"{k} {v}" for k, v in sorted(
             counts.items()))) + " (a contact between two robots is one event)</p>")  # fmt: skip
+    parts.append("<h2>Replay</h2>")
+    parts.append(replay_html(rec, colouring, status))
     parts.append("<h2>Video</h2>")
     parts.append(video_html(rec.run_dir, target or rec.run_dir / "report.html"))
     parts.append("<h2>Frames</h2>")
+    frames = report_frames(rec, [s.color for s in colouring.styles])
     parts.append('<div class="frames">' + "".join(image(png, caption) for caption, png in
-                                                  report_frames(rec)) + "</div>")  # fmt: skip
+                                                  frames) + "</div>")  # fmt: skip
     parts.append("<h2>Plots</h2>")
     parts.append(image(plots.xy_plot(rec), "x-y trajectories over the arena"))
     parts.append(image(plots.speeds_plot(rec), "linear speed v and angular speed w"))
@@ -151,4 +155,4 @@ def run_report_html(rec: RunRecording, target: Path | None = None) -> str:
         parts.append(image(contact_png, "contact timeline"))
     parts.append("<h2>Parameters</h2>")
     parts.append(table(["parameter", "value"], parameters_rows(rec)))
-    return page(f"robotarena report: {name}", "\n".join(parts))
+    return page(f"robotarena report: {name}", "\n".join(parts), REPORT_CSS + REPLAY_CSS)

@@ -1,9 +1,12 @@
 """Matplotlib (Agg) figures of a recorded run for ``report.html``, each returned as PNG bytes.
 
-Units: m, s, rad, N, N m; world frame (x right, y up, origin lower-left). Each robot keeps
-its scenario colour, shaded and dashed apart from robots of the same colour, with a legend;
-many robots go in small multiples, one panel per group (:mod:`robotarena.scenarios.report.
-styles`). Series are thinned to :data:`MAX_SERIES_POINTS` samples so big swarms stay quick.
+Units: m, s, rad, N, N m; world frame (x right, y up, origin lower-left). Robots are
+coloured as everywhere in the report (:mod:`robotarena.scenarios.report.styles`): up to
+:data:`~robotarena.scenarios.report.styles.PER_ROBOT_MAX` robots, a line per robot in its
+own colour and dash with a legend; beyond that, one panel per group with the group's
+median, 10-90 % band and the robots farthest from the median, named
+(:mod:`robotarena.scenarios.report.bands`). Series are thinned to
+:data:`MAX_SERIES_POINTS` samples so big swarms stay quick.
 """
 
 from __future__ import annotations
@@ -28,21 +31,15 @@ from matplotlib.patches import Circle as CirclePatch  # noqa: E402
 from matplotlib.patches import Polygon as PolygonPatch  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from robotarena.scenarios.report.styles import (  # noqa: E402
-    LEGEND_MAX,
-    Panel,
-    RobotStyle,
-    panels,
-    panels_note,
-    robot_styles,
-)
+from robotarena.scenarios.report.bands import draw_group  # noqa: E402
+from robotarena.scenarios.report.styles import RobotStyle, Styling, styling  # noqa: E402
 from robotarena.scenarios.run import events  # noqa: E402
 from robotarena.scenarios.run.recording import RunRecording  # noqa: E402
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
 
 MAX_SERIES_POINTS = 1500
-XY_LEGEND_MAX = 24  # the x-y plot names every robot up to this many, else each group
 MAX_CONTACT_ROWS = 40
+STALL_MARK = "#d62728"
 
 
 def figure_png(fig: Figure) -> bytes:
@@ -53,14 +50,15 @@ def figure_png(fig: Figure) -> bytes:
     return buffer.getvalue()
 
 
-def styles_of(rec: RunRecording) -> list[RobotStyle]:
-    """Each robot's plot style (its scenario colour, shaded apart from same-coloured ones)."""
-    return robot_styles(rec.robot_names, [look.color for look in rec.scene().robots])
+def styling_of(rec: RunRecording) -> Styling:
+    """The report's colouring of the run's robots (:func:`~robotarena.scenarios.report.
+    styles.styling` of their names and scenario colours)."""
+    return styling(rec.robot_names, [look.color for look in rec.scene().robots])
 
 
-def panels_of(rec: RunRecording) -> list[Panel]:
-    """The small multiples of the run's time-series plots (one panel for few robots)."""
-    return panels(rec.robot_names, [look.color for look in rec.scene().robots])
+def styles_of(rec: RunRecording) -> tuple[RobotStyle, ...]:
+    """Each robot's style, in scenario order (see :func:`styling_of`)."""
+    return styling_of(rec).styles
 
 
 def _stride(n: int) -> int:
@@ -85,10 +83,12 @@ def _handles(styles: Sequence[RobotStyle], robots: Sequence[int]) -> list[Line2D
 
 
 def xy_plot(rec: RunRecording) -> bytes:
-    """x-y trajectories over the arena with obstacles, planned paths (dotted) and starts."""
+    """x-y trajectories over the arena with obstacles, starts, planned paths (dotted, up
+    to :data:`PER_ROBOT_MAX` robots) and where robots stalled (crosses)."""
     scene = rec.scene()
     w, h = scene.arena_size
-    styles = styles_of(rec)
+    colouring = styling_of(rec)
+    styles, per_robot = colouring.styles, not colouring.by_group
     n = len(styles)
     fig, ax = plt.subplots(figsize=(8.4, 6.4 * min(1.6, max(0.5, h / w))))
     ax.add_patch(Rectangle((0, 0), w, h, fill=False, edgecolor="#222222", linewidth=1.5))
@@ -98,26 +98,32 @@ def xy_plot(rec: RunRecording) -> bytes:
     step = _stride(x.shape[0])
     segments = [np.column_stack((x[::step, j], y[::step, j])) for j in range(n)]
     ax.add_collection(LineCollection(segments, colors=[s.color for s in styles],
-                                     linestyles=[s.dash for s in styles], linewidths=1.2))
+                                     linestyles=[s.dash for s in styles],
+                                     linewidths=1.2 if per_robot else 0.7))  # fmt: skip
     for look, style in zip(scene.robots, styles, strict=True):
-        if look.path and n <= XY_LEGEND_MAX:
+        if look.path and per_robot:
             points = ([look.start] if look.start else []) + list(look.path)
             px, py = zip(*points, strict=True)
             ax.plot(px, py, linestyle=":", linewidth=0.8, color=style.color, alpha=0.6)
             ax.plot([p[0] for p in look.path], [p[1] for p in look.path], "o", markersize=3,
                     markerfacecolor="none", color=style.color, alpha=0.7)  # fmt: skip
         if look.start:
-            ax.plot(*look.start, "s", markersize=3, color=style.color)
-    if n <= XY_LEGEND_MAX:
+            ax.plot(*look.start, "s", markersize=3 if per_robot else 2, color=style.color)
+    stalls = _stall_points(rec)
+    if stalls.size:
+        ax.plot(stalls[:, 0], stalls[:, 1], "x", color=STALL_MARK, markersize=4, mew=1.0)
+    if per_robot:
         handles = _handles(styles, range(n))
     else:
-        handles = [Line2D([], [], color=styles[p.robots[0]].color, label=p.title)
-                   for p in panels_of(rec)]  # fmt: skip
+        handles = [Line2D([], [], color=g.color, label=g.title) for g in colouring.groups]
     handles += [Line2D([], [], color="#555555", marker="s", linestyle="", markersize=3,
                        label="start")]  # fmt: skip
-    if n <= XY_LEGEND_MAX:
+    if per_robot:
         handles += [Line2D([], [], color="#555555", linestyle=":", marker="o", markersize=3,
                            markerfacecolor="none", label="planned path, waypoint")]
+    if stalls.size:
+        handles += [Line2D([], [], color=STALL_MARK, marker="x", linestyle="", markersize=4,
+                           label=f"stalled here ({len(stalls)})")]  # fmt: skip
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
               ncols=2 if len(handles) > 16 else 1, frameon=False)  # fmt: skip
     ax.set_xlim(-0.02 * w, 1.02 * w)
@@ -125,9 +131,19 @@ def xy_plot(rec: RunRecording) -> bytes:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title("Trajectories" + ("" if n > XY_LEGEND_MAX else " and planned paths (dotted)"))
+    ax.set_title("Trajectories" + (" and planned paths (dotted)" if per_robot else
+                                   ", in shades of each group's colour"))  # fmt: skip
     fig.tight_layout()
     return figure_png(fig)
+
+
+def _stall_points(rec: RunRecording) -> np.ndarray:
+    """(k, 2) positions (m) where robots stalled, at the recorded tick at or before the stall."""
+    x, y = rec.column("x"), rec.column("y")
+    points = [(x[rec.tick_at(t), j], y[rec.tick_at(t), j])
+              for j, t in enumerate(rec.stall_times().tolist()) if math.isfinite(t)]
+    found = np.array(points, dtype=np.float64).reshape(-1, 2)
+    return found[np.isfinite(found).all(axis=1)]
 
 
 @dataclass(frozen=True)
@@ -163,45 +179,73 @@ def _limits(ax: Axes, rec: RunRecording, key: str, robots: Sequence[int]) -> Non
         ax.set_ylim(min(low, -top), max(high, top))
 
 
+def _data(rec: RunRecording, column: str, values: dict[str, np.ndarray] | None
+          ) -> np.ndarray | None:  # fmt: skip
+    data = (values or {}).get(column)
+    if data is None and rec.has_column(column):
+        data = rec.column(column)
+    return data
+
+
+def _style_axes(ax: Axes, label: str) -> None:
+    ax.set_ylabel(label, fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.tick_params(labelsize=7)
+
+
 def series_figure(rec: RunRecording, quantities: Sequence[Quantity], title: str,
                   values: dict[str, np.ndarray] | None = None) -> bytes:  # fmt: skip
-    """One row per panel, one column per quantity, each robot in its style, legends right.
+    """The quantities against time: stacked panels with a line per robot (few robots), or a
+    row per group and a column per quantity with medians and bands (many robots).
 
     ``values`` supplies arrays (T, N) for columns that are computed rather than recorded.
     """
-    t, styles, shown = rec.ticks, styles_of(rec), panels_of(rec)
-    rows, cols = len(shown), len(quantities)
-    single = rows == 1
-    if single:  # quantities stacked, as before: wide panels read best
-        rows, cols = cols, 1
-    fig, grid = plt.subplots(rows, cols, figsize=(10.0 if cols > 1 else 8.6, 0.6 + 2.4 * rows),
+    colouring = styling_of(rec)
+    if colouring.by_group:
+        return _group_figure(rec, colouring, quantities, title, values)
+    t, styles, robots = rec.ticks, colouring.styles, range(len(colouring.styles))
+    fig, grid = plt.subplots(len(quantities), 1, figsize=(8.6, 0.6 + 2.4 * len(quantities)),
                              sharex=True, squeeze=False)  # fmt: skip
-    for p, panel in enumerate(shown):
-        for q, quantity in enumerate(quantities):
-            ax = grid[q, 0] if single else grid[p, q]
-            data = (values or {}).get(quantity.column)
-            if data is None and rec.has_column(quantity.column):
-                data = rec.column(quantity.column)
+    for q, quantity in enumerate(quantities):
+        ax = grid[q, 0]
+        data = _data(rec, quantity.column, values)
+        if data is not None:
+            _series(ax, t, data, styles, robots, 1.0)
+        if quantity.target and rec.has_column(quantity.target):
+            _series(ax, t, rec.column(quantity.target), styles, robots, 0.7, True)
+        if quantity.limit_key:
+            _limits(ax, rec, quantity.limit_key, robots)
+        _style_axes(ax, quantity.label)
+    grid[0, 0].legend(handles=_handles(styles, robots), loc="upper left",
+                      bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)  # fmt: skip
+    grid[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return figure_png(fig)
+
+
+def _group_figure(rec: RunRecording, colouring: Styling, quantities: Sequence[Quantity],
+                  title: str, values: dict[str, np.ndarray] | None) -> bytes:  # fmt: skip
+    t, names, groups = rec.ticks, rec.robot_names, colouring.groups
+    step = _stride(t.size)
+    fig, grid = plt.subplots(len(groups), len(quantities),
+                             figsize=(10.0, 0.8 + (2.4 if len(groups) <= 4 else 1.9) * len(groups)),
+                             sharex=True, sharey="col", squeeze=False)  # fmt: skip
+    for q, quantity in enumerate(quantities):
+        data = _data(rec, quantity.column, values)
+        for g, group in enumerate(groups):
+            ax = grid[g, q]
             if data is not None:
-                _series(ax, t, data, styles, panel.robots, 1.0)
-            if quantity.target and rec.has_column(quantity.target):
-                _series(ax, t, rec.column(quantity.target), styles, panel.robots, 0.7, True)
+                handles = draw_group(ax, t, data, group, names, step)
+                ax.legend(handles=handles, loc="best", fontsize=6, framealpha=0.85)
             if quantity.limit_key:
-                _limits(ax, rec, quantity.limit_key, panel.robots)
-            ax.set_ylabel(quantity.label, fontsize=8)
-            ax.grid(alpha=0.3)
-            ax.tick_params(labelsize=7)
-            if panel.title and q == 0:
-                ax.set_title(panel.title, fontsize=8, loc="left")
-        legend_ax = grid[0, 0] if single else grid[p, cols - 1]
-        handles = (_handles(styles, panel.robots) if panel.legend else
-                   [Line2D([], [], color=styles[panel.robots[0]].color,
-                           label=f"{len(panel.robots)} of {panel.total} robots drawn")])
-        legend_ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                         fontsize=7, frameon=False, ncols=2 if len(handles) > LEGEND_MAX else 1)
+                _limits(ax, rec, quantity.limit_key, group.robots)
+            _style_axes(ax, quantity.label)
+            ax.set_title(group.title, fontsize=8, loc="left", color=group.color)
     for ax in grid[-1]:
         ax.set_xlabel("t (s)")
-    fig.suptitle(title + panels_note(rec.robot_names, shown), fontsize=10)
+    fig.suptitle(f"{title}: each group's median and 10-90 % band, and the robots farthest "
+                 "from its median", fontsize=10)  # fmt: skip
     fig.tight_layout()
     return figure_png(fig)
 
@@ -259,7 +303,7 @@ def contact_plot(rec: RunRecording) -> bytes | None:
     if not spans:
         return None
     took_part = [n for n in rec.robot_names if n in spans]
-    names = took_part[:MAX_CONTACT_ROWS]
+    names = most_in_contact(spans, took_part, MAX_CONTACT_ROWS)
     colors = {s.name: s.color for s in styles_of(rec)}
     fig, ax = plt.subplots(figsize=(8.6, 1.3 + 0.3 * len(names)))
     min_width = max(1e-3, 0.002 * (rec.t_end - rec.t_start))
@@ -274,9 +318,26 @@ def contact_plot(rec: RunRecording) -> bytes | None:
     ax.invert_yaxis()  # scenario order, top to bottom
     ax.set_xlim(rec.t_start, max(rec.t_end, rec.t_start + 1e-6))
     ax.set_xlabel("t (s)")
-    shown = "" if len(names) == len(took_part) else f"; first {len(names)} of {len(took_part)}"
-    ax.set_title(f"Contacts of every robot that touched something (bars: touching; ticks: "
-                 f"a wall or obstacle{shown})", fontsize=9)  # fmt: skip
+    which = "every robot that touched something" if len(names) == len(took_part) else (
+        f"the {len(names)} robots longest in contact, of {len(took_part)} that touched "
+        "something")
+    ax.set_title(f"Contacts of {which} (bars: touching; ticks: a wall or obstacle)",
+                 fontsize=9)  # fmt: skip
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
     return figure_png(fig)
+
+
+def most_in_contact(spans: dict[str, list[tuple[float, float, str]]], names: Sequence[str],
+                    limit: int) -> list[str]:  # fmt: skip
+    """Up to ``limit`` of ``names``, those longest in contact (summed over their contacts, s),
+    kept in the order of ``names``.
+
+    >>> most_in_contact({"a": [(0, 1, "b")], "b": [(0, 1, "a"), (2, 5, "wall")]}, "ab", 1)
+    ['b']
+    """
+    if len(names) <= limit:
+        return list(names)
+    total = {n: sum(e - b for b, e, _ in spans.get(n, [])) for n in names}
+    keep = set(sorted(names, key=lambda n: -total[n])[:limit])
+    return [n for n in names if n in keep]

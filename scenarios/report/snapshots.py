@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Sequence
 from html import escape
 from pathlib import Path
 from urllib.parse import quote
@@ -64,10 +65,17 @@ def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
     return [("; ".join(dict.fromkeys(captions)), t) for t, captions in sorted(merged.items())]
 
 
-def report_frames(rec: RunRecording) -> list[tuple[str, bytes]]:
-    """(caption, PNG) of each moment, drawn in the run's render style with the legend."""
+def report_frames(rec: RunRecording, colors: Sequence[str] | None = None
+                  ) -> list[tuple[str, bytes]]:  # fmt: skip
+    """(caption, PNG) of each moment, drawn in the run's render style with the legend;
+    ``colors`` (one per robot, scenario order) replace the robots' own, as the report's."""
     style = dataclasses.replace(rec.style(), legend=True)
-    renderer = Renderer(rec.scene(), style)
+    scene = rec.scene()
+    if colors is not None:
+        scene = dataclasses.replace(scene, robots=tuple(
+            dataclasses.replace(look, color=c) for look, c in zip(scene.robots, colors,
+                                                                  strict=True)))
+    renderer = Renderer(scene, style)
     shots = []
     for caption, t in report_moments(rec):
         state = rec.frame_state(t, style.trail, style.flash)

@@ -6,12 +6,14 @@ was in the way at that moment (robots or walls it touched, a robot standing on i
 waypoint, or the nearest robot); ``timed_out`` (and ``interrupted`` or ``failed``, a robot
 still under way when the run was cut short) says how far along the path the robot was
 when the run ended and why it ended (the duration, a signal, an error, a divergence).
-Times in s, distances in m.
+Times in s, distances in m. Each sentence comes with a short kind (``"blocked by other
+robots"``, ``"still driving at the end"``, ...) that the report's summary counts.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -20,6 +22,15 @@ from robotarena.scenarios.run.events import contact_intervals
 from robotarena.scenarios.run.recording import RunRecording
 
 NEAR = 1.0  # m: a robot this close (centre to centre, beyond touching) is named as nearest
+WAYPOINT_TAKEN = "another robot stands on its waypoint"
+
+
+@dataclass(frozen=True)
+class Reason:
+    """Why a robot ended as it did: a short ``kind`` shared by robots alike, and a ``text``."""
+
+    kind: str
+    text: str
 
 
 def _entry(rec: RunRecording, name: str) -> dict[str, Any]:
@@ -83,7 +94,7 @@ def _on_goal(scene: _Scene, name: str, goal: tuple[float, float], t: float) -> s
            "that waypoint (two robots cannot share a goal)"  # fmt: skip
 
 
-def _stall_reason(scene: _Scene, name: str, t: float) -> str:
+def _stall_reason(scene: _Scene, name: str, t: float) -> Reason:
     rec = scene.rec
     entry = _entry(rec, name)
     path = entry.get("path") or []
@@ -103,59 +114,76 @@ def _stall_reason(scene: _Scene, name: str, t: float) -> str:
     if k < len(path):
         on_goal = _on_goal(scene, name, goal, t)
         if on_goal:
-            return text + on_goal
-    if not touching:
-        near = scene.others_near(name, here, t, NEAR)
-        if near:
-            text += f"; nearest robot {near[0][1]}, centres {near[0][0]:.2f} m apart"
-        else:
-            text += "; no robot within 1 m (an obstacle or an unreachable target?)"
-    return text
+            return Reason(WAYPOINT_TAKEN, text + on_goal)
+    if touching:
+        fixed = any(o == "wall" or o.startswith("obstacle") for o in touching)
+        return Reason("against a wall or an obstacle" if fixed else "blocked by other robots",
+                      text)  # fmt: skip
+    near = scene.others_near(name, here, t, NEAR)
+    if near:
+        text += f"; nearest robot {near[0][1]}, centres {near[0][0]:.2f} m apart"
+        return Reason("stopped near another robot, not touching", text)
+    text += "; no robot within 1 m (an obstacle or an unreachable target?)"
+    return Reason("stopped with no robot near", text)
 
 
-def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> str:
+def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> Reason:
     rec = scene.rec
     end = rec.t_end
     path = _entry(rec, name).get("path") or []
     k = _progress(rec, name, end)
     status, message = run.get("status"), str(run.get("message") or "")
     if status == "interrupted":
-        why = f"the run was interrupted at t = {end:g} s ({message or 'a signal'})"
+        kind, why = "the run was interrupted", (
+            f"the run was interrupted at t = {end:g} s ({message or 'a signal'})")
     elif status in ("failed", "diverged"):
-        why = f"the run stopped at t = {end:g} s: {message}"
+        kind, why = f"the run {status}", f"the run stopped at t = {end:g} s: {message}"
     else:
-        why = f"still driving when the run ended at t = {end:g} s (the duration)"
+        kind, why = "still driving at the end", (
+            f"still driving when the run ended at t = {end:g} s (the duration)")
     if k < len(path):
         goal = path[k]
         here = scene.position(name, end)
         gap = math.hypot(here[0] - float(goal[0]), here[1] - float(goal[1]))
         why += f"; {k} of {len(path)} waypoints reached, {gap:.2f} m from waypoint {k + 1} " \
                f"{_xy(goal)}"  # fmt: skip
-        why += _on_goal(scene, name, (float(goal[0]), float(goal[1])), end)
-    return why
+        taken = _on_goal(scene, name, (float(goal[0]), float(goal[1])), end)
+        if taken:
+            kind, why = f"{kind}; {WAYPOINT_TAKEN}", why + taken
+    return Reason(kind, why)
 
 
 def robot_reasons(rec: RunRecording) -> dict[str, str]:
     """A sentence per robot (by name) saying why it ended with its status."""
+    return {name: reason.text for name, reason in robot_explanations(rec).items()}
+
+
+def robot_explanations(rec: RunRecording) -> dict[str, Reason]:
+    """The :class:`Reason` of each robot (by name, scenario order) for its status."""
     robots = rec.summary.get("robots") or {}
     run = rec.summary.get("run") or {}
     scene = _Scene(rec)
     stalls = dict(zip(rec.robot_names, rec.stall_times().tolist(), strict=True))
-    reasons: dict[str, str] = {}
+    reasons: dict[str, Reason] = {}
     for name in rec.robot_names:
         entry = robots.get(name) if isinstance(robots, dict) else None
-        status = entry.get("status") if isinstance(entry, dict) else None
+        entry = entry if isinstance(entry, dict) else {}
+        status = entry.get("status")
         if status == "completed":
-            done = entry.get("completion_time") if isinstance(entry, dict) else None
-            reasons[name] = ("no path: it holds its start" if not _entry(rec, name).get("path")
-                             else f"reached its last waypoint at t = {done:g} s"
-                             if isinstance(done, int | float) else "completed")  # fmt: skip
+            done = entry.get("completion_time")
+            reasons[name] = (Reason("holds its start (no path)", "no path: it holds its start")
+                             if not _entry(rec, name).get("path") else
+                             Reason("reached its last waypoint",
+                                    f"reached its last waypoint at t = {done:g} s"
+                                    if isinstance(done, int | float) else "completed"))
         elif status == "stalled" and math.isfinite(stalls[name]):
             reasons[name] = _stall_reason(scene, name, stalls[name])
         elif status in ("timed_out", "interrupted", "failed"):
             reasons[name] = _timeout_reason(scene, name, run)
         elif status == "diverged":
-            reasons[name] = str(run.get("message") or "its state diverged")
+            reasons[name] = Reason("its state diverged",
+                                   str(run.get("message") or "its state diverged"))
         else:
-            reasons[name] = str(status or "not in summary.json")
+            text = str(status or "not in summary.json")
+            reasons[name] = Reason(text, text)
     return reasons
