@@ -60,6 +60,7 @@ class PageReport:
 
     errors: list[str] = field(default_factory=list)
     page: dict[str, Any] = field(default_factory=dict)
+    result: Any = None  # what the ``script`` of :func:`inspect_page` returned
 
 
 class _Pipe:
@@ -141,8 +142,10 @@ def _high_pipe() -> tuple[int, int]:
         held += [r, w]
 
 
-def inspect_page(page: Path, timeout: float = 90.0) -> PageReport:
-    """Open ``page`` (a local HTML file) in headless Chromium and describe what loaded."""
+def inspect_page(page: Path, timeout: float = 90.0, script: str | None = None) -> PageReport:
+    """Open ``page`` (a local HTML file) in headless Chromium and describe what loaded;
+    ``script``, a JavaScript expression (a promise is awaited), then runs in the page and
+    its JSON value is :attr:`PageReport.result`."""
     assert CHROMIUM is not None, SKIP_REASON
     # keep our ends clear of 3 and 4, which the child's copies must occupy
     to_browser_r, to_browser_w = _high_pipe()
@@ -160,7 +163,7 @@ def inspect_page(page: Path, timeout: float = 90.0) -> PageReport:
         os.close(from_browser_w)
         pipe = _Pipe(proc, to_browser_w, from_browser_r)
         try:
-            return _inspect(pipe, page.resolve().as_uri(), timeout)
+            return _inspect(pipe, page.resolve().as_uri(), timeout, script)
         finally:
             try:
                 pipe.send("Browser.close")
@@ -172,7 +175,16 @@ def inspect_page(page: Path, timeout: float = 90.0) -> PageReport:
             os.close(from_browser_r)
 
 
-def _inspect(pipe: _Pipe, url: str, timeout: float) -> PageReport:
+def _evaluate(pipe: _Pipe, session: str, expression: str, timeout: float) -> Any:
+    result = pipe.call("Runtime.evaluate", {"expression": expression, "awaitPromise": True,
+                                            "returnByValue": True}, session=session,
+                       timeout=timeout)  # fmt: skip
+    if "exceptionDetails" in result:
+        raise RuntimeError(f"script failed: {result['exceptionDetails']}")
+    return result["result"].get("value")
+
+
+def _inspect(pipe: _Pipe, url: str, timeout: float, script: str | None = None) -> PageReport:
     targets = pipe.call("Target.getTargets", timeout=timeout)["targetInfos"]
     page_id = next(t["targetId"] for t in targets if t["type"] == "page")
     session = pipe.call("Target.attachToTarget", {"targetId": page_id, "flatten": True})[
@@ -182,15 +194,12 @@ def _inspect(pipe: _Pipe, url: str, timeout: float) -> PageReport:
     pipe.events.clear()
     pipe.call("Page.navigate", {"url": url}, session=session)
     pipe.wait_for("Page.loadEventFired", timeout)
-    result = pipe.call("Runtime.evaluate", {"expression": PROBE, "awaitPromise": True,
-                                            "returnByValue": True}, session=session,
-                       timeout=timeout)  # fmt: skip
-    if "exceptionDetails" in result:
-        raise RuntimeError(f"probe failed: {result['exceptionDetails']}")
+    page = _evaluate(pipe, session, PROBE, timeout)
+    result = _evaluate(pipe, session, script, timeout) if script else None
     time.sleep(0.2)  # late console messages
     try:
         while True:
             pipe.events.append(pipe.read(time.monotonic() + 0.3))
     except TimeoutError:
         pass
-    return PageReport(_errors(pipe.events), result["result"]["value"])
+    return PageReport(_errors(pipe.events), page, result)

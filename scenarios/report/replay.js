@@ -89,7 +89,9 @@
     ctx.arc(px(x), py(y), r, 0, 2 * Math.PI); ctx.fill();
     if (r >= 4) {
       ctx.beginPath(); ctx.strokeStyle = '#ffffff'; ctx.lineWidth = Math.max(1, r / 4);
-      ctx.moveTo(px(x), py(y)); ctx.lineTo(px(x + robots[j].r * Math.cos(th)), py(y + robots[j].r * Math.sin(th)));
+      const c = Math.cos(th) * robots[j].r, s = Math.sin(th) * robots[j].r;  // heading: a
+      ctx.moveTo(px(x + 0.35 * c), py(y + 0.35 * s));  // tick from the centre's edge out
+      ctx.lineTo(px(x + c), py(y + s));
       ctx.stroke();
     }
     if (ring) {
