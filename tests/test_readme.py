@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+CI = README.parent / ".ci" / "run"
 
 
 def python_block(heading: str) -> str:
@@ -95,3 +96,50 @@ def test_the_commands_block_shows_every_option_of_every_command() -> None:
                    if not any(re.search(rf"(?<![\w-]){re.escape(o)}(?![\w-])", shown[name])
                               for o in p.opts + p.secondary_opts)]
         assert missing == [], name
+
+
+def first_screen() -> list[str]:
+    """The lines of the README's first ```bash block."""
+    match = re.search(r"```bash\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+    assert match is not None, "no bash block in the README"
+    return match.group(1).strip().splitlines()
+
+
+def test_the_first_screen_works_in_a_fresh_shell_as_written() -> None:
+    """Nothing relies on an activated environment; a user's line installs no extras; CI
+    installs the dev extra and runs the test line, and runs the first line as written."""
+    user, developer = first_screen()
+    for line in (user, developer):
+        for command in re.split(r"\s*&&\s*", line):
+            assert command.startswith((".venv/bin/", "python3 -m venv .venv")), command
+    assert re.split(r"\s*&&\s*", user) == [
+        "python3 -m venv .venv", ".venv/bin/pip install .",
+        ".venv/bin/robotarena compare seed_trajectory"]  # fmt: skip
+    assert re.split(r"\s*&&\s*", developer) == [
+        ".venv/bin/pip install '.[dev]'", ".venv/bin/python -m pytest -q tests"]
+    ci = CI.read_text(encoding="utf-8")
+    assert "python -m pip install --quiet '.[dev]'" in ci
+    assert "python -m pytest -q -p no:cacheprovider tests" in ci
+    assert "FIRST_LINE=\"$(sed -n '/^```bash$/{n;p;q}' README.md)\"" in ci
+    assert 'bash -c "$FIRST_LINE"' in ci
+
+
+def test_the_first_screen_says_where_the_cross_check_writes() -> None:
+    from robotarena.scenarios.cli.compare import default_compare_dir
+
+    text = README.read_text(encoding="utf-8")
+    said = re.search(r"`(runs/compare-seed_trajectory-<YYYYmmdd-HHMMSS>)/`", text)
+    assert said is not None
+    written = default_compare_dir("seed_trajectory").as_posix()
+    assert re.fullmatch(r"runs/compare-seed_trajectory-\d{8}-\d{6}", written)
+    assert said.group(1).replace("<YYYYmmdd-HHMMSS>", written[-15:]) == written
+    assert "[docs/MODELS.md](docs/MODELS.md)" in text[:text.index("![")]
+
+
+def test_no_issue_numbers_or_internal_history_in_the_readme_or_docs() -> None:
+    pages = [README, *sorted((README.parent / "docs").glob("*.md"))]
+    for page in pages:
+        text = page.read_text(encoding="utf-8")
+        found = re.findall(r"(?i)\b(?:issue|session|round's|this round|each round)\b[^.\n]{0,30}",
+                           text)  # fmt: skip
+        assert found == [], (page.name, found)
