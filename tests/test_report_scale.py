@@ -187,3 +187,21 @@ def test_the_sampling_rule_bounds_the_page() -> None:
     assert sample_ticks(4501, 10_000).size * 10_000 <= MAX_VALUES + 10_000
     assert sample_ticks(3, 200).tolist() == [0, 1, 2]
     assert 4 * (kept.size * 200 * 8) / 3 < 1.3e6
+
+
+def test_the_band_quantiles_are_numpys_with_missing_values_left_out() -> None:
+    import warnings
+
+    from robotarena.scenarios.report.bands import quantiles, spread
+
+    rng = np.random.default_rng(3)
+    data = rng.normal(size=(400, 37))
+    data[rng.random(data.shape) < 0.2] = np.nan
+    data[5] = np.nan  # a tick where no robot was recorded
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        expected = np.nanpercentile(data, [10, 50, 90], axis=1)
+    for got, want in zip(quantiles(data, [10, 50, 90]), expected, strict=True):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+    data[:, 7] = 50.0 + np.arange(400)  # far from every median: named first
+    assert spread(data, list(range(37))).worst[0] == 7

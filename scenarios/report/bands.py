@@ -40,6 +40,28 @@ class Spread:
     worst: tuple[int, ...]
 
 
+def quantiles(data: np.ndarray, percents: Sequence[float]) -> list[np.ndarray]:
+    """Each row's percentiles of ``data`` (T, K), NaN left out (numpy's linear method), as
+    one (T,) array per percent; NaN for a row without values. Vectorised: numpy's
+    ``nanpercentile`` loops over rows in Python.
+
+    >>> [q.tolist() for q in quantiles(np.array([[1.0, np.nan, 3.0], [np.nan] * 3]), [50])]
+    [[2.0, nan]]
+    """
+    ordered = np.sort(data, axis=1)  # NaN sorts last
+    count = np.isfinite(ordered).sum(axis=1)
+    found = []
+    for percent in percents:
+        position = np.maximum(count - 1, 0) * (percent / 100.0)
+        low = np.floor(position).astype(np.int64)
+        high = np.minimum(low + 1, np.maximum(count - 1, 0))
+        a = np.take_along_axis(ordered, low[:, None], axis=1)[:, 0]
+        b = np.take_along_axis(ordered, high[:, None], axis=1)[:, 0]
+        value = a + (b - a) * (position - low)
+        found.append(np.where(count > 0, value, np.nan))
+    return found
+
+
 def spread(values: np.ndarray, robots: Sequence[int], named: int = WORST_NAMED) -> Spread:
     """The spread of ``values`` (T, N) over the columns ``robots``.
 
@@ -48,9 +70,9 @@ def spread(values: np.ndarray, robots: Sequence[int], named: int = WORST_NAMED) 
     ([1.5, 1.5, 1.5], (3,))
     """
     data = values[:, list(robots)]
-    with warnings.catch_warnings():  # ticks where no robot has a value give NaN, as wanted
+    low, median, high = quantiles(data, [LOW, 50.0, HIGH])
+    with warnings.catch_warnings():  # a robot never recorded gives NaN, as wanted
         warnings.simplefilter("ignore", RuntimeWarning)
-        low, median, high = np.nanpercentile(data, [LOW, 50.0, HIGH], axis=1)
         distance = np.sqrt(np.nanmean((data - median[:, None]) ** 2, axis=0))
     order = [int(k) for k in np.argsort(-np.nan_to_num(distance, nan=-1.0), kind="stable")
              if math.isfinite(distance[k]) and distance[k] > 0]  # fmt: skip
@@ -60,12 +82,12 @@ def spread(values: np.ndarray, robots: Sequence[int], named: int = WORST_NAMED) 
 def draw_group(ax: Axes, t: np.ndarray, values: np.ndarray, group: Group,
                names: Sequence[str], step: int) -> list[Line2D | Patch]:  # fmt: skip
     """Draw ``group``'s band, median and worst robots of ``values`` (T, N) against ``t`` (s),
-    every ``step``-th tick; returns the legend handles."""
-    s = spread(values, group.robots)
+    at every ``step``-th tick (the spread is taken over those ticks); returns the legend
+    handles."""
+    s = spread(values[::step], group.robots)
     ticks = t[::step]
-    ax.fill_between(ticks, s.low[::step], s.high[::step], color=group.color, alpha=BAND_ALPHA,
-                    linewidth=0)  # fmt: skip
-    ax.plot(ticks, s.median[::step], color=group.color, linewidth=1.6)
+    ax.fill_between(ticks, s.low, s.high, color=group.color, alpha=BAND_ALPHA, linewidth=0)
+    ax.plot(ticks, s.median, color=group.color, linewidth=1.6)
     handles: list[Line2D | Patch] = [
         Line2D([], [], color=group.color, linewidth=1.6, label="median"),
         Patch(color=group.color, alpha=BAND_ALPHA, label=f"{LOW:g}-{HIGH:g} % of the group")]
