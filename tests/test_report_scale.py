@@ -205,3 +205,28 @@ def test_the_band_quantiles_are_numpys_with_missing_values_left_out() -> None:
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
     data[:, 7] = 50.0 + np.arange(400)  # far from every median: named first
     assert spread(data, list(range(37))).worst[0] == 7
+
+
+def test_few_robots_sharing_a_colour_have_the_same_shade_in_legend_rows_and_replay(
+        tmp_path: Path) -> None:  # fmt: skip
+    from render_support import RED, make_run_dir
+
+    t = np.linspace(0.0, 1.0, 11)
+    x = np.column_stack((0.5 + t, np.full_like(t, 3.0)))
+    y = np.column_stack((np.full_like(t, 1.0), np.full_like(t, 3.0)))
+    robots = [{"name": n, "color": RED, "radius": 0.2, "start": [float(x[0, j]), float(
+        y[0, j]), 0.0], "path": []} for j, n in enumerate(["red", "pink"])]
+    run_dir = make_run_dir(tmp_path / "run", t=t, x=x, y=y, theta=np.zeros_like(x),
+                           robots=robots)  # fmt: skip
+    html = write_report(run_dir).read_text(encoding="utf-8")
+    legend = re.search(r'<ul class="legend"[^>]*>(.*?)</ul>', html, re.S)
+    assert legend is not None
+    items = re.findall(r'background:(#[0-9a-f]{6})"></span>([^<]+)</li>', legend.group(1))
+    parser = Tables()
+    parser.feed(html)
+    rows, _ = parser.table("robots")
+    assert [swatch(r[0]) for r in rows[1:]] == items
+    assert len({c for c, _ in items}) == 2 and RED not in {c for c, _ in items}  # two shades
+    data = re.search(r'class="replay-data">(.*?)</script>', html, re.S)
+    assert data is not None
+    assert [(r["color"], r["name"]) for r in json.loads(data.group(1))["robots"]] == items

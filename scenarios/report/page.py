@@ -41,6 +41,7 @@ tr.total td { font-weight: 600; }
 #robots table { max-height: 36em; overflow-y: auto; }
 #robots th { position: sticky; top: 0; }
 #robots td:first-child { white-space: nowrap; }
+#robots tbody tr { cursor: pointer; }
 """
 
 

@@ -165,14 +165,16 @@ def replay_html(rec: RunRecording, colouring: Styling, status: Mapping[str, str]
     text = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     note = (f"The recorded run ({len(data['t'])} samples per robot: {data['rule']}; positions "
             f"to {data['q'] * 100:g} cm). Play it, drag the slider, point at a robot for its "
-            "name, status, speed and contacts, click one to highlight its track.")
+            "name, status, speed and contacts, click one (or its row in the table of robots) to "
+            "highlight its track.")
     return ('<div id="replay"><div class="bar"><button type="button" name="play">play</button>'
             '<input type="range" name="time" min="0" value="0" step="1" aria-label="time">'
             '<span class="clock"></span><label>speed <select name="speed">'
             '<option value="0.5">0.5x</option><option value="1" selected>1x</option>'
             '<option value="2">2x</option><option value="5">5x</option>'
             '<option value="10">10x</option></select></label></div>'
-            '<div class="stage"><canvas width="900" height="500"></canvas>'
+            '<div class="stage"><canvas width="900" height="500" role="img" '
+            'aria-label="the recorded run: robots over the arena"></canvas>'
             '<div class="tip" hidden></div></div>'
             f'<p class="note">{note}</p>'
             f'<script type="application/json" class="replay-data">{text}</script>'
