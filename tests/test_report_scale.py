@@ -67,8 +67,8 @@ def test_the_reasons_are_grouped_and_add_up(swarm: tuple[Path, str, Tables]) -> 
     for row in body:
         per_status[row[0]] += int(row[2])
         assert int(row[2]) == sum(int(c or 0) for c in row[3:3 + len(GROUPS)])
-        named = row[-1].split(" and ")[0].split(", ")
-        assert all(status[n] == row[0] for n in named)
+        named = [n for n in re.split(r",\s*|and \d+ more", row[-1]) if n.strip()]
+        assert len(named) == int(row[2]) and all(status[n] == row[0] for n in named)
     assert per_status == Counter(status.values())
     stalled = [r[1] for r in body if r[0] == "stalled"]
     assert stalled and all(re.fullmatch(r"[a-z ,;]+", kind) for kind in stalled)

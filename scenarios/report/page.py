@@ -38,6 +38,8 @@ th[aria-sort="descending"]::after { content: " \\25BC"; font-size: 0.7em; }
             font-size: 0.9em; }
 .headline { font-size: 1.1em; font-weight: 600; }
 tr.total td { font-weight: 600; }
+.reasons details, .reasons summary { display: inline; }
+.reasons summary { cursor: pointer; color: #1a5fb4; }
 #robots table { max-height: 36em; overflow-y: auto; }
 #robots th { position: sticky; top: 0; }
 #robots td:first-child { white-space: nowrap; }

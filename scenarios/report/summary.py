@@ -33,9 +33,17 @@ def statuses_in_order(statuses: Sequence[str]) -> list[str]:
 
 
 def _named(names: Sequence[str]) -> str:
-    shown = ", ".join(names[:NAMES_SHOWN])
-    more = len(names) - NAMES_SHOWN
-    return shown + (f" and {more} more" if more > 0 else "")
+    """The first :data:`NAMES_SHOWN` names, the rest folded away (HTML ``<details>``).
+
+    >>> _named(["a", "b"])
+    'a, b'
+    """
+    shown = escape(", ".join(names[:NAMES_SHOWN]))
+    rest = names[NAMES_SHOWN:]
+    if not rest:
+        return shown
+    return (f"{shown}, <details><summary>and {len(rest)} more</summary>"
+            f"{escape(', '.join(rest))}</details>")
 
 
 def headline(statuses: Sequence[str]) -> str:
@@ -81,7 +89,7 @@ def reasons_table(names: Sequence[str], status: Mapping[str, str],
                             for k in range(len(groups)))  # fmt: skip
         rows.append(f"<tr><td>{escape(state)}</td><td>{escape(kind)}</td>"
                     f'<td class="num">{len(members)}</td>{per_group}'
-                    f"<td>{escape(_named([names[i] for i in members]))}</td></tr>")
+                    f"<td>{_named([names[i] for i in members])}</td></tr>")
     header = "".join(f"<th>{escape(h)}</th>" for h in head)
     return (f'<table class="reasons"><thead><tr>{header}</tr></thead>'
             f"<tbody>{''.join(rows)}</tbody></table>")
