@@ -230,3 +230,11 @@ def test_few_robots_sharing_a_colour_have_the_same_shade_in_legend_rows_and_repl
     data = re.search(r'class="replay-data">(.*?)</script>', html, re.S)
     assert data is not None
     assert [(r["color"], r["name"]) for r in json.loads(data.group(1))["robots"]] == items
+
+
+def test_frame_captions_stay_short_when_many_robots_stall_at_once(
+        swarm: tuple[Path, str, Tables]) -> None:  # fmt: skip
+    captions = re.findall(r"<figcaption>([^<]*)</figcaption>", swarm[1])
+    stalls = [c for c in captions if c.startswith("stalled: ")]
+    assert stalls and all(len(c) < 100 for c in captions), captions
+    assert any(re.search(r" and \d+ more \(t = ", c) for c in stalls), stalls

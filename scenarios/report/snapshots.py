@@ -25,6 +25,7 @@ from robotarena.scenarios.run.recording import RunRecording
 from robotarena.world.render import Renderer
 
 MAX_STALL_FRAMES = 4
+NAMES_SHOWN = 4  # robots a caption names
 VIDEO_NAMES = ("animation.mp4", "animation.gif")
 
 
@@ -40,6 +41,17 @@ def _farthest_from_start(rec: RunRecording) -> float:
     return float(rec.ticks[int(np.nanargmax(away))]) if np.isfinite(away).any() else rec.t_end
 
 
+def _some(names: list[str]) -> str:
+    """Up to :data:`NAMES_SHOWN` names, then how many more: a caption stays one line.
+
+    >>> _some(["a", "b"]), _some([f"r{i}" for i in range(9)])
+    ('a, b', 'r0, r1, r2, r3 and 5 more')
+    """
+    if len(names) <= NAMES_SHOWN + 1:
+        return ", ".join(names)
+    return f"{', '.join(names[:NAMES_SHOWN])} and {len(names) - NAMES_SHOWN} more"
+
+
 def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
     """(caption, time in s) of each frame, in time order, one per recorded tick."""
     moments = [("start", rec.t_start)]
@@ -53,7 +65,7 @@ def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
         if np.isfinite(t):
             stalled.setdefault(_tick_after(rec, t), []).append(name)
     for t in sorted(stalled)[:MAX_STALL_FRAMES]:
-        moments.append((f"stalled: {', '.join(stalled[t])}", t))
+        moments.append((f"stalled: {_some(stalled[t])}", t))
     far = _farthest_from_start(rec)
     if not contacts and not stalled and rec.tick_at(far) != rec.tick_at(rec.t_end):
         moments.append(("robots farthest from their starts", far))
