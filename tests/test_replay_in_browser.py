@@ -46,6 +46,9 @@ SCRIPT = """
   await new Promise(done => setTimeout(done, 600));
   root.querySelector('button[name="play"]').click();
   const played = root.replay.time;
+  slider.value = '0'; slider.dispatchEvent(new Event('input'));
+  canvas.dispatchEvent(new KeyboardEvent('keydown', {key: 'ArrowRight'}));
+  const stepped = [root.replay.time, data.t[1]];
   const rows = () => [...document.querySelectorAll('#robots tbody tr')];
   const th = [...document.querySelectorAll('#robots th')]
     .find(h => h.textContent.startsWith('path length'));
@@ -60,7 +63,7 @@ SCRIPT = """
   text.value = 'ring'; text.dispatchEvent(new Event('input'));
   const stalledRing = rows().filter(r => !r.hidden).map(r => r.dataset.robot);
   return {changed, total: start.length / 4, startTime, robot0, color0: data.robots[0].color,
-          tipText, highlighted, played, ascending, descending, stalled, stalledRing,
+          tipText, highlighted, played, stepped, ascending, descending, stalled, stalledRing,
           shown: document.querySelector('#robots .shown').textContent};
 })()
 """
@@ -87,6 +90,7 @@ def test_the_replay_and_the_table_work_in_a_browser(swarm: tuple[Path, dict[str,
     assert lines[2].endswith(" m/s") and lines[3].startswith("touching: ")
     assert got["highlighted"] == 0
     assert got["played"] > got["startTime"]  # play advances the clock
+    assert got["stepped"][0] == got["stepped"][1]  # the right arrow steps one sample
     by_length = sorted(robots, key=lambda n: (robots[n]["path_length"], list(robots).index(n)))
     assert got["ascending"] == by_length
     assert got["descending"][0] == by_length[-1]

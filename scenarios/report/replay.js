@@ -153,9 +153,19 @@
     draw();
     if (playing) requestAnimationFrame(tick);
   };
-  button.addEventListener('click', () => {
+  const toggle = () => {
     playing = !playing; button.textContent = playing ? 'pause' : 'play'; last = null;
     if (playing) { if (t >= times[T - 1]) t = times[0]; requestAnimationFrame(tick); }
+  };
+  button.addEventListener('click', toggle);
+  canvas.tabIndex = 0;  // keys on the canvas: space plays or pauses, arrows step a sample
+  canvas.addEventListener('keydown', e => {
+    const [k] = at(t);
+    if (e.key === ' ') toggle();
+    else if (e.key === 'ArrowRight') setTime(times[Math.min(T - 1, k + 1)]);
+    else if (e.key === 'ArrowLeft') setTime(times[Math.max(0, t > times[k] ? k : k - 1)]);
+    else return;
+    e.preventDefault();
   });
   slider.addEventListener('input', () => setTime(times[parseInt(slider.value, 10)]));
   canvas.addEventListener('mousemove', e => { [hover, tipAt] = nearest(e); draw(); });

@@ -3,7 +3,8 @@
 Self-contained and offline: the data sits in the page as JSON (a ``<script
 type="application/json">`` element) and :file:`replay.js` draws it, with play/pause, a
 time slider, the robot under the pointer named with its status, speed and contacts at
-that moment, and a click to highlight a robot (its track is drawn, the others dimmed).
+that moment, and a click to highlight a robot (its track is drawn, the others dimmed);
+on the focused canvas, space plays or pauses and the arrow keys step a sample.
 
 To keep the page small the trajectory is downsampled and quantised:
 
@@ -164,7 +165,8 @@ def replay_html(rec: RunRecording, colouring: Styling, status: Mapping[str, str]
     data = replay_data(rec, colouring, status)
     text = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
     note = (f"The recorded run ({len(data['t'])} samples per robot: {data['rule']}; positions "
-            f"to {data['q'] * 100:g} cm). Play it, drag the slider, point at a robot for its "
+            f"to {data['q'] * 100:g} cm). Play it (or press space on it; arrows step), drag the "
+            "slider, point at a robot for its "
             "name, status, speed and contacts, click one (or its row in the table of robots) to "
             "highlight its track.")
     return ('<div id="replay"><div class="bar"><button type="button" name="play">play</button>'
