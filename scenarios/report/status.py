@@ -153,6 +153,28 @@ def _timeout_reason(scene: _Scene, name: str, run: dict[str, Any]) -> Reason:
     return Reason(kind, why)
 
 
+def _completed_reason(entry: dict[str, Any], done: object) -> Reason:
+    """Why a completed robot completed: its last waypoint, its goal, or a success rule."""
+    task = entry.get("task")
+    if not isinstance(task, dict):
+        task = {}
+    if not entry.get("path") and task.get("kind", "path") == "path" and not task.get("success"):
+        # a run written before robots could be parked
+        return Reason("holds its start (no path)", "no path: it holds its start")
+    if not isinstance(done, int | float):
+        return Reason("completed", "completed")
+    if task.get("success"):
+        return Reason("met its success rule or reached its goal",
+                      f"completed at t = {done:g} s (success rule {task['success']}, or its goal)")
+    if task.get("kind") == "goal":
+        return Reason("reached its goal",
+                      f"reached its goal {_xy(task.get('goal') or (0, 0))} at t = {done:g} s")
+    if task.get("kind") == "free":
+        return Reason("completed by its controller",
+                      f"completed by its controller at t = {done:g} s")
+    return Reason("reached its last waypoint", f"reached its last waypoint at t = {done:g} s")
+
+
 def robot_reasons(rec: RunRecording) -> dict[str, str]:
     """A sentence per robot (by name) saying why it ended with its status."""
     return {name: reason.text for name, reason in robot_explanations(rec).items()}
@@ -170,12 +192,14 @@ def robot_explanations(rec: RunRecording) -> dict[str, Reason]:
         entry = entry if isinstance(entry, dict) else {}
         status = entry.get("status")
         if status == "completed":
-            done = entry.get("completion_time")
-            reasons[name] = (Reason("holds its start (no path)", "no path: it holds its start")
-                             if not _entry(rec, name).get("path") else
-                             Reason("reached its last waypoint",
-                                    f"reached its last waypoint at t = {done:g} s"
-                                    if isinstance(done, int | float) else "completed"))
+            reasons[name] = _completed_reason(_entry(rec, name), entry.get("completion_time"))
+        elif status == "parked":
+            reasons[name] = Reason("parked: nothing to do, it held its start",
+                                   "no path: it had nothing to do and held its start")
+        elif status == "ended":
+            reasons[name] = Reason("a free task ran to the end",
+                                   f"a free task (no target): it ran to the end, t = "
+                                   f"{run.get('sim_time')} s, and no success rule completed it")
         elif status == "stalled" and math.isfinite(stalls[name]):
             reasons[name] = _stall_reason(scene, name, stalls[name])
         elif status in ("timed_out", "interrupted", "failed"):
