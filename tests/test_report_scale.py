@@ -173,6 +173,9 @@ def test_the_replay_data_is_the_trajectory_downsampled_and_quantised(
     heading = poses[..., 2] * data["headingStep"] - rec.column("theta")[kept]
     assert np.abs(np.angle(np.exp(1j * heading))).max() <= 1e-4
     assert [r["name"] for r in data["robots"]] == list(rec.robot_names)
+    assert [r["path"] for r in data["robots"]] == [
+        [[round(x, 2), round(y, 2)] for x, y in look.path] for look in rec.scene().robots]
+    assert all(r["path"] for r in data["robots"])  # every robot of the swarm has a goal
     spans = contact_intervals(rec)
     for name, contacts in zip(rec.robot_names, data["contacts"], strict=True):
         assert [data["others"][c[2]] for c in contacts] == [o for _, _, o in spans.get(name, [])]

@@ -70,7 +70,20 @@
       }
     }
   };
+  const drawPath = j => {  // planned waypoints, dotted, each a small ring
+    const path = robots[j].path;
+    if (!path.length) return;
+    ctx.save(); ctx.setLineDash([3, 4]); ctx.strokeStyle = robots[j].color; ctx.lineWidth = 1.2;
+    ctx.beginPath();
+    const x0 = pose[4 * j], y0 = pose[4 * j + 1];
+    if (!Number.isNaN(x0)) ctx.moveTo(px(x0), py(y0)); else ctx.moveTo(px(path[0][0]), py(path[0][1]));
+    path.forEach(([x, y]) => ctx.lineTo(px(x), py(y)));
+    ctx.stroke(); ctx.setLineDash([]);
+    path.forEach(([x, y]) => { ctx.beginPath(); ctx.arc(px(x), py(y), 4, 0, 2 * Math.PI); ctx.stroke(); });
+    ctx.restore();
+  };
   const drawTrack = (j, time) => {
+    drawPath(j);
     const [k] = at(time);
     ctx.beginPath(); ctx.strokeStyle = robots[j].color; ctx.lineWidth = 2; ctx.globalAlpha = 1;
     let open = false;

@@ -3,7 +3,8 @@
 Self-contained and offline: the data sits in the page as JSON (a ``<script
 type="application/json">`` element) and :file:`replay.js` draws it, with play/pause, a
 time slider, the robot under the pointer named with its status, speed and contacts at
-that moment, and a click to highlight a robot (its track is drawn, the others dimmed);
+that moment, and a click to highlight a robot (its track so far and its planned path are
+drawn, the others dimmed);
 on the focused canvas, space plays or pauses and the arrow keys step a sample.
 
 To keep the page small the trajectory is downsampled and quantised:
@@ -147,7 +148,8 @@ def replay_data(rec: RunRecording, colouring: Styling, status: Mapping[str, str]
     finals = _final_times(rec, status)
     robots = [{"name": look.name, "group": colouring.groups[style.group].name,
                "color": style.color, "r": round(look.radius, 4),
-               "status": status.get(look.name, ""), "final": final}
+               "status": status.get(look.name, ""), "final": final,
+               "path": [[round(px, 2), round(py, 2)] for px, py in look.path]}
               for look, style, final in zip(scene.robots, colouring.styles, finals, strict=True)]
     step = int(kept[1] - kept[0]) if kept.size > 1 else 1
     return {"arena": list(scene.arena_size), "q": q, "headingStep": HEADING_STEP,
@@ -168,7 +170,7 @@ def replay_html(rec: RunRecording, colouring: Styling, status: Mapping[str, str]
             f"to {data['q'] * 100:g} cm). Play it (or press space on it; arrows step), drag the "
             "slider, point at a robot for its "
             "name, status, speed and contacts, click one (or its row in the table of robots) to "
-            "highlight its track.")
+            "highlight its track and planned path.")
     return ('<div id="replay"><div class="bar"><button type="button" name="play">play</button>'
             '<input type="range" name="time" min="0" value="0" step="1" aria-label="time">'
             '<span class="clock"></span><label>speed <select name="speed">'
