@@ -6,7 +6,7 @@ CCW from +x. Load files with :func:`robotarena.scenarios.loader.load_scenario`, 
 returns the resolved form (groups expanded, every default filled in).
 
 >>> s = Scenario.model_validate({"name": "one", "arena": {"size": [2, 2]},
-...                              "robots": [{"name": "r", "start": [1, 1, 0]}]})
+...                              "robots": [{"name": "r", "start": [1, 1, 0], "path": [[1.5, 1]]}]})
 >>> [r.mass for r in s.robots_resolved()]
 [1.0]
 """
