@@ -136,6 +136,17 @@ def test_the_first_screen_says_where_the_cross_check_writes() -> None:
     assert "[docs/MODELS.md](docs/MODELS.md)" in text[:text.index("![")]
 
 
+def test_the_extras_the_first_screen_names_exist_and_dev_is_not_a_users() -> None:
+    import tomllib
+
+    first = README.read_text(encoding="utf-8")
+    first = first[:first.index("![")]
+    extras = tomllib.loads((README.parent / "pyproject.toml").read_text(encoding="utf-8"))[
+        "project"]["optional-dependencies"]
+    named = re.findall(r"robotarena\[([a-z]+)\]", first)
+    assert named and all(n in extras and n != "dev" for n in named)
+
+
 def test_no_issue_numbers_or_internal_history_in_the_readme_or_docs() -> None:
     pages = [README, *sorted((README.parent / "docs").glob("*.md"))]
     for page in pages:
