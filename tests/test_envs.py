@@ -3,6 +3,7 @@ to single ones, episodes that replay through ``run``, bad arguments said clearly
 
 from __future__ import annotations
 
+import os
 import sys
 import warnings
 from pathlib import Path
@@ -11,7 +12,10 @@ import numpy as np
 import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
-pytest.importorskip("pettingzoo")
+_audio = os.environ.get("SDL_AUDIODRIVER")
+pytest.importorskip("pettingzoo")  # which sets SDL_AUDIODRIVER=dsp on import: put back
+if _audio is not None:
+    os.environ["SDL_AUDIODRIVER"] = _audio
 
 import robotarena.scenarios.envs as envs  # noqa: E402
 from robotarena.scenarios import load_scenario, read_run, render_frame, run_scenario  # noqa: E402
@@ -37,8 +41,9 @@ def test_gymnasium_check_env_passes_on_arena_env() -> None:
         check_env(envs.ArenaEnv("crossing", overrides=FAST, action="wrench"))
 
 
-def test_pettingzoo_parallel_api_and_seed_tests_pass() -> None:
-    from pettingzoo.test import parallel_api_test, parallel_seed_test
+def test_pettingzoo_parallel_api_and_seed_tests_pass(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("SDL_AUDIODRIVER", os.environ.get("SDL_AUDIODRIVER", "dummy"))
+    from pettingzoo.test import parallel_api_test, parallel_seed_test  # sets it to dsp
 
     parallel_api_test(envs.ArenaParallelEnv("crossing", overrides=FAST), num_cycles=30)
     parallel_seed_test(lambda: envs.ArenaParallelEnv("crossing", overrides=FAST,

@@ -161,7 +161,7 @@ def test_a_failed_write_ends_the_run_failed_with_what_was_recorded(
     assert result.message.startswith("writing trajectory.parquet failed (No space left on "
                                      "device) at t = 4.100 s, and the run stopped there")
     assert "a directory of 2 Parquet parts" in result.message
-    assert [r["status"] for r in result.summary["robots"].values()] == ["failed", "completed"]
+    assert [r["status"] for r in result.summary["robots"].values()] == ["failed", "parked"]
     t = pq.read_table(tmp_path / "run" / "trajectory.parquet").column("t").to_numpy()
     assert np.unique(t).max() == pytest.approx(2.05)  # the last 2 s are lost, no more
 

@@ -26,9 +26,9 @@ def _interrupted_run_kept(out: Path, sig: signal.Signals) -> None:
     summary = json.loads((out / "summary.json").read_text())
     assert summary["run"]["status"] == "interrupted"
     assert summary["run"]["message"] == f"stopped by {sig.name}"
-    # the robot under way was interrupted (it did not time out); the parked one is done
+    # the robot under way was interrupted (it did not time out); the parked one stays parked
     assert {n: r["status"] for n, r in summary["robots"].items()} == {
-        "mover": "interrupted", "parked": "completed"}
+        "mover": "interrupted", "parked": "parked"}
     t = np.unique(pq.read_table(out / "trajectory.parquet").column("t").to_numpy())
     assert t[0] == 0.0 and t[-1] == pytest.approx(summary["run"]["sim_time"]) and t[-1] > 2.0
     gaps = np.diff(t)  # every 20 Hz tick up to the stop, then the final state

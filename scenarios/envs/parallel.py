@@ -10,6 +10,7 @@ duration every agent left gets ``truncations[a] = True``.
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
@@ -19,10 +20,18 @@ from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, need, observation_box
 
+_audio = os.environ.get("SDL_AUDIODRIVER")
 try:
     from pettingzoo import ParallelEnv
 except ImportError as exc:  # the rl extra
     raise ImportError(f"{__name__} needs the rl extra: {EXTRA_HINT}") from exc
+finally:
+    # pettingzoo sets SDL_AUDIODRIVER=dsp on import; the renderer's choice (dummy, or the
+    # user's own) is put back so importing the environments changes nothing of the process.
+    if _audio is None:
+        os.environ.pop("SDL_AUDIODRIVER", None)
+    else:
+        os.environ["SDL_AUDIODRIVER"] = _audio
 
 
 class ArenaParallelEnv(ParallelEnv):
