@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Sequence
 from html import escape
 from pathlib import Path
 from urllib.parse import quote
@@ -24,6 +25,7 @@ from robotarena.scenarios.run.recording import RunRecording
 from robotarena.world.render import Renderer
 
 MAX_STALL_FRAMES = 4
+NAMES_SHOWN = 4  # robots a caption names
 VIDEO_NAMES = ("animation.mp4", "animation.gif")
 
 
@@ -39,6 +41,17 @@ def _farthest_from_start(rec: RunRecording) -> float:
     return float(rec.ticks[int(np.nanargmax(away))]) if np.isfinite(away).any() else rec.t_end
 
 
+def _some(names: list[str]) -> str:
+    """Up to :data:`NAMES_SHOWN` names, then how many more: a caption stays one line.
+
+    >>> _some(["a", "b"]), _some([f"r{i}" for i in range(9)])
+    ('a, b', 'r0, r1, r2, r3 and 5 more')
+    """
+    if len(names) <= NAMES_SHOWN + 1:
+        return ", ".join(names)
+    return f"{', '.join(names[:NAMES_SHOWN])} and {len(names) - NAMES_SHOWN} more"
+
+
 def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
     """(caption, time in s) of each frame, in time order, one per recorded tick."""
     moments = [("start", rec.t_start)]
@@ -52,7 +65,7 @@ def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
         if np.isfinite(t):
             stalled.setdefault(_tick_after(rec, t), []).append(name)
     for t in sorted(stalled)[:MAX_STALL_FRAMES]:
-        moments.append((f"stalled: {', '.join(stalled[t])}", t))
+        moments.append((f"stalled: {_some(stalled[t])}", t))
     far = _farthest_from_start(rec)
     if not contacts and not stalled and rec.tick_at(far) != rec.tick_at(rec.t_end):
         moments.append(("robots farthest from their starts", far))
@@ -64,10 +77,17 @@ def report_moments(rec: RunRecording) -> list[tuple[str, float]]:
     return [("; ".join(dict.fromkeys(captions)), t) for t, captions in sorted(merged.items())]
 
 
-def report_frames(rec: RunRecording) -> list[tuple[str, bytes]]:
-    """(caption, PNG) of each moment, drawn in the run's render style with the legend."""
+def report_frames(rec: RunRecording, colors: Sequence[str] | None = None
+                  ) -> list[tuple[str, bytes]]:  # fmt: skip
+    """(caption, PNG) of each moment, drawn in the run's render style with the legend;
+    ``colors`` (one per robot, scenario order) replace the robots' own, as the report's."""
     style = dataclasses.replace(rec.style(), legend=True)
-    renderer = Renderer(rec.scene(), style)
+    scene = rec.scene()
+    if colors is not None:
+        scene = dataclasses.replace(scene, robots=tuple(
+            dataclasses.replace(look, color=c) for look, c in zip(scene.robots, colors,
+                                                                  strict=True)))
+    renderer = Renderer(scene, style)
     shots = []
     for caption, t in report_moments(rec):
         state = rec.frame_state(t, style.trail, style.flash)
