@@ -25,6 +25,9 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.components import controller_kind
+from robotarena.scenarios.limits import MAX_FILE_BYTES
+from robotarena.scenarios.readfile import NotRegularFileError, read_regular
+from robotarena.scenarios.trust import foreign_object_problem, is_own_module, trust_problem
 
 USER_MODULE_PREFIX = "robotarena_user_controller"
 """Modules loaded from controller files are registered in ``sys.modules`` under
@@ -70,14 +73,26 @@ def absolute_spec(text: str, base_dir: Path) -> str:
 
 def read_source(path: str, sources: Mapping[str, str] | None) -> str:
     """The text of controller file ``path``: from ``sources`` when it has it (a sweep task
-    carries the files it needs), else from disk."""
+    carries the files it needs), else from disk (a FIFO, device or directory is refused
+    before it is opened for reading: it would block or never end)."""
     if sources is not None and path in sources:
         return sources[path]
     try:
-        return Path(path).read_text(encoding="utf-8")
+        data = read_regular(path, MAX_FILE_BYTES)
     except FileNotFoundError:
         raise ControllerSetupError("controller", f"no such file {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except NotRegularFileError as exc:
+        raise ControllerSetupError("controller", f"{path} {exc}; a controller file is a "
+                                   "Python source file") from None
+    except OSError as exc:
+        raise ControllerSetupError("controller", f"cannot read {path}: "
+                                   f"{exc.strerror or exc}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ControllerSetupError("controller", f"{path} has more than {MAX_FILE_BYTES:,} "
+                                   "bytes; allowed: a Python file up to that size")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
         raise ControllerSetupError("controller", f"cannot read {path}: {exc}") from None
 
 
@@ -99,18 +114,39 @@ def _module_from_text(path: str, text: str) -> types.ModuleType:
         if isinstance(exc, SyntaxError):
             raise ControllerSetupError("controller", f"{path} line {exc.lineno}: syntax error: "
                                        f"{exc.msg}") from None
-        if not isinstance(exc, Exception):
+        if isinstance(exc, KeyboardInterrupt):
             raise
+        # SystemExit, GeneratorExit...: the file's own code cannot end robotarena
         raise ControllerSetupError("controller", f"loading {path} raised "
-                                   f"{type(exc).__name__}: {exc}") from None
+                                   f"{_raised(exc)}") from None
     return module
 
 
-def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
-    """The class that ``spec`` (``module:Class`` or ``file.py:Class``) names."""
-    kind, target, cls_name = split_spec(spec)
+def _raised(exc: BaseException) -> str:
+    """``SystemExit(0)``-like words for what user code raised."""
+    return f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+
+
+def trust_gate(spec: str, trust: bool | None, what: str = "controller") -> None:
+    """ControllerSetupError unless the code ``spec`` (``module:Name`` or ``file.py:Name``)
+    names may be imported (:func:`robotarena.scenarios.trust.trust_problem`): every
+    loader of code named by a scenario calls this before reading or importing it."""
+    kind, target, _ = split_spec(spec)
+    if kind == "name":
+        return
+    problem = trust_problem(kind, target, trust, what)
+    if problem is not None:
+        raise ControllerSetupError("controller", problem)
+
+
+def load_object(spec: str, sources: Mapping[str, str] | None = None,
+                trust: bool | None = None, what: str = "controller") -> Any:
+    """The object that ``spec`` (``module:Name`` or ``file.py:Name``) names, imported only
+    once :func:`trust_gate` allows it; nothing of it is called."""
+    kind, target, name = split_spec(spec)
     if kind == "name":
         raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
+    trust_gate(spec, trust, what)
     if kind == "module":
         try:
             module = importlib.import_module(target)
@@ -118,23 +154,43 @@ def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
             raise ControllerSetupError("controller", f"cannot import module {target!r} "
                                        f"({exc}); is it installed or on the Python path?"
                                        ) from None
-        except Exception as exc:
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:
             raise ControllerSetupError("controller", f"importing {target!r} raised "
-                                       f"{type(exc).__name__}: {exc}") from None
+                                       f"{_raised(exc)}") from None
     else:
         module = _module_from_text(target, read_source(target, sources))
     try:
-        cls = getattr(module, cls_name)
+        found = getattr(module, name)
     except AttributeError:
         classes = sorted(n for n, v in vars(module).items()
                          if isinstance(v, type) and not n.startswith("_")
                          and getattr(v, "__module__", None) == module.__name__)
         listed = ", ".join(classes) if classes else "none"
-        raise ControllerSetupError("controller", f"{target} has no {cls_name!r}; classes "
+        raise ControllerSetupError("controller", f"{target} has no {name!r}; classes "
                                    f"defined there: {listed}") from None
+    if kind == "module" and is_own_module(target):
+        foreign = foreign_object_problem(spec, getattr(found, "__module__", None), trust)
+        if foreign is not None:
+            raise ControllerSetupError("controller", foreign)
+    return found
+
+
+def load_class(spec: str, sources: Mapping[str, str] | None = None,
+               trust: bool | None = None) -> Any:
+    """The controller class that ``spec`` (``module:Class`` or ``file.py:Class``) names,
+    checked to be a class with ``reset`` and ``compute`` before anything calls it."""
+    cls = load_object(spec, sources, trust)
     if not isinstance(cls, type):
         raise ControllerSetupError("controller", f"{spec} is a {type(cls).__name__}, not a "
                                    "class")
+    for method in ("reset", "compute"):
+        if not callable(getattr(cls, method, None)):
+            raise ControllerSetupError(
+                "controller", f"{spec} has no {method}() method; a controller needs "
+                "reset(names, specs, dt, rng, arena) and compute(obs) (see "
+                "robotarena.control.contract.Controller)")
     return cls
 
 
@@ -160,9 +216,11 @@ def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
     except (TypeError, ValueError) as exc:
         raise ControllerSetupError("params", f"{label} rejected its params "
                                    f"{dict(params)!r}: {exc}") from None
-    except Exception as exc:
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # SystemExit too: the class cannot end robotarena
         raise ControllerSetupError("params", f"{label}({_kwargs(params)}) raised "
-                                   f"{type(exc).__name__}: {exc}") from None
+                                   f"{_raised(exc)}") from None
     check_interface(obj, label)
     return obj
 
@@ -193,10 +251,10 @@ def check_interface(obj: object, label: str) -> None:
 
 
 def build_spec(spec: str, params: Mapping[str, Any],
-               sources: Mapping[str, str] | None = None) -> object:
+               sources: Mapping[str, str] | None = None, trust: bool | None = None) -> object:
     """A controller instance for ``spec`` (``module:Class`` or ``file.py:Class``) and
-    ``params``."""
-    return build(load_class(spec, sources), params, spec)
+    ``params``; ``trust`` as for :func:`robotarena.scenarios.trust.granted`."""
+    return build(load_class(spec, sources, trust), params, spec)
 
 
 # ---------------------------------------------------------------- checking a scenario
@@ -217,15 +275,16 @@ def _origin(entry: Any, source: str, key: str) -> str:
     return f"defaults.control.{key}"
 
 
-def check_controllers(defaults: Any, entries: Any, placed: Any,
-                      sources: dict[str, str]) -> list[tuple[str, str]]:
+def check_controllers(defaults: Any, entries: Any, placed: Any, sources: dict[str, str],
+                      trust: bool | None = None) -> list[tuple[str, str]]:
     """``(field path, message)`` for every controller problem of a validated scenario.
 
     ``defaults``, ``entries`` and ``placed`` are the scenario's ``defaults``, ``robots``
     and resolved robots (each with the ``robots[i]`` it came from). Each distinct
     ``(controller, params)`` is built once, to check it; the text of every controller
-    file read is added to ``sources`` (path -> text). Bare names are not checked here
-    (only Python can give them, at run time).
+    file read is added to ``sources`` (path -> text); nothing is read or imported unless
+    :func:`trust_gate` allows it (``trust``). Bare names are not checked here (only
+    Python can give them, at run time).
     """
     problems: list[tuple[str, str]] = []
     built: dict[tuple[str, str], ControllerSetupError | None] = {}
@@ -257,18 +316,26 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
         if key not in built:
             built[key] = None
             try:
+                trust_gate(ctl.controller, trust)
                 if kind == "file":
                     path = ctl.controller.rpartition(":")[0]
                     sources[path] = read_source(path, sources)
-                build_spec(ctl.controller, ctl.params, sources)
+                build_spec(ctl.controller, ctl.params, sources, trust)
             except ControllerSetupError as exc:
                 built[key] = exc
                 problems.append((_origin(entry, source, exc.field), exc.message))
     dctl = defaults.control
-    forgot_mode = "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set
-    if dctl.controller is not None and forgot_mode and not inherited_used:
-        problems.append(("defaults.control.controller", "is set but no robot has mode: custom "
-                         "(set defaults.control.mode: custom, or mode: custom on a group)"))
+    if dctl.controller is not None and not inherited_used:
+        own = controller_kind(dctl.controller) == "module" and is_own_module(
+            dctl.controller.partition(":")[0])  # a built-in's, left for a mode: switch
+        if "mode" in dctl.model_fields_set and dctl.mode != "custom" and not own:
+            problems.append(("defaults.control.controller", f"is used only with mode: custom; "
+                             f"defaults.control.mode is {dctl.mode!r} and no robot with mode: "
+                             "custom inherits it (drop it, or set mode: custom)"))
+        elif "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set:
+            problems.append(("defaults.control.controller", "is set but no robot has mode: "
+                             "custom (set defaults.control.mode: custom, or mode: custom on "
+                             "a group)"))
     return problems
 
 

@@ -9,7 +9,6 @@ the file, the field path, the value and what is allowed.
 from __future__ import annotations
 
 import copy
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -17,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.limits import MAX_FILE_BYTES
+from robotarena.scenarios.readfile import NotRegularFileError, read_regular
 from robotarena.scenarios.yamlio import YamlError, parse_yaml
 
 if TYPE_CHECKING:
@@ -102,17 +102,14 @@ def read_raw(source: str | Path) -> tuple[dict[str, Any], str]:
 
 
 def _read_text(path: Path, label: str) -> str:
-    """The file's text; ScenarioError when it is missing, too large or not UTF-8."""
+    """The file's text; ScenarioError when it is missing, not a regular file (a FIFO would
+    block, a device stream forever: refused before reading), too large or not UTF-8."""
     try:
-        with path.open("rb") as stream:
-            size = os.fstat(stream.fileno()).st_size
-            if size > MAX_FILE_BYTES:
-                raise ScenarioError(_too_large(label, size))
-            data = stream.read(MAX_FILE_BYTES + 1)  # a pipe or device has no size to check
+        data = read_regular(path, MAX_FILE_BYTES)
     except FileNotFoundError:
         raise ScenarioError(f"{label}: no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(f"{label}: is a directory, not a scenario file") from None
+    except NotRegularFileError as exc:
+        raise ScenarioError(f"{label}: {exc}; a scenario is a YAML file") from None
     except OSError as exc:
         raise ScenarioError(f"{label}: cannot read: {exc.strerror or exc}") from None
     if len(data) > MAX_FILE_BYTES:
@@ -141,7 +138,7 @@ def base_dir_of(label: str) -> Path:
 def scenario_from_dict(
     raw: dict[str, Any], label: str = "<scenario>", overrides: Sequence[str] = (), *,
     base_dir: Path | None = None, sources: Mapping[str, str] | None = None,
-    set_by: str = "--set",
+    set_by: str = "--set", trust: bool | None = None,
 ) -> Scenario:
     """Validate plain data into a resolved Scenario (``raw`` is kept as its ``source``).
 
@@ -171,11 +168,12 @@ def scenario_from_dict(
     else:
         found = dict(sources or {})
         items = check_controllers(validated.defaults, validated.robots, validated._placed(),
-                                  found)
+                                  found, trust)
         if not items:
             scenario = validated.resolved()
             scenario._source = (data, label)
             scenario._controller_sources = found
+            scenario._trust = trust
             return scenario
     set_keys = [(normalized_key(text), text) for text in overrides]
     lines = []
@@ -198,7 +196,7 @@ Overrides = Sequence[str] | Mapping[str, Any]
 
 
 def _overridden(raw: dict[str, Any], label: str, overrides: Overrides,
-                set_by: str) -> Scenario:
+                set_by: str, trust: bool | None) -> Scenario:
     from robotarena.scenarios.overrides import apply_overrides, apply_values
 
     if isinstance(overrides, Mapping):
@@ -207,11 +205,11 @@ def _overridden(raw: dict[str, Any], label: str, overrides: Overrides,
     else:
         data = apply_overrides(raw, overrides, label=label) if overrides else raw
         texts = list(overrides)
-    return scenario_from_dict(data, label, texts, set_by=set_by)
+    return scenario_from_dict(data, label, texts, set_by=set_by, trust=trust)
 
 
 def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides = (), *,
-                  set_by: str = "the override") -> Scenario:
+                  set_by: str = "the override", trust: bool | None = None) -> Scenario:
     """Load, override, validate and resolve a scenario.
 
     ``source`` is a built-in name (``"crossing"``), a YAML path, or the scenario as a
@@ -222,26 +220,35 @@ def load_scenario(source: str | Path | Mapping[str, Any], overrides: Overrides =
     Raises :class:`~robotarena.scenarios.errors.ScenarioError` naming the field, and
     ``(from the override key=value)`` when an override set it (the command line passes
     ``set_by="--set"``).
+
+    A scenario can name Python code (``control.controller: my_file.py:MyController``), and
+    importing it runs it: like unpickling, load only scenarios you trust. Code outside
+    the robotarena package is imported only with ``trust=True`` (None: the environment
+    variable ``ROBOTARENA_TRUST=1`` decides); otherwise a ScenarioError names what would
+    be imported from where. The loaded scenario keeps ``trust`` for its runs.
     """
     with gc_paused():  # millions of objects, few cycles: see robotarena.scenarios.gcpause
         if isinstance(source, Mapping):
             raw, label = copy.deepcopy(dict(source)), "<scenario>"
         else:
             raw, label = read_raw(source)
-        return _overridden(raw, label, overrides, set_by)
+        return _overridden(raw, label, overrides, set_by, trust)
 
 
-def with_overrides(scenario: Scenario, overrides: Overrides) -> Scenario:
+def with_overrides(scenario: Scenario, overrides: Overrides, *,
+                   trust: bool | None = None) -> Scenario:
     """A new scenario: ``scenario``'s source data with ``overrides`` set, validated again.
 
     ``with_overrides(load_scenario("crossing"), {"defaults.mass": 2.0})`` equals
     ``load_scenario("crossing", ["defaults.mass=2.0"])``: overrides act on the data the
-    scenario was loaded from (its defaults and groups), not on the resolved robots.
+    scenario was loaded from (its defaults and groups), not on the resolved robots. ``trust``
+    (None: the scenario's own, as it was loaded) as for :func:`load_scenario`.
     """
     source = scenario.source
     with gc_paused():
         raw, label = source if source is not None else (scenario.resolved_dict(), "<scenario>")
-        return _overridden(raw, label, overrides, "the override")
+        return _overridden(raw, label, overrides, "the override",
+                           scenario.trust if trust is None else trust)
 
 
 def check_override_key(scenario_source: str | Path, key: str) -> None:

@@ -114,6 +114,7 @@ class Scenario(StrictModel):
     _placed_cache: list[Placed] | None = PrivateAttr(default=None)
     _source: tuple[dict[str, Any], str] | None = PrivateAttr(default=None)
     _controller_sources: dict[str, str] = PrivateAttr(default_factory=dict)
+    _trust: bool | None = PrivateAttr(default=None)
     _origins: list[tuple[str, bool]] | None = PrivateAttr(default=None)
 
     @model_validator(mode="before")
@@ -184,6 +185,12 @@ class Scenario(StrictModel):
         """
         return self._controller_sources
 
+    @property
+    def trust(self) -> bool | None:
+        """Whether the code this scenario names may be imported when it runs: the loader's
+        ``trust`` (None: the ``ROBOTARENA_TRUST`` environment variable decides)."""
+        return self._trust
+
     def robot_origins(self) -> list[tuple[str, bool]]:
         """Per robot (scenario order): the entry it was written in (``robots[2]``) and whether
         that entry is a group, as the user wrote the file (kept through :meth:`resolved`)."""
@@ -222,6 +229,7 @@ class Scenario(StrictModel):
             if values is None:  # a field the resolved robot does not carry: validate
                 out = Scenario.model_validate(self.resolved_dict())
                 out._controller_sources = self._controller_sources
+                out._trust = self._trust
                 out._origins = self.robot_origins()
                 return out
             entries.append(RobotEntry.model_construct(**values))
@@ -230,6 +238,7 @@ class Scenario(StrictModel):
         result = Scenario.model_construct(**fields)
         result._placed_cache = [Placed(p.robot, f"robots[{k}]") for k, p in enumerate(placed)]
         result._controller_sources = self._controller_sources
+        result._trust = self._trust
         result._origins = self.robot_origins()
         return result
 

@@ -31,3 +31,16 @@ def write_scenario(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return write
+
+
+@pytest.fixture(autouse=True)
+def _untrusted(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every test starts without ROBOTARENA_TRUST, whatever the shell running pytest has."""
+    monkeypatch.delenv("ROBOTARENA_TRUST", raising=False)
+
+
+@pytest.fixture
+def trusted(monkeypatch: pytest.MonkeyPatch) -> None:
+    """ROBOTARENA_TRUST=1: the scenarios' own controller files and modules may be imported
+    (what ``--trust`` does), here and in the commands a test starts."""
+    monkeypatch.setenv("ROBOTARENA_TRUST", "1")

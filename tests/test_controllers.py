@@ -13,6 +13,8 @@ from cli_support import run_cli
 from robotarena.scenarios import Simulation, load_scenario, run_scenario
 from robotarena.scenarios.errors import ScenarioError
 
+pytestmark = pytest.mark.usefixtures("trusted")  # these scenarios name their own code
+
 CONTROLLER = '''
 import numpy as np
 from dataclasses import dataclass

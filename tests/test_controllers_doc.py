@@ -88,7 +88,7 @@ def test_the_error_the_tutorial_quotes_is_the_one_you_get(
     for kind, name, text in steps():
         if kind == "file":
             (tmp_path / name).write_text(text, encoding="utf-8")
-    code, _, err = run_cli(["validate", "tutorial.yaml", "--set",
+    code, _, err = run_cli(["validate", "tutorial.yaml", "--trust", "--set",
                             "defaults.control.params.speed=1"], monkeypatch, capsys)
     assert code == 2
     assert "error: tutorial.yaml: defaults.control.params:" in err

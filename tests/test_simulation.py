@@ -91,6 +91,7 @@ class ContactRecorder(BaseController):
 '''
 
 
+@pytest.mark.usefixtures("trusted")
 def test_advance_reads_contacts_for_a_controller_that_may_look(tmp_path: Path) -> None:
     """advance() leaves out the contact read only for the built-in controller: a user's
     controller is shown, step by step, the contacts step() shows it."""

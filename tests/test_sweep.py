@@ -490,14 +490,14 @@ def _drive_plan(tmp_path: Path) -> Any:
     """A sweep over a file controller's params, planned; then its file is deleted."""
     from robotarena.scenarios.sweep.driver import plan_sweep
 
-    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab").mkdir(exist_ok=True)
     (tmp_path / "lab" / "drive.py").write_text(DRIVE, encoding="utf-8")
     data = dict(TINY, duration=1.0, defaults={"control": {
         "mode": "custom", "controller": "lab/drive.py:Drive"}})
     path = tmp_path / "drive.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     plan = plan_sweep(SweepConfig(str(path), ["defaults.control.params.v=0.2,0.4"],
-                                  tmp_path / "out", progress=False))
+                                  tmp_path / "out", progress=False, trust=True))
     (tmp_path / "lab" / "drive.py").unlink()  # a worker elsewhere does not have it
     return plan
 
@@ -522,6 +522,28 @@ def test_a_sweep_over_controller_params_carries_the_file_to_each_task(tmp_path: 
         outcomes[task.run_id] = outcome
     slow, fast = _max_speeds(outcomes, plan)
     assert slow == pytest.approx(0.2, abs=0.02) and fast > 0.3
+
+
+def test_an_untrusted_sweep_imports_nothing_and_ships_no_file(tmp_path: Path) -> None:
+    """Without trust the sweep stops before any run, naming the file; a trusted plan's
+    tasks carry the file and the trust (a worker elsewhere does not ask again)."""
+    from robotarena.scenarios.sweep.driver import _tasks, plan_sweep
+
+    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab" / "drive.py").write_text(DRIVE, encoding="utf-8")
+    data = dict(TINY, duration=1.0, defaults={"control": {
+        "mode": "custom", "controller": "lab/drive.py:Drive"}})
+    path = tmp_path / "drive.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    config = SweepConfig(str(path), ["defaults.control.params.v=0.2,0.4"], tmp_path / "out",
+                         progress=False)
+    with pytest.raises(UserError, match=r"would run the Python file .*lab/drive.py.*--trust"):
+        plan_sweep(config)
+    plan = _drive_plan(tmp_path)
+    (tmp_path / "out" / "runs").mkdir(parents=True)
+    tasks = _tasks(config, plan, tmp_path / "out" / "runs", {})
+    assert all(task.trust and list(task.sources) == [str((tmp_path / "lab" / "drive.py").resolve())]
+               for task in tasks)
 
 
 def test_dask_worker_processes_run_a_controller_file_they_cannot_see(

@@ -10,7 +10,7 @@ from typing import Annotated
 
 import typer
 
-from robotarena.scenarios.cli.options import out_path
+from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import UserError
 
 
@@ -42,6 +42,7 @@ def register(app: typer.Typer) -> None:
         workers: Annotated[int | None, typer.Option(
             help="Processes for the dt values (default: one per available core); the "
                  "results are those of one process.")] = None,
+        trust: Annotated[bool, typer.Option("--trust", help=TRUST_HELP)] = False,
     ) -> None:
         """Cross-check SCENARIO: analytic and engine closed loops, the engine replaying the
         analytic inputs open loop, and the continuous-time model, at every --dt.
@@ -67,7 +68,8 @@ def register(app: typer.Typer) -> None:
 
         overrides = with_duration([], duration)
         with blame_duration(duration):
-            loaded = load_scenario(scenario, overrides, set_by="--set")
+            loaded = load_scenario(scenario, overrides, set_by="--set",
+                                   trust=trust_flag(trust))
         target = out if out is not None else default_compare_dir(loaded.name)
         protect = source_files(loaded)
         check_target(target, force=force, protect=protect)

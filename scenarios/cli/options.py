@@ -1,5 +1,5 @@
-"""Options several commands share: ``--duration`` as an override blamed on itself, and
-``--out`` read as the user typed it."""
+"""Options several commands share: ``--duration`` as an override blamed on itself,
+``--out`` read as the user typed it, and ``--trust``."""
 
 from __future__ import annotations
 
@@ -46,3 +46,14 @@ def blame_duration(duration: float | None) -> Iterator[None]:
         text = str(exc).replace(f"(from --set duration={duration!r})",
                                 f"(from --duration {duration!r})")
         raise type(exc)(text) from None
+
+
+TRUST_HELP = ("Import the Python code the scenario names (controller files, modules outside "
+              "robotarena): it runs with your rights, so only for scenarios you trust "
+              "(also: ROBOTARENA_TRUST=1).")
+"""What ``--trust`` does, for the commands that load a scenario."""
+
+
+def trust_flag(flag: bool) -> bool | None:
+    """``--trust`` as the loader's ``trust``: True, or None (the environment decides)."""
+    return True if flag else None

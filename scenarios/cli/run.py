@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from robotarena.scenarios.cli.options import out_path
+from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.limits import frames_problem
 
@@ -58,6 +58,7 @@ def register(app: typer.Typer) -> None:
         video_format: Annotated[str, typer.Option("--video-format", help="mp4 or gif.")] = "mp4",
         report: Annotated[bool, typer.Option("--report", help="Write report.html.")] = False,
         progress: Annotated[bool, typer.Option(help="Show a progress bar.")] = True,
+        trust: Annotated[bool, typer.Option("--trust", help=TRUST_HELP)] = False,
     ) -> None:
         """Run SCENARIO and write trajectory, events, summary and the resolved scenario."""
         # not through api, which imports the renderer and the report too
@@ -73,7 +74,7 @@ def register(app: typer.Typer) -> None:
 
             check_fps(fps)
         with blame_duration(duration):
-            loaded = load_scenario(scenario, overrides, set_by="--set")
+            loaded = load_scenario(scenario, overrides, set_by="--set", trust=trust_flag(trust))
         if video or frames:  # refuse a video of millions of frames before running
             too_many = frames_problem(loaded.duration, fps or loaded.render.fps)
             if too_many:

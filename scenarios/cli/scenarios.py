@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from robotarena.scenarios.cli.options import out_path
+from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import UserError
 
 if TYPE_CHECKING:
@@ -89,6 +89,7 @@ def register(app: typer.Typer) -> None:
             list[str] | None,
             typer.Option("--set", help="Override a field: key=value, e.g. defaults.mass=2."),
         ] = None,
+        trust: Annotated[bool, typer.Option("--trust", help=TRUST_HELP)] = False,
     ) -> None:
         """Check SCENARIO (schema and physical checks); print a one-line summary and a
         warning line for each legal but suspicious setup (exit status 0)."""
@@ -96,7 +97,8 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.suspicious import warning_lines
 
-        loaded = load_scenario(scenario, list(set_ or []), set_by="--set")
+        loaded = load_scenario(scenario, list(set_ or []), set_by="--set",
+                              trust=trust_flag(trust))
         typer.echo(f"ok: {summary_line(loaded)}")
         for line in warning_lines(loaded):
             typer.echo(line, err=True)

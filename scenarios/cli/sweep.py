@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from robotarena.scenarios.cli.options import out_path
+from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 
 MAX_LISTED = 10
 """Failed or diverged runs named on stderr after a sweep (the table has them all)."""
@@ -56,6 +56,8 @@ def register(app: typer.Typer) -> None:
             "--force", help="Rerun runs that are already finished in --out.")] = False,
         progress: Annotated[bool, typer.Option(help="Show a progress bar (on a terminal).")]
         = True,
+        trust: Annotated[bool, typer.Option("--trust", help=TRUST_HELP + " Only then do the "
+                                            "controller files travel with the tasks.")] = False,
     ) -> None:
         """Run SCENARIO for every combination of the --grid values (x --repeat).
 
@@ -75,7 +77,8 @@ def register(app: typer.Typer) -> None:
         config = SweepConfig(
             scenario=scenario, grid=list(grid or []), out=out, repeat=repeat, workers=workers,
             scheduler=scheduler, scheduler_timeout=scheduler_timeout, overrides=overrides,
-            model=model, video=video, report=report, force=force, progress=progress)
+            model=model, video=video, report=report, force=force, progress=progress,
+            trust=trust_flag(trust))
         with blame_duration(duration):
             result = run_sweep(config)
         counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"

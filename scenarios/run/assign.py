@@ -38,11 +38,11 @@ def _sensor(robot: Any) -> tuple[int, float] | None:
 
 def _instance(spec: str, params: Mapping[str, Any], robot: str,
               controllers: Mapping[str, object], sources: Mapping[str, str] | None,
-              used: dict[int, str]) -> object:
+              used: dict[int, str], trust: bool | None) -> object:
     where = f"robot {robot!r}: control"
     try:
         if controller_kind(spec) != "name":
-            return build_spec(spec, params, sources)
+            return build_spec(spec, params, sources, trust)
         if spec not in controllers:
             given = ", ".join(repr(k) for k in controllers) or "none"
             raise ControllerSetupError(
@@ -69,10 +69,13 @@ def _instance(spec: str, params: Mapping[str, Any], robot: str,
 
 def controller_groups(robots: Sequence[Any], specs: RobotSpecs,
                       controllers: Mapping[str, object] | None = None,
-                      sources: Mapping[str, str] | None = None) -> list[ControllerGroup]:
+                      sources: Mapping[str, str] | None = None,
+                      trust: bool | None = None) -> list[ControllerGroup]:
     """The controller groups of ``robots`` (resolved, scenario order), each with its
-    instance. ControllerSetupError (a ValueError) names the robot and field when a
-    controller cannot be built or a name in ``controllers`` is not used."""
+    instance (code outside robotarena imported only with ``trust``: see
+    :mod:`robotarena.scenarios.trust`). ControllerSetupError (a ValueError) names the
+    robot and field when a controller cannot be built or a name in ``controllers`` is not
+    used."""
     given = dict(controllers or {})
     keys: dict[tuple[str, str], list[int]] = {}
     for i, robot in enumerate(robots):
@@ -101,6 +104,6 @@ def controller_groups(robots: Sequence[Any], specs: RobotSpecs,
             continue
         spec = key[0]
         first = robots[rows[0]]
-        obj = _instance(spec, first.control.params, first.name, given, sources, used)
+        obj = _instance(spec, first.control.params, first.name, given, sources, used, trust)
         groups.append(ControllerGroup(repr(spec), obj, view))
     return groups

@@ -233,14 +233,16 @@ def record_tick(step: int, ticks_per_step: float) -> int:
 def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None,
-                 controllers: Mapping[str, object] | None = None) -> RunResult:
+                 controllers: Mapping[str, object] | None = None,
+                 trust: bool | None = None) -> RunResult:
     """Run a loaded scenario and write its run directory at ``out``.
 
     ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
     ``force`` replaces an existing run or compare directory (never anything robotarena did
     not write: :mod:`~robotarena.scenarios.run.outdir`); ``progress`` draws a bar on stderr;
     ``on_step(sim)`` is called after every physics step; ``controllers`` gives the
-    controllers that robots name in ``control.controller`` (see :class:`Simulation`).
+    controllers that robots name in ``control.controller`` and ``trust`` whether the code
+    the scenario names may be imported (default: the scenario's; see :class:`Simulation`).
     Returns the run's status and summary (times in s); ``interrupted``, ``diverged`` and
     ``failed`` runs (a controller that raised or returned something unusable, say) still
     produce a complete directory with the data recorded so far.
@@ -249,7 +251,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     if model not in MODELS:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
     try:
-        sim = Simulation(scenario, model, controllers=controllers)
+        sim = Simulation(scenario, model, controllers=controllers, trust=trust)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))

@@ -77,13 +77,17 @@ class Simulation:
             name: an object with ``reset`` and ``compute`` (see
             :mod:`robotarena.control.contract`) used as it is, or a class built with the
             robots' ``control.params``.
+        trust: whether code the scenario names (``file.py:Class``) may be imported
+            (default: the scenario's, as it was loaded; see
+            :func:`robotarena.scenarios.load_scenario`).
 
     Raises ValueError (naming the robot and field) for a controller that cannot be built.
     """
 
     @gc_paused()  # 10,000 robots: tens of thousands of engine objects at once
     def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None,
-                 controllers: Mapping[str, object] | None = None) -> None:
+                 controllers: Mapping[str, object] | None = None,
+                 trust: bool | None = None) -> None:
         self.scenario = scenario
         self.model = model
         self.dt = float(dt if dt is not None else scenario.dt)
@@ -100,7 +104,8 @@ class Simulation:
         self.world = build_world(scenario, self.specs, self.starts, model)
         specs = all_specs(self.specs)
         groups = controller_groups(self.robots, specs, controllers,
-                                   getattr(scenario, "controller_sources", None))
+                                   getattr(scenario, "controller_sources", None),
+                                   getattr(scenario, "trust", None) if trust is None else trust)
         obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
         self.bank = ControlBank(self.robots, specs, self.world, groups,
                                 arena_info(self.world.size, obstacles), int(scenario.seed))

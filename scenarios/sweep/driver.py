@@ -53,6 +53,7 @@ from robotarena.scenarios.sweep.worker import (
     RunTask,
     finished_outcome,
 )
+from robotarena.scenarios.trust import TrustSettingError, granted
 
 MANIFEST = "sweep.json"
 
@@ -63,7 +64,8 @@ class SweepConfig:
 
     ``out`` None means ``sweeps/<scenario name>``; ``overrides`` apply to every run
     before the grid (``--set``, ``--duration``); ``workers`` None means one per
-    available core; ``force`` reruns runs that are already finished.
+    available core; ``force`` reruns runs that are already finished; ``trust`` lets the
+    runs import the code the scenario names (None: ``ROBOTARENA_TRUST`` decides).
     """
 
     scenario: str
@@ -79,6 +81,7 @@ class SweepConfig:
     report: bool = False
     force: bool = False
     progress: bool = True
+    trust: bool | None = None
 
 
 @dataclass
@@ -106,7 +109,8 @@ class SweepResult:
 class SweepPlan:
     """The validated runs of a sweep and the scenario data they start from; ``base_dir``
     (absolute) is what relative controller files are relative to and ``sources`` the text
-    of those files, which every task carries to its worker."""
+    of those files, which every task carries to its worker (only when ``trusted``: then
+    the workers import them without asking again)."""
 
     raw: dict[str, Any]
     label: str
@@ -115,6 +119,7 @@ class SweepPlan:
     specs: list[RunSpec]
     base_dir: str = ""
     sources: dict[str, str] = field(default_factory=dict)
+    trusted: bool = False
 
 
 def plan_sweep(config: SweepConfig) -> SweepPlan:
@@ -126,9 +131,15 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
     axes = parse_grids(config.grid)
     raw, label = read_raw(config.scenario)
     sources: dict[str, str] = {}
-    specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources)
+    specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources,
+                      trust=config.trust)
     name = str(raw.get("name", Path(label).stem))
-    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources)
+    try:
+        trusted = granted(config.trust)
+    except TrustSettingError as exc:
+        raise UserError(str(exc)) from None
+    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)),
+                     sources if trusted else {}, trusted)
 
 
 def check_out_dir(out: Path) -> None:
@@ -208,7 +219,7 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
         tasks.append(RunTask(spec.run_id, str(run_dir), plan.raw, plan.label, spec.overrides,
                              config.model, config.video and (done is None or needs_video),
                              render_only=done is not None, base_dir=plan.base_dir,
-                             sources=plan.sources, report=config.report))
+                             sources=plan.sources, report=config.report, trust=plan.trusted))
     return tasks
 
 

@@ -193,21 +193,23 @@ def _indented(exc: ScenarioError) -> str:
 
 
 def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat: int,
-              fixed: Sequence[str] = (), sources: dict[str, str] | None = None
-              ) -> list[RunSpec]:
+              fixed: Sequence[str] = (), sources: dict[str, str] | None = None,
+              *, trust: bool | None = None) -> list[RunSpec]:
     """Validate every run of the sweep and return them in grid order (last axis fastest).
 
     ``raw`` is the scenario file's data, ``fixed`` the overrides every run gets
     (``--set``, ``--duration``); ``sources``, when given, collects the text of every
-    controller file a run uses (path -> text). Raises UserError before anything runs: a bad fixed
-    override, an unknown grid key, a key set both ways, ``seed`` swept with repeats,
-    or any run whose scenario fails validation (each named with its parameters).
+    controller file a run uses (path -> text); ``trust`` as for
+    :func:`~robotarena.scenarios.loader.load_scenario`. Raises UserError before anything
+    runs: a bad fixed override, an unknown grid key, a key set both ways, ``seed`` swept
+    with repeats, or any run whose scenario fails validation (each named with its
+    parameters).
     """
     if repeat < 1:
         raise UserError(f"--repeat must be >= 1, got {repeat}")
     try:
         base = apply_overrides(raw, fixed, label=label)
-        keep = scenario_from_dict(base, label, fixed).controller_sources
+        keep = scenario_from_dict(base, label, fixed, trust=trust).controller_sources
     except ScenarioError as exc:
         raise UserError(f"before the grid is applied: {exc}") from None
     check_grid_keys(base, axes, label)
@@ -228,7 +230,7 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
         where = ", ".join(grid)
         try:
             scenario = scenario_from_dict(apply_overrides(raw, overrides, label), label,
-                                          overrides)
+                                          overrides, trust=trust)
         except ScenarioError as exc:
             problems.append(f"run {where}:\n{_indented(exc)}")
             continue
@@ -240,7 +242,7 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
             if r:
                 try:
                     resolved = scenario_from_dict(apply_overrides(raw, run_overrides, label),
-                                                  label, run_overrides)
+                                                  label, run_overrides, trust=trust)
                 except ScenarioError as exc:
                     problems.append(
                         f"run {where}, repeat {r} (seed {seed}):\n{_indented(exc)}")

@@ -35,7 +35,8 @@ class RunTask:
     ``raw`` is the scenario file's data and ``overrides`` this run's ``key=value`` list,
     so workers on other machines need not see the scenario file; ``sources`` holds the
     text of its controller files (absolute path -> text, paths relative to ``base_dir``),
-    so they need not see those either; ``run_dir`` is an absolute path that every worker
+    so they need not see those either (only a trusted sweep carries them, and ``trust``
+    lets the worker import them); ``run_dir`` is an absolute path that every worker
     must reach (a shared file system).
     """
 
@@ -50,6 +51,7 @@ class RunTask:
     base_dir: str = ""
     sources: dict[str, str] = field(default_factory=dict)
     report: bool = False
+    trust: bool = False
 
 
 @dataclass
@@ -150,7 +152,7 @@ def execute_run(task: RunTask) -> RunOutcome:
             raw = apply_overrides(task.raw, task.overrides, label=task.label)
             base_dir = Path(task.base_dir) if task.base_dir else None
             scenario = scenario_from_dict(raw, task.label, task.overrides, base_dir=base_dir,
-                                          sources=task.sources)
+                                          sources=task.sources, trust=task.trust)
             result = run_scenario(scenario, run_dir, model=task.model, force=True)
             summary, status, message = result.summary, result.status, result.message
         if task.video and status != "interrupted":

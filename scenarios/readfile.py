@@ -1,0 +1,50 @@
+"""Reading an input file the user named (a scenario, a controller file) without hanging.
+
+Opening a FIFO for reading blocks until a writer appears, and a device can stream forever;
+:func:`read_regular` opens without blocking, checks on the open descriptor that the file is
+a regular file (no race between a check and the open) and only then reads it.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+
+KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
+         (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+         (stat.S_ISSOCK, "a socket"))
+
+
+class NotRegularFileError(OSError):
+    """The path names something other than a regular file; the message says what."""
+
+
+def kind_of(mode: int) -> str:
+    """What a file of ``st_mode`` ``mode`` is, in words (``a FIFO (named pipe)``)."""
+    return next((name for test, name in KINDS if test(mode)), "not a regular file")
+
+
+def read_regular(path: str | os.PathLike[str], limit: int) -> bytes:
+    """Up to ``limit + 1`` bytes of regular file ``path`` (one more than ``limit`` tells
+    the caller it is too long). NotRegularFileError for a directory, FIFO, device or
+    socket, before anything is read; other OSErrors as the system raises them."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(path, flags)
+    except IsADirectoryError:
+        raise NotRegularFileError("is a directory, not a file") from None
+    try:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            raise NotRegularFileError(f"is {kind_of(mode)}, not a regular file")
+        chunks = []
+        left = limit + 1
+        while left > 0:
+            chunk = os.read(fd, min(left, 1 << 20))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+        return b"".join(chunks)
+    finally:
+        os.close(fd)
