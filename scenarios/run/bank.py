@@ -100,12 +100,27 @@ def _where(exc: BaseException) -> str:
     return f" at {last.filename}:{last.lineno}"
 
 
+def _text(exc: BaseException) -> str:
+    """``: text`` of an exception, or "" when it carries none (``SystemExit()``)."""
+    return f": {exc}" if str(exc) else ""
+
+
+REAL_KINDS = frozenset("fiu")
+"""numpy dtype kinds a controller output may have: float, signed and unsigned int (not
+bool, complex, object, strings or dates)."""
+
+
 def _column(group: ControllerGroup, name: str, value: object) -> FloatArray:
-    """``value`` as a finite float64 array of the group's shape (N,); ControllerError else."""
+    """``value`` as a finite float64 array of the group's shape (N,); ControllerError else
+    (also for booleans, complex numbers or objects: their float would be a guess)."""
     m = group.view.rows.shape[0]
     try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
+        raw = np.asarray(value)
+        if raw.dtype.kind not in REAL_KINDS:
+            raise group.failure(f"returned {name} of dtype {raw.dtype} ({value!r:.60}); "
+                                "expected real numbers (float or int), one per robot")
+        arr = raw.astype(np.float64, copy=False)
+    except (TypeError, ValueError, OverflowError):
         raise group.failure(f"returned {name} = {value!r:.80}, which is not numeric") from None
     if arr.shape != (m,):
         raise group.failure(f"returned {name} of shape {arr.shape}; expected ({m},), one "
@@ -215,19 +230,21 @@ class ControlBank:
             view = group.view
             try:
                 group.controller.reset(list(view.names), view.spec, dt, rng, self.arena)
-            except Exception as exc:
-                raise group.failure(f"raised {type(exc).__name__} in reset(){_where(exc)}: "
-                                    f"{exc}") from exc
+            except KeyboardInterrupt:
+                raise
+            except BaseException as exc:  # SystemExit too: a controller cannot end the run
+                raise group.failure(f"raised {type(exc).__name__} in reset(){_where(exc)}"
+                                    f"{_text(exc)}") from exc
 
     def _compute(self, group: ControllerGroup) -> object:
         obs = self.observations.observation(group.view)
         try:
             return group.controller.compute(obs)
-        except ControllerError:
+        except (ControllerError, KeyboardInterrupt):
             raise
-        except Exception as exc:
-            raise group.failure(f"raised {type(exc).__name__} in compute(){_where(exc)}: "
-                                f"{exc}") from exc
+        except BaseException as exc:  # SystemExit, GeneratorExit: failed, never a success
+            raise group.failure(f"raised {type(exc).__name__} in compute(){_where(exc)}"
+                                f"{_text(exc)}") from exc
 
     def control(self, dt: float, t: float) -> tuple[FloatArray, FloatArray]:
         """Force (N) and torque (N m) for every robot from the world's state at time ``t``

@@ -34,7 +34,7 @@ from robotarena.scenarios.run.outdir import (
     stale_partials,
 )
 from robotarena.scenarios.run.progress import draw_progress
-from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
+from robotarena.scenarios.run.signals import StopFlag, StopRun, stop_on_signals
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.scenarios.run.versions import versions
 from robotarena.world import partner_name
@@ -137,6 +137,9 @@ def _failure(exc: Exception, t: float, rec: _Recorders) -> str:
         if failed is not None and exc is failed:
             return _write_problem(failed, name,
                                   f"at t = {t:.3f} s, and the run stopped there")
+    if isinstance(exc, MemoryError):
+        return (f"ran out of memory at t = {t:.3f} s ({type(exc).__name__}: {exc}); the "
+                "data recorded until then is kept")
     return f"{type(exc).__name__}: {exc}"
 
 
@@ -151,6 +154,9 @@ def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
         except OSError as exc:
             problem = problem or _write_problem(exc, name,
                                                 f"while closing the run at t = {t:.3f} s")
+        except MemoryError:  # merging the parts: they stay, readable as one table
+            problem = problem or (f"closing {name} ran out of memory at t = {t:.3f} s; "
+                                  "the data written before is kept")
     note = ""
     if traj.segmented:
         note = (f"trajectory.parquet is a directory of {traj.parts} Parquet parts "
@@ -254,6 +260,9 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
         sim = Simulation(scenario, model, controllers=controllers, trust=trust)
     except ValueError as exc:
         raise UserError(str(exc)) from None
+    except MemoryError as exc:
+        raise UserError(f"not enough memory to set up {scenario.name} ({exc or 'MemoryError'})"
+                        "; fewer robots, rays or obstacles would fit") from None
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
         with gc_paused():
@@ -277,6 +286,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     # out of the collector's walks while the loop runs
     with stop_on_signals(flag), gc_frozen():
         try:
+            flag.abortable = True  # a second signal ends even a compute() that never returns
             _record(rec, sim)
             recorded_step = 0
             while sim.steps < total_steps:
@@ -303,12 +313,16 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
             if recorded_step != sim.steps:
                 _record(rec, sim)  # the final state, whatever ended the run
-        except KeyboardInterrupt:
-            stopped, message = "interrupted", "stopped by SIGINT"
+        except KeyboardInterrupt as exc:
+            flag.abortable = False
+            stopped, message = "interrupted", f"stopped by {flag.reason or 'SIGINT'}"
+            if isinstance(exc, StopRun):
+                message += f" ({exc} ended the step that had not finished)"
         except ControllerError as exc:  # the message names the controller and its robots
             stopped, message = "failed", str(exc)
         except Exception as exc:  # keep what was recorded and say what happened
             stopped, message = "failed", _failure(exc, sim.t, rec)
+        flag.abortable = False
         statuses = sim.status.copy()
         closing, note = _close_recorders(rec, sim.t)
         if closing and stopped != "failed":

@@ -4,7 +4,9 @@ what was recorded".
 While :func:`stop_on_signals` is active a signal only sets a :class:`StopFlag`; the run loop
 checks it every step, and the files are closed and the run directory renamed while the
 handler is still installed, so a second Ctrl-C during that writing waits instead of
-killing the process half-way.
+killing the process half-way. While the loop itself runs (``flag.abortable``), a second
+signal raises :class:`StopRun` where the main thread is: a controller's ``compute`` that
+never returns cannot keep the run from stopping with the data recorded so far.
 """
 
 from __future__ import annotations
@@ -20,12 +22,18 @@ STOP_SIGNALS: tuple[signal.Signals, ...] = tuple(
 """The signals that stop a run or a sweep cleanly."""
 
 
+class StopRun(KeyboardInterrupt):
+    """Raised by a second stop signal while a run's loop is busy (a stuck controller)."""
+
+
 class StopFlag:
-    """Set by a stop signal: ``reason`` is the first signal's name, ``count`` how many came."""
+    """Set by a stop signal: ``reason`` is the first signal's name, ``count`` how many came;
+    while ``abortable``, the second and later signals raise :class:`StopRun`."""
 
     def __init__(self) -> None:
         self.reason = ""
         self.count = 0
+        self.abortable = False
 
     def __bool__(self) -> bool:
         return bool(self.reason)
@@ -46,6 +54,8 @@ def stop_on_signals(flag: StopFlag) -> Iterator[None]:
 
     def handler(signum: int, _frame: FrameType | None) -> None:
         flag.set(signal.Signals(signum).name)
+        if flag.abortable and flag.count >= 2:
+            raise StopRun(f"a second {signal.Signals(signum).name}")
 
     old = {sig: signal.signal(sig, handler) for sig in STOP_SIGNALS}
     try:
