@@ -98,9 +98,14 @@ def robot_count_problem(entries: Any) -> Problem | None:
 def check_timing(
     dt: float, control_dt: float | None, duration: float, record_rate: float
 ) -> list[Problem]:
-    """control_dt an integer multiple of dt, duration and record period not below dt."""
+    """control_dt an integer multiple of dt and at most the duration, duration and record
+    period not below dt."""
     problems = []
-    if control_dt is not None:
+    if control_dt is not None and control_dt > duration:
+        problems.append(Problem("control_dt", f"{control_dt:g} s is longer than the duration "
+                                f"({duration:g} s): no robot would ever be controlled; "
+                                f"allowed: dt <= control_dt <= duration"))
+    elif control_dt is not None:
         ratio = control_dt / dt
         k = round(ratio)
         if k < 1 or abs(ratio - k) > 1e-9 * max(1.0, ratio):

@@ -55,6 +55,7 @@ from robotarena.scenarios.fields import (
     COLOR_PATTERN,
     NAME_PATTERN,
     Color,
+    Flag,
     Name,
     NonNegative,
     Number,
@@ -82,6 +83,7 @@ __all__ = [
     "CircleObstacle",
     "Color",
     "ControlConfig",
+    "Flag",
     "Goals",
     "GridLayout",
     "GroupEntry",
@@ -349,7 +351,7 @@ class RecordConfig(StrictModel):
     writes every lidar scan and odometry pose at those ticks into sensors.parquet."""
 
     rate: Positive = described("Samples per simulated second", "Hz", 100.0)
-    sensors: bool = described(
+    sensors: Flag = described(
         "Also write sensors.parquet: every lidar scan and odometry pose at the record rate "
         "(read back for frames)", "", False)
 
@@ -377,12 +379,12 @@ class RenderConfig(StrictModel):
     labels: Literal["auto", "all", "none"] = described(
         "Robot name labels: auto (only robots at least 6 px in radius), all or none", "",
         "auto")
-    paths: bool = described("Draw each robot's planned path", "", _STYLE.paths)
-    targets: bool = described("Draw each robot's moving target", "", _STYLE.targets)
-    legend: bool = described("Draw a key to the marks", "", _STYLE.legend)
-    lidar: bool = described(
+    paths: Flag = described("Draw each robot's planned path", "", _STYLE.paths)
+    targets: Flag = described("Draw each robot's moving target", "", _STYLE.targets)
+    legend: Flag = described("Draw a key to the marks", "", _STYLE.legend)
+    lidar: Flag = described(
         "Draw each robot's recorded lidar hits (world frame); needs record: {sensors: true}",
         "", _STYLE.lidar)
-    odometry: bool = described(
+    odometry: Flag = described(
         "Draw each robot's recorded odometry pose as a ghost outline (world frame); needs "
         "record: {sensors: true}", "", _STYLE.odometry)

@@ -15,9 +15,9 @@ from pydantic import Field, Strict, ValidationInfo, field_validator
 
 from robotarena.scenarios import limits
 from robotarena.scenarios.fields import (
+    Flag,
     NonNegative,
     Positive,
-    PositiveInt,
     StrictModel,
     described,
 )
@@ -30,7 +30,7 @@ class PIDConfig(StrictModel):
     ki: NonNegative = described("Integral gain")
     kd: NonNegative = described("Derivative gain")
     saturation: Positive = described("Largest output magnitude")
-    antiwindup: Annotated[bool, Strict()] = described(
+    antiwindup: Flag = described(
         "Skip the integrator while the previous output was saturated", "", True)
 
 
@@ -170,7 +170,8 @@ class NeighboursConfig(StrictModel):
     """The neighbour sensor: the ``k`` nearest other robots within ``range`` (m)."""
 
     range: Positive = described("Farthest centre distance of a sensed robot", "m", 2.0)
-    k: PositiveInt = described("Most robots sensed, nearest first", "", 8)
+    k: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_ROBOTS)] = described(
+        "Most robots sensed, nearest first (at most the robot count when written)", "", 8)
 
 
 FULL_TURN = 2.0 * math.pi

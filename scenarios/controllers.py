@@ -26,7 +26,7 @@ from typing import Any
 
 from robotarena.scenarios.components import controller_kind
 from robotarena.scenarios.limits import MAX_FILE_BYTES
-from robotarena.scenarios.readfile import NotRegularFileError, read_regular
+from robotarena.scenarios.readfile import NotRegularFileError, TooLargeError, read_regular
 from robotarena.scenarios.trust import foreign_object_problem, is_own_module, trust_problem
 
 USER_MODULE_PREFIX = "robotarena_user_controller"
@@ -84,6 +84,9 @@ def read_source(path: str, sources: Mapping[str, str] | None) -> str:
     except NotRegularFileError as exc:
         raise ControllerSetupError("controller", f"{path} {exc}; a controller file is a "
                                    "Python source file") from None
+    except TooLargeError as exc:
+        raise ControllerSetupError("controller", f"{path} has {exc.size:,} bytes; allowed: a "
+                                   f"Python file of at most {MAX_FILE_BYTES:,} bytes") from None
     except OSError as exc:
         raise ControllerSetupError("controller", f"cannot read {path}: "
                                    f"{exc.strerror or exc}") from None

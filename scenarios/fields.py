@@ -1,7 +1,11 @@
 """The building blocks of every scenario model: strict numbers, names, colours, StrictModel.
 
 Units are SI (m, kg, s, N, N m, rad). Numbers are strict: ``"1.0"`` or ``true`` is not a
-number; NaN and infinities are rejected by :class:`StrictModel`.
+number; NaN and infinities are rejected by :class:`StrictModel`; every number is at most
+:data:`~robotarena.scenarios.limits.MAX_MAGNITUDE` in magnitude (1,000 km, 11 days, ...),
+so sizes and coordinates stay where doubles and the engine hold them exactly enough and no
+product of them overflows. Flags are strict too: ``"yes"``, ``"on"`` or ``1`` is not
+``true``.
 """
 
 from __future__ import annotations
@@ -16,10 +20,13 @@ from robotarena.scenarios import limits
 COLOR_PATTERN = r"^#[0-9a-fA-F]{6}$"
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$"
 
-Number = Annotated[float, Strict()]
-Positive = Annotated[float, Strict(), Field(gt=0)]
-NonNegative = Annotated[float, Strict(), Field(ge=0)]
-PositiveInt = Annotated[int, Strict(), Field(ge=1)]
+_MAX = limits.MAX_MAGNITUDE
+Number = Annotated[float, Strict(), Field(ge=-_MAX, le=_MAX)]
+Positive = Annotated[float, Strict(), Field(gt=0, le=_MAX)]
+NonNegative = Annotated[float, Strict(), Field(ge=0, le=_MAX)]
+PositiveInt = Annotated[int, Strict(), Field(ge=1, le=limits.MAX_COUNT)]
+Flag = Annotated[bool, Strict()]
+"""``true`` or ``false`` only (YAML's ``yes``/``on`` and the numbers 0 and 1 are refused)."""
 Point = tuple[Number, Number]
 Pose = tuple[Number, Number, Number]
 Size = tuple[Positive, Positive]
@@ -27,6 +34,7 @@ Region = tuple[Point, Point]
 Color = Annotated[str, Strict(), StringConstraints(pattern=COLOR_PATTERN)]
 Name = Annotated[str, Strict(), StringConstraints(pattern=NAME_PATTERN,
                                                   max_length=limits.MAX_NAME_LENGTH)]
+
 
 class StrictModel(BaseModel):
     """Base of every scenario model: unknown keys and NaN/inf are errors; instances are frozen."""

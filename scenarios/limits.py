@@ -19,6 +19,15 @@ MAX_YAML_NODES = 8_000_000
 """Most values (scalars, lists, mappings) a YAML document may hold, each use of an alias
 counted again with everything under its anchor (a resolved 50,000-robot file has ~5M)."""
 
+MAX_MAGNITUDE = 1e6
+"""Largest magnitude of any number in a scenario: sizes and coordinates at most 1e6 m
+(1,000 km), times 1e6 s, gains, masses and forces 1e6 in their SI units; together with
+finiteness this keeps every product of two of them far from overflow."""
+
+MAX_COUNT = 1_000_000
+"""Largest value of a count field without a bound of its own (a sensor's ``k``: at most
+the robot count anyway)."""
+
 MAX_ROBOTS = 50_000
 """Most robots in one scenario, group members counted (checked before groups expand)."""
 
@@ -58,6 +67,26 @@ MAX_FRAMES = 1_000_000
 
 MAX_FRAME_SIDE = 8192
 """Largest frame width or height, px (an 8192 x 8192 frame is 256 MiB of pixels)."""
+
+MAX_SWEEP_RUNS = 100_000
+"""Most runs in one sweep (grid points times ``--repeat``)."""
+
+MAX_BENCH_ROBOTS = MAX_ROBOTS
+"""Largest robot count ``robotarena bench --robots`` takes (a scenario's limit)."""
+
+RUN_BASE_BYTES = 200 * 2**20
+"""Memory of a run before its robots: Python, numpy, pymunk, pyarrow, the recorder buffers."""
+
+ROBOT_BYTES = 16 * 2**10
+"""Memory per robot of a run (engine bodies, rails, controllers, state; ~13 KB measured at
+10,000 robots)."""
+
+NEIGHBOUR_BYTES = 64
+"""Memory per (robot, sensed neighbour) slot: the (N, k) arrays of the query and the
+observation."""
+
+RAY_BYTES = 128
+"""Memory per lidar ray of one scan: the readings and the culling's working arrays."""
 
 MAX_NAME_LENGTH = 64
 """Longest robot or group name, characters; a group's members are ``<group>_000``...,
@@ -111,12 +140,66 @@ def frame_size_problem(size: tuple[int, int]) -> str | None:
             f"{MAX_FRAME_SIDE} px per side")
 
 
+def machine_memory_bytes() -> int | None:
+    """What this process may use, bytes: the machine's physical memory, or less when a
+    soft ``RLIMIT_AS`` / ``RLIMIT_DATA`` (``ulimit -v``, ``ulimit -d``) says so; None when
+    it cannot be told."""
+    import contextlib
+    import os
+
+    known: list[int] = []
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        known.append(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    try:
+        import resource
+    except ImportError:  # not on Windows
+        return min(known) if known else None
+    for which in ("RLIMIT_AS", "RLIMIT_DATA"):
+        if hasattr(resource, which):
+            soft = resource.getrlimit(getattr(resource, which))[0]
+            if soft != resource.RLIM_INFINITY and soft > 0:
+                known.append(int(soft))
+    return min(known) if known else None
+
+
+def run_memory_bytes(robots: int, neighbour_slots: int, lidar_rays: int) -> int:
+    """A lower estimate of a run's memory, bytes: :data:`RUN_BASE_BYTES` plus
+    :data:`ROBOT_BYTES` per robot, :data:`NEIGHBOUR_BYTES` per neighbour slot (the sum of
+    the robots' ``k``) and :data:`RAY_BYTES` per lidar ray."""
+    return (RUN_BASE_BYTES + robots * ROBOT_BYTES + neighbour_slots * NEIGHBOUR_BYTES
+            + lidar_rays * RAY_BYTES)
+
+
+def memory_problem(robots: int, neighbour_slots: int, lidar_rays: int,
+                   available: int | None) -> str | None:
+    """Why a run of this size cannot fit in ``available`` bytes, or None."""
+    need = run_memory_bytes(robots, neighbour_slots, lidar_rays)
+    if available is None or need <= available:
+        return None
+    return (f"{robots:,} robots with {neighbour_slots:,} neighbour slots (sum of k) and "
+            f"{lidar_rays:,} lidar rays need at least {need / 2**30:.3g} GiB, more than the "
+            f"{available / 2**30:.3g} GiB this machine (or its ulimit) gives a process; "
+            "allowed: fewer robots, a smaller neighbours.k or fewer lidar rays")
+
+
+def count_problem(what: str, count: int, limit: int) -> str | None:
+    """Why ``count`` of ``what`` exceeds ``limit``, or None."""
+    if count <= limit:
+        return None
+    return f"{count:,} {what} is too many; allowed: at most {limit:,}"
+
+
 def limits_text() -> str:
     """The limits that are not bounds of a single field, in one sentence (for the schema)."""
     return (f"Limits beyond the field bounds: the file at most {MAX_FILE_BYTES // 2**20} MiB, "
             f"YAML nested at most {MAX_YAML_DEPTH} levels and at most {MAX_YAML_NODES:,} values "
-            f"(each use of an alias counted in full); at most {MAX_ROBOTS:,} robots with group "
-            f"members counted; duration / dt at most {MAX_STEPS:,} steps; a video or frame "
-            f"sequence at most {MAX_FRAMES:,} frames (duration * fps); a group name short "
-            f"enough that '<group>_000' ... (more digits past 1000 members) has at most "
+            f"(each use of an alias counted in full); every number finite and at most "
+            f"{MAX_MAGNITUDE:g} in magnitude (sizes and coordinates in m); at most "
+            f"{MAX_ROBOTS:,} robots with group members counted; a neighbour sensor's k at most "
+            f"the robot count; control_dt at most the duration; the run's memory estimate "
+            f"({RUN_BASE_BYTES // 2**20} MiB + {ROBOT_BYTES // 2**10} KiB per robot + "
+            f"{NEIGHBOUR_BYTES} B per neighbour slot + {RAY_BYTES} B per lidar ray) within "
+            f"what the machine gives a process; duration / dt at most {MAX_STEPS:,} steps; a "
+            f"video or frame sequence at most {MAX_FRAMES:,} frames (duration * fps); a group "
+            f"name short enough that '<group>_000' ... (more digits past 1000 members) has at most "
             f"{MAX_NAME_LENGTH} characters.")

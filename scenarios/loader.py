@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.limits import MAX_FILE_BYTES
-from robotarena.scenarios.readfile import NotRegularFileError, read_regular
+from robotarena.scenarios.readfile import NotRegularFileError, TooLargeError, read_regular
 from robotarena.scenarios.yamlio import YamlError, parse_yaml
 
 if TYPE_CHECKING:
@@ -110,6 +110,8 @@ def _read_text(path: Path, label: str) -> str:
         raise ScenarioError(f"{label}: no such file") from None
     except NotRegularFileError as exc:
         raise ScenarioError(f"{label}: {exc}; a scenario is a YAML file") from None
+    except TooLargeError as exc:
+        raise ScenarioError(_too_large(label, exc.size)) from None
     except OSError as exc:
         raise ScenarioError(f"{label}: cannot read: {exc.strerror or exc}") from None
     if len(data) > MAX_FILE_BYTES:

@@ -19,6 +19,14 @@ class NotRegularFileError(OSError):
     """The path names something other than a regular file; the message says what."""
 
 
+class TooLargeError(OSError):
+    """The regular file has more than the limit's bytes (``size``), told before reading."""
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        super().__init__(f"{size} bytes")
+
+
 def kind_of(mode: int) -> str:
     """What a file of ``st_mode`` ``mode`` is, in words (``a FIFO (named pipe)``)."""
     return next((name for test, name in KINDS if test(mode)), "not a regular file")
@@ -26,17 +34,20 @@ def kind_of(mode: int) -> str:
 
 def read_regular(path: str | os.PathLike[str], limit: int) -> bytes:
     """Up to ``limit + 1`` bytes of regular file ``path`` (one more than ``limit`` tells
-    the caller it is too long). NotRegularFileError for a directory, FIFO, device or
-    socket, before anything is read; other OSErrors as the system raises them."""
+    the caller it grew past it while read). NotRegularFileError for a directory, FIFO,
+    device or socket and TooLargeError for a file over ``limit`` bytes, before anything
+    is read; other OSErrors as the system raises them."""
     flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
     try:
         fd = os.open(path, flags)
     except IsADirectoryError:
         raise NotRegularFileError("is a directory, not a file") from None
     try:
-        mode = os.fstat(fd).st_mode
-        if not stat.S_ISREG(mode):
-            raise NotRegularFileError(f"is {kind_of(mode)}, not a regular file")
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise NotRegularFileError(f"is {kind_of(info.st_mode)}, not a regular file")
+        if info.st_size > limit:
+            raise TooLargeError(info.st_size)
         chunks = []
         left = limit + 1
         while left > 0:

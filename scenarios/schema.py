@@ -18,6 +18,7 @@ from typing import Annotated, Any
 from pydantic import Field, PrivateAttr, Strict, model_validator
 
 from robotarena.scenarios import limits
+from robotarena.scenarios.budget import check_budget
 from robotarena.scenarios.checks import (
     CrossCheckError,
     Problem,
@@ -136,6 +137,7 @@ class Scenario(StrictModel):
         problems += check_robots(placed, self.robots, self.arena, self.dt)
         problems += check_sensors(placed, self.defaults, self.robots, self.control_period,
                                   self.record.sensors, self.render)
+        problems += check_budget(placed, self.defaults, self.robots)
         if problems:
             raise CrossCheckError(problems)
         return self

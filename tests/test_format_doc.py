@@ -43,7 +43,8 @@ def test_rows_carry_type_unit_default_range_and_meaning() -> None:
     assert "| `dt` | number | s | `0.001` | >= 1e-06 and <= 0.1 | Physics step |" in text
     assert ("| `size` | [integer, integer] | px | `[800, 800]` | each >= 1 and <= 8,192 | "
             "Frame width and height |") in text
-    assert re.search(r"\| `mass` \| number \| kg \| `1.0` \| > 0 \| Robot mass \|", text)
+    assert re.search(r"\| `mass` \| number \| kg \| `1.0` \| > 0 and <= 1e\+06 \| Robot mass \|",
+                     text)
     # every section a field links to exists as a heading
     for anchor in set(re.findall(r"\]\(#([a-z0-9]+)\)", text)):
         assert re.search(rf"^## {anchor}$", text, re.M | re.I), anchor

@@ -178,8 +178,8 @@ def test_a_diverged_run_exits_3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     from cli_support import run_cli
 
     code, out, err = run_cli(["run", "seed_trajectory", "--out", str(tmp_path / "run"),
-                              "--set", "defaults.control.linear_speed.kp=1e9", "--set",
-                              "defaults.control.linear_speed.saturation=1e9",
+                              "--set", "defaults.control.linear_speed.kp=1e6", "--set",
+                              "defaults.control.linear_speed.saturation=1e6",
                               "--no-progress"], monkeypatch, capsys)
     assert code == 3 and out.startswith("diverged: ") and "left the arena" in err
 

@@ -235,11 +235,11 @@ def test_force_reruns_every_finished_run_and_stale_partials_are_cleaned(
 def test_a_diverging_variant_is_recorded_and_the_others_go_on(tiny: Path,
                                                               tmp_path: Path) -> None:
     out = tmp_path / "sweep"
-    result = sweep(tiny, out, grid=["defaults.control.linear_speed.kp=10,1e9"],
-                   overrides=["defaults.control.linear_speed.saturation=1e9"])
+    result = sweep(tiny, out, grid=["defaults.control.linear_speed.kp=10,1e6"],
+                   overrides=["defaults.control.linear_speed.saturation=1e6"])
     rows = {r["defaults.control.linear_speed.kp"]: r for r in table(out)}
-    assert rows[1e9]["status"] == "diverged"
-    assert "left the arena" in rows[1e9]["message"]
+    assert rows[1e6]["status"] == "diverged"
+    assert "left the arena" in rows[1e6]["message"]
     assert rows[10.0]["status"] in ("completed", "timed_out")
     assert rows[10.0]["message"] == ""
     assert len(result.rows) == 2
@@ -284,8 +284,8 @@ def test_a_diverged_run_makes_the_sweep_exit_3_and_a_full_disk_exit_1(
 
     from robotarena.scenarios.cli.main import main
 
-    args = ["sweep", str(tiny), "--grid", "defaults.control.linear_speed.kp=10,1e9", "--set",
-            "defaults.control.linear_speed.saturation=1e9", "--workers", "1", "--out",
+    args = ["sweep", str(tiny), "--grid", "defaults.control.linear_speed.kp=10,1e6", "--set",
+            "defaults.control.linear_speed.saturation=1e6", "--workers", "1", "--out",
             str(tmp_path / "sweep"), "--no-progress"]
 
     def run() -> tuple[int, str, str]:

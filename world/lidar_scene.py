@@ -152,6 +152,12 @@ class _Grid:
         return point[inside], item[inside]
 
 
+MAX_GRID_SIDE = 1024
+"""Most cells along either side of the culling grid (so at most 1024 x 1024 cells, 16 MB
+of counts and offsets): a lidar range shorter than the arena / 1024 gets cells of arena /
+1024 instead, which culls less but finds the same hits."""
+
+
 class StaticScene:
     """Walls and obstacles of an arena as the engine builds them, with grids for culling.
 
@@ -163,7 +169,7 @@ class StaticScene:
         size: arena (width, height), m.
         obstacles: the static obstacles, in scenario order.
         cell: grid cell size, m (the longest lidar range is a good choice: a sensor then
-            looks at no more than 3 x 3 cells).
+            looks at no more than 3 x 3 cells); at least the larger side / MAX_GRID_SIDE.
     """
 
     def __init__(self, size: tuple[float, float], obstacles: Sequence[Obstacle],
@@ -203,6 +209,8 @@ class StaticScene:
         y1 = np.concatenate([self.circle_y + r, np.maximum(self.seg_ay, self.seg_by) + sr,
                              np.maximum(f.prev_y, f.y)])
         origin = (float(x0.min()), float(y0.min()))
+        extent = max(float(x1.max()) - origin[0], float(y1.max()) - origin[1])
+        cell = max(float(cell), extent / MAX_GRID_SIDE)  # a short range in a large arena
         shape = (max(1, math.ceil((float(x1.max()) - origin[0]) / cell)),
                  max(1, math.ceil((float(y1.max()) - origin[1]) / cell)))
         self._primitives = _Grid(origin, shape, float(cell), x0, y0, x1, y1)

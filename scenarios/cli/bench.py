@@ -13,7 +13,10 @@ from robotarena.scenarios.errors import UserError
 
 
 def parse_robots(text: str) -> list[int]:
-    """``"1,10,100"`` -> [1, 10, 100]; UserError unless every entry is an integer >= 1."""
+    """``"1,10,100"`` -> [1, 10, 100]; UserError unless every entry is an integer from 1 to
+    :data:`~robotarena.scenarios.limits.MAX_BENCH_ROBOTS`."""
+    from robotarena.scenarios.limits import MAX_BENCH_ROBOTS
+
     counts = []
     for part in text.split(","):
         item = part.strip()
@@ -24,6 +27,9 @@ def parse_robots(text: str) -> list[int]:
         if value < 1:
             raise UserError(f"--robots {text!r}: {item!r} is not a robot count; "
                             "give integers >= 1 separated by commas, e.g. 1,10,100")
+        if value > MAX_BENCH_ROBOTS:
+            raise UserError(f"--robots {text!r}: {value:,} robots is too many; allowed: at "
+                            f"most {MAX_BENCH_ROBOTS:,} (a scenario's limit)")
         counts.append(value)
     return counts
 

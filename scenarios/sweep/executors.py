@@ -193,6 +193,10 @@ def check_scheduler_address(address: str) -> None:
                         f"expected {SCHEDULER_FORMS}")
 
 
+MAX_SCHEDULER_TIMEOUT = 3600.0
+"""Longest ``--scheduler-timeout``, s (an hour: Dask's own timers take no more)."""
+
+
 def connect_scheduler(address: str, timeout: float) -> Any:
     """A ``distributed.Client`` connected to ``address``; UserError if that fails in time.
 
@@ -201,8 +205,9 @@ def connect_scheduler(address: str, timeout: float) -> Any:
     a traceback after the error message.
     """
     check_scheduler_address(address)
-    if not timeout > 0:
-        raise UserError(f"--scheduler-timeout must be > 0 s, got {timeout!r}")
+    if not 0 < timeout <= MAX_SCHEDULER_TIMEOUT:  # inf and NaN too
+        raise UserError(f"--scheduler-timeout must be a number of seconds in (0, "
+                        f"{MAX_SCHEDULER_TIMEOUT:g}], got {timeout!r}")
     try:
         from distributed import Client
     except ImportError:
@@ -228,7 +233,8 @@ def _discard_half_made(exc: BaseException, client_type: Any) -> None:
     while tb is not None:
         client: Any = tb.tb_frame.f_locals.get("self")
         tb = tb.tb_next
-        if isinstance(client, client_type) and client.status != "closed":
+        # a constructor that failed early has no status yet
+        if isinstance(client, client_type) and getattr(client, "status", None) != "closed":
             with contextlib.suppress(Exception):
                 client._loop_runner.stop()
             client.status = "closed"

@@ -26,6 +26,7 @@ from typing import Any
 
 from robotarena.scenarios.diagnostics import format_path
 from robotarena.scenarios.errors import ScenarioError, UserError
+from robotarena.scenarios.limits import MAX_SWEEP_RUNS
 from robotarena.scenarios.loader import scenario_from_dict
 from robotarena.scenarios.overrides import apply_overrides, key_problem, parse_key, parse_override
 
@@ -148,7 +149,32 @@ def parse_grids(texts: Sequence[str]) -> list[GridAxis]:
     for key in keys:
         if keys.count(key) > 1:
             raise UserError(f"--grid {key} is given twice; put all its values in one option")
+    for outer in axes:
+        for inner in axes:
+            if inner is not outer and _inside(inner.parts, outer.parts):
+                raise UserError(f"--grid {outer.key} and --grid {inner.key} set the same "
+                                f"field ({inner.key} is inside {outer.key}): one would "
+                                "overwrite the other and runs labelled apart would be the "
+                                "same; sweep the field in one --grid")
     return axes
+
+
+def _inside(inner: Sequence[str | int], outer: Sequence[str | int]) -> bool:
+    """Whether field path ``inner`` lies strictly inside ``outer`` (``a.b.c`` in ``a.b``)."""
+    return len(inner) > len(outer) and tuple(inner[:len(outer)]) == tuple(outer)
+
+
+def check_run_count(axes: Sequence[GridAxis], repeat: int) -> int:
+    """The number of runs (grid points x ``repeat``); UserError above MAX_SWEEP_RUNS."""
+    total = repeat
+    for axis in axes:
+        total *= len(axis.values)
+    if total > MAX_SWEEP_RUNS:
+        sizes = " x ".join(str(len(axis.values)) for axis in axes)
+        raise UserError(f"the sweep has {sizes} grid points x {repeat:,} repeats = {total:,} "
+                        f"runs; allowed: at most {MAX_SWEEP_RUNS:,} runs (fewer values or "
+                        "repeats, or several sweeps)")
+    return total
 
 
 def _slug(text: str) -> str:
@@ -207,6 +233,7 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
     """
     if repeat < 1:
         raise UserError(f"--repeat must be >= 1, got {repeat}")
+    check_run_count(axes, repeat)  # before a billion scenarios are validated
     try:
         base = apply_overrides(raw, fixed, label=label)
         keep = scenario_from_dict(base, label, fixed, trust=trust).controller_sources
@@ -214,10 +241,13 @@ def plan_runs(raw: dict[str, Any], label: str, axes: Sequence[GridAxis], repeat:
         raise UserError(f"before the grid is applied: {exc}") from None
     check_grid_keys(base, axes, label)
     fixed_keys = {format_path(parse_key(text.partition("=")[0])): text for text in fixed}
+    fixed_parts = {key: parse_key(key) for key in fixed_keys}
     for axis in axes:
-        if axis.key in fixed_keys:
-            raise UserError(f"--grid {axis.key} and {fixed_keys[axis.key]!r} set the same "
-                            "field; drop one")
+        for key, parts in fixed_parts.items():
+            # a --set inside a swept field would be overwritten (one around it is fine)
+            if key == axis.key or _inside(parts, axis.parts):
+                raise UserError(f"--grid {axis.key} and {fixed_keys[key]!r} set the same "
+                                "field; drop one")
     if repeat > 1 and any(axis.key == "seed" for axis in axes):
         raise UserError("--grid seed=... and --repeat both vary the seed; use one of them")
     names = short_names(axes)

@@ -1,0 +1,42 @@
+"""The bounds of a whole scenario that protect memory: a neighbour sensor's ``k`` against
+the robot count, and the run's memory estimate against what the machine gives a process
+(:mod:`robotarena.scenarios.limits` holds the numbers). Checked with the other
+cross-checks, before anything is built."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from robotarena.scenarios.checks import Problem
+from robotarena.scenarios.limits import machine_memory_bytes, memory_problem
+from robotarena.scenarios.resolve import Placed
+
+
+def check_budget(placed: Sequence[Placed], defaults: Any, entries: Sequence[Any],
+                 available: int | None = None) -> list[Problem]:
+    """Problems with ``k`` written larger than the robot count (the default k is clamped
+    by the sensor itself) and with a run too large for ``available`` bytes (default: what
+    :func:`~robotarena.scenarios.limits.machine_memory_bytes` finds)."""
+    n = len(placed)
+    problems = []
+    sections = [("defaults", defaults.sensors)]
+    sections += [(f"robots[{i}]", getattr(e, "sensors", None)) for i, e in enumerate(entries)]
+    for where, sensors in sections:
+        sensed = None if sensors is None else sensors.neighbours
+        if sensed is not None and "k" in sensed.model_fields_set and sensed.k > n:
+            problems.append(Problem(f"{where}.sensors.neighbours.k", (
+                f"{sensed.k:,} is more than the {n:,} robot{'s' if n != 1 else ''} of the "
+                f"scenario; allowed: 1 <= k <= {n:,} (the robots there are to sense)")))
+    slots = rays = 0
+    for p in placed:
+        sensors = p.robot.sensors
+        if sensors.neighbours is not None:
+            slots += min(int(sensors.neighbours.k), n)
+        if sensors.lidar is not None:
+            rays += int(sensors.lidar.rays)
+    too_big = memory_problem(n, slots, rays, available if available is not None
+                             else machine_memory_bytes())
+    if too_big is not None:
+        problems.append(Problem("robots", too_big))
+    return problems
