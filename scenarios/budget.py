@@ -1,7 +1,7 @@
 """The bounds of a whole scenario that protect memory: a neighbour sensor's ``k`` against
-the robot count, and the run's memory estimate against what the machine gives a process
-(:mod:`robotarena.scenarios.limits` holds the numbers). Checked with the other
-cross-checks, before anything is built."""
+the robot count, a lidar's range beyond its robot's body, and the run's memory estimate
+against what the machine gives a process (:mod:`robotarena.scenarios.limits` holds the
+numbers). Checked with the other cross-checks, before anything is built."""
 
 from __future__ import annotations
 
@@ -28,6 +28,7 @@ def check_budget(placed: Sequence[Placed], defaults: Any, entries: Sequence[Any]
             problems.append(Problem(f"{where}.sensors.neighbours.k", (
                 f"{sensed.k:,} is more than the {n:,} robot{'s' if n != 1 else ''} of the "
                 f"scenario; allowed: 1 <= k <= {n:,} (the robots there are to sense)")))
+    problems += _short_lidars(placed, entries)
     slots = rays = 0
     for p in placed:
         sensors = p.robot.sensors
@@ -40,3 +41,23 @@ def check_budget(placed: Sequence[Placed], defaults: Any, entries: Sequence[Any]
     if too_big is not None:
         problems.append(Problem("robots", too_big))
     return problems
+
+
+def _short_lidars(placed: Sequence[Placed], entries: Sequence[Any]) -> list[Problem]:
+    """A lidar whose range ends inside its own robot (it sits at the centre and never sees
+    its own body) sees nothing; one problem where the range was written, naming its first
+    such robot."""
+    seen: dict[str, Problem] = {}
+    for p in placed:
+        lidar = p.robot.sensors.lidar
+        if lidar is None or lidar.range > p.robot.radius:
+            continue
+        own = getattr(entries[int(p.source[len("robots["):-1])], "sensors", None)
+        written = own is not None and own.lidar is not None and (
+            "range" in own.lidar.model_fields_set)
+        where = f"{p.source}.sensors.lidar.range" if written else "defaults.sensors.lidar.range"
+        seen.setdefault(where, Problem(where, (
+            f"{lidar.range:g} m does not reach past robot {p.robot.name!r}'s own radius "
+            f"({p.robot.radius:g} m): the lidar sits at the centre and would see nothing; "
+            "allowed: range > radius")))
+    return list(seen.values())
