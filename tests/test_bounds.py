@@ -150,3 +150,42 @@ def test_a_coarser_culling_grid_finds_the_same_hits(monkeypatch: pytest.MonkeyPa
     coarse = scans()
     assert shapes[0][0] > 10 and max(shapes[1]) == 5  # the grid did change
     assert all(np.array_equal(a, b) for a, b in zip(fine, coarse, strict=True))
+
+
+@pytest.mark.parametrize("field", ["record.sensors", "render.paths", "render.legend",
+                                   "defaults.control.linear_speed.antiwindup"])
+@pytest.mark.parametrize("value", ["'yes'", "'on'", "1", "0", "'true'"])
+def test_flags_take_true_or_false_only(field: str, value: str) -> None:
+    """The strings (quoted: YAML itself reads a bare yes as true) and numbers are refused."""
+    from robotarena.scenarios.errors import ScenarioError
+
+    with pytest.raises(ScenarioError, match=rf"{field}: must be true or false, got "):
+        load_scenario("crossing", [f"{field}={value}"])
+    assert load_scenario("crossing", [f"{field}=false"]) is not None
+
+
+def test_a_grid_key_inside_another_is_refused(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "sweep"
+    code, _, err = run_cli(["sweep", "crossing", "--grid", "arena.size=[4,4],[5,5]",
+                            "--grid", "arena.size[0]=4,6", "--out", str(out)],
+                           monkeypatch, capsys)
+    assert code == 2
+    assert "--grid arena.size and --grid arena.size[0] set the same field" in err
+    code, _, err = run_cli(["sweep", "crossing", "--grid", "defaults.control={mode: "
+                            "speed_profile}", "--set", "defaults.control.polar.v_max=1",
+                            "--out", str(out)], monkeypatch, capsys)
+    assert code == 2 and "set the same field; drop one" in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("timeout", ["inf", "nan", "0", "1e300"])
+def test_a_scheduler_timeout_out_of_range_is_refused(
+        timeout: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(["sweep", "crossing", "--grid", "defaults.mass=1,2", "--scheduler",
+                            "tcp://127.0.0.1:1", "--scheduler-timeout", timeout, "--out",
+                            str(tmp_path / "sweep")], monkeypatch, capsys)
+    assert code == 2, err
+    assert "--scheduler-timeout must be a number of seconds in (0, 3600]" in err
