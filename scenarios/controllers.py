@@ -15,48 +15,29 @@ allowed; the loader turns them into scenario errors naming the field, exit statu
 
 from __future__ import annotations
 
-import hashlib
-import importlib
 import inspect
-import sys
 import types
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.components import controller_kind
-from robotarena.scenarios.limits import MAX_FILE_BYTES
-from robotarena.scenarios.readfile import NotRegularFileError, TooLargeError, read_regular
-from robotarena.scenarios.trust import foreign_object_problem, is_own_module, trust_problem
+from robotarena.scenarios.trust import is_own_module
+from robotarena.scenarios.usercode import (
+    USER_MODULE_PREFIX,
+    ControllerSetupError,
+    load_module,
+    own_object_check,
+    raised,
+    read_source,
+    split_spec,
+    trust_gate,
+)
 
-USER_MODULE_PREFIX = "robotarena_user_controller"
-"""Modules loaded from controller files are registered in ``sys.modules`` under
-``<prefix>_<file stem>_<hash of the text>`` (dataclasses and pickling need an entry)."""
+__all__ = ["USER_MODULE_PREFIX", "ControllerSetupError", "read_source", "split_spec",
+           "trust_gate"]  # loading lives in usercode; these names are used from here too
 
 RESET_ARGS = ("names", "specs", "dt", "rng", "arena")
-
-
-class ControllerSetupError(ValueError):
-    """A controller that cannot be found, built or used; ``field`` is ``controller`` or
-    ``params`` (the key of ``control`` that is wrong)."""
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        self.message = message
-        super().__init__(message)
-
-
-def split_spec(text: str) -> tuple[str, str, str]:
-    """``(kind, target, class name)``: kind ``module``, ``file`` or ``name`` (then the class
-    name is empty). ControllerSetupError for any other text."""
-    kind = controller_kind(text)
-    if kind is None:
-        raise ControllerSetupError("controller", f"{text!r} is not 'package.module:ClassName', "
-                                   "'path/to/file.py:ClassName' or a name")
-    if kind == "name":
-        return kind, text, ""
-    target, _, cls = text.rpartition(":")
-    return kind, target, cls
 
 
 def absolute_spec(text: str, base_dir: Path) -> str:
@@ -71,120 +52,29 @@ def absolute_spec(text: str, base_dir: Path) -> str:
     return f"{path.resolve()}:{cls}"
 
 
-def read_source(path: str, sources: Mapping[str, str] | None) -> str:
-    """The text of controller file ``path``: from ``sources`` when it has it (a sweep task
-    carries the files it needs), else from disk (a FIFO, device or directory is refused
-    before it is opened for reading: it would block or never end)."""
-    if sources is not None and path in sources:
-        return sources[path]
-    try:
-        data = read_regular(path, MAX_FILE_BYTES)
-    except FileNotFoundError:
-        raise ControllerSetupError("controller", f"no such file {path}") from None
-    except NotRegularFileError as exc:
-        raise ControllerSetupError("controller", f"{path} {exc}; a controller file is a "
-                                   "Python source file") from None
-    except TooLargeError as exc:
-        raise ControllerSetupError("controller", f"{path} has {exc.size:,} bytes; allowed: a "
-                                   f"Python file of at most {MAX_FILE_BYTES:,} bytes") from None
-    except OSError as exc:
-        raise ControllerSetupError("controller", f"cannot read {path}: "
-                                   f"{exc.strerror or exc}") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise ControllerSetupError("controller", f"{path} has more than {MAX_FILE_BYTES:,} "
-                                   "bytes; allowed: a Python file up to that size")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ControllerSetupError("controller", f"cannot read {path}: {exc}") from None
-
-
-def _module_from_text(path: str, text: str) -> types.ModuleType:
-    digest = hashlib.sha256(text.encode()).hexdigest()[:12]
-    stem = "".join(c if c.isalnum() else "_" for c in Path(path).stem)
-    name = f"{USER_MODULE_PREFIX}_{stem}_{digest}"
-    module = sys.modules.get(name)
-    if module is not None:
-        return module
-    module = types.ModuleType(name)
-    module.__file__ = path
-    sys.modules[name] = module
-    try:
-        # dont_inherit: the file gets only its own __future__ imports, not this module's
-        exec(compile(text, path, "exec", dont_inherit=True), module.__dict__)  # noqa: S102
-    except BaseException as exc:
-        del sys.modules[name]
-        if isinstance(exc, SyntaxError):
-            raise ControllerSetupError("controller", f"{path} line {exc.lineno}: syntax error: "
-                                       f"{exc.msg}") from None
-        if isinstance(exc, KeyboardInterrupt):
-            raise
-        # SystemExit, GeneratorExit...: the file's own code cannot end robotarena
-        raise ControllerSetupError("controller", f"loading {path} raised "
-                                   f"{_raised(exc)}") from None
-    return module
-
-
-def _raised(exc: BaseException) -> str:
-    """``SystemExit(0)``-like words for what user code raised."""
-    return f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
-
-
-def trust_gate(spec: str, trust: bool | None, what: str = "controller") -> None:
-    """ControllerSetupError unless the code ``spec`` (``module:Name`` or ``file.py:Name``)
-    names may be imported (:func:`robotarena.scenarios.trust.trust_problem`): every
-    loader of code named by a scenario calls this before reading or importing it."""
-    kind, target, _ = split_spec(spec)
-    if kind == "name":
-        return
-    problem = trust_problem(kind, target, trust, what)
-    if problem is not None:
-        raise ControllerSetupError("controller", problem)
-
-
-def load_object(spec: str, sources: Mapping[str, str] | None = None,
-                trust: bool | None = None, what: str = "controller") -> Any:
-    """The object that ``spec`` (``module:Name`` or ``file.py:Name``) names, imported only
-    once :func:`trust_gate` allows it; nothing of it is called."""
-    kind, target, name = split_spec(spec)
-    if kind == "name":
-        raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
-    trust_gate(spec, trust, what)
-    if kind == "module":
-        try:
-            module = importlib.import_module(target)
-        except ImportError as exc:
-            raise ControllerSetupError("controller", f"cannot import module {target!r} "
-                                       f"({exc}); is it installed or on the Python path?"
-                                       ) from None
-        except KeyboardInterrupt:
-            raise
-        except BaseException as exc:
-            raise ControllerSetupError("controller", f"importing {target!r} raised "
-                                       f"{_raised(exc)}") from None
-    else:
-        module = _module_from_text(target, read_source(target, sources))
-    try:
-        found = getattr(module, name)
-    except AttributeError:
-        classes = sorted(n for n, v in vars(module).items()
-                         if isinstance(v, type) and not n.startswith("_")
-                         and getattr(v, "__module__", None) == module.__name__)
-        listed = ", ".join(classes) if classes else "none"
-        raise ControllerSetupError("controller", f"{target} has no {name!r}; classes "
-                                   f"defined there: {listed}") from None
-    if kind == "module" and is_own_module(target):
-        foreign = foreign_object_problem(spec, getattr(found, "__module__", None), trust)
-        if foreign is not None:
-            raise ControllerSetupError("controller", foreign)
-    return found
+def _defined(module: types.ModuleType, test: Callable[[Any], bool]) -> str:
+    names = sorted(n for n, v in vars(module).items()
+                   if test(v) and not n.startswith("_")
+                   and getattr(v, "__module__", None) == module.__name__)
+    return ", ".join(names) if names else "none"
 
 
 def load_class(spec: str, sources: Mapping[str, str] | None = None,
                trust: bool | None = None) -> Any:
     """The controller class that ``spec`` (``module:Class`` or ``file.py:Class``) names,
-    checked to be a class with ``reset`` and ``compute`` before anything calls it."""
-    cls = load_object(spec, sources, trust)
+    imported only if ``trust`` allows (:mod:`robotarena.scenarios.trust`) and checked to be
+    a class with ``reset`` and ``compute`` before anything calls it."""
+    kind, target, cls_name = split_spec(spec)
+    if kind == "name":
+        raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
+    module = load_module(kind, target, sources, trust=trust)
+    try:
+        cls = getattr(module, cls_name)
+    except AttributeError:
+        listed = _defined(module, lambda v: isinstance(v, type))
+        raise ControllerSetupError("controller", f"{target} has no {cls_name!r}; classes "
+                                   f"defined there: {listed}") from None
+    own_object_check(spec, cls, trust, "controller")
     if not isinstance(cls, type):
         raise ControllerSetupError("controller", f"{spec} is a {type(cls).__name__}, not a "
                                    "class")
@@ -195,6 +85,34 @@ def load_class(spec: str, sources: Mapping[str, str] | None = None,
                 "reset(names, specs, dt, rng, arena) and compute(obs) (see "
                 "robotarena.control.contract.Controller)")
     return cls
+
+
+def load_function(spec: str, sources: Mapping[str, str] | None = None,
+                  field: str = "success", trust: bool | None = None) -> Callable[..., Any]:
+    """The function that ``spec`` (``module:function`` or ``file.py:function``) names,
+    loaded like a controller class (the same trust gate, import and file handling) and
+    checked to be a function of one argument before it is called."""
+    kind, target, fn_name = split_spec(spec)
+    if kind == "name":
+        raise ControllerSetupError(field, f"{spec!r} is not 'package.module:function' or "
+                                   "'path/to/file.py:function'")
+    module = load_module(kind, target, sources, field, trust, "success function")
+    fn = getattr(module, fn_name, None)
+    if fn is None:
+        listed = _defined(module, lambda v: inspect.isfunction(v))
+        raise ControllerSetupError(field, f"{target} has no {fn_name!r}; functions defined "
+                                   f"there: {listed}")
+    own_object_check(spec, fn, trust, field)
+    if isinstance(fn, type) or not callable(fn):
+        raise ControllerSetupError(field, f"{spec} is a {type(fn).__name__}, not a function")
+    try:
+        inspect.signature(fn).bind(None)
+    except TypeError as exc:
+        raise ControllerSetupError(field, f"{spec}{inspect.signature(fn)} cannot be called as "
+                                   f"{fn_name}(obs): {exc}") from None
+    except ValueError:
+        pass
+    return fn
 
 
 def _signature(cls: Callable[..., Any]) -> str:
@@ -223,7 +141,7 @@ def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
         raise
     except BaseException as exc:  # SystemExit too: the class cannot end robotarena
         raise ControllerSetupError("params", f"{label}({_kwargs(params)}) raised "
-                                   f"{_raised(exc)}") from None
+                                   f"{raised(exc)}") from None
     check_interface(obj, label)
     return obj
 
@@ -327,18 +245,50 @@ def check_controllers(defaults: Any, entries: Any, placed: Any, sources: dict[st
             except ControllerSetupError as exc:
                 built[key] = exc
                 problems.append((_origin(entry, source, exc.field), exc.message))
-    dctl = defaults.control
-    if dctl.controller is not None and not inherited_used:
-        own = controller_kind(dctl.controller) == "module" and is_own_module(
-            dctl.controller.partition(":")[0])  # a built-in's, left for a mode: switch
-        if "mode" in dctl.model_fields_set and dctl.mode != "custom" and not own:
-            problems.append(("defaults.control.controller", f"is used only with mode: custom; "
-                             f"defaults.control.mode is {dctl.mode!r} and no robot with mode: "
-                             "custom inherits it (drop it, or set mode: custom)"))
-        elif "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set:
-            problems.append(("defaults.control.controller", "is set but no robot has mode: "
-                             "custom (set defaults.control.mode: custom, or mode: custom on "
-                             "a group)"))
+    return problems + _unused_default(defaults.control, inherited_used)
+
+
+def _unused_default(dctl: Any, inherited_used: bool) -> list[tuple[str, str]]:
+    """A ``defaults.control.controller`` no robot uses: forgotten ``mode: custom``, or a
+    built-in mode that would ignore it (robotarena's own controllers may stay, as the
+    built-ins leave them for a ``mode:`` switch)."""
+    if dctl.controller is None or inherited_used:
+        return []
+    own = controller_kind(dctl.controller) == "module" and is_own_module(
+        dctl.controller.partition(":")[0])
+    if "mode" in dctl.model_fields_set and dctl.mode != "custom" and not own:
+        return [("defaults.control.controller", f"is used only with mode: custom; "
+                 f"defaults.control.mode is {dctl.mode!r} and no robot with mode: custom "
+                 "inherits it (drop it, or set mode: custom)")]
+    if "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set:
+        return [("defaults.control.controller", "is set but no robot has mode: custom "
+                 "(set defaults.control.mode: custom, or mode: custom on a group)")]
+    return []
+
+
+def check_success(entries: Any, placed: Any, sources: dict[str, str],
+                  trust: bool | None = None) -> list[tuple[str, str]]:
+    """``(field path, message)`` for every ``task.success`` function that cannot be loaded
+    (or may not: ``trust``); each distinct one is loaded once, the text of its file added
+    to ``sources``."""
+    problems: list[tuple[str, str]] = []
+    seen: set[str] = set()
+    for item in placed:
+        spec = item.robot.task.success
+        if spec is None or spec in seen:
+            continue
+        seen.add(spec)
+        entry = entries[int(item.source[len("robots["):-1])]
+        own = entry.task is not None and "success" in entry.task.model_fields_set
+        where = f"{item.source}.task.success" if own else "defaults.task.success"
+        try:
+            trust_gate(spec, trust, "success function", "success")
+            if controller_kind(spec) == "file":
+                path = spec.rpartition(":")[0]
+                sources[path] = read_source(path, sources)
+            load_function(spec, sources, trust=trust)
+        except ControllerSetupError as exc:
+            problems.append((where, exc.message))
     return problems
 
 
@@ -355,20 +305,23 @@ def python_names(scenario: Any) -> list[str]:
 
 
 def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, Any]:
-    """``raw`` with every ``control.controller`` that names a relative ``.py`` file made
-    absolute against ``base_dir`` (the scenario file's folder); ``raw`` itself is not
-    changed (the parts that change are copied)."""
+    """``raw`` with every ``control.controller`` and ``task.success`` that names a relative
+    ``.py`` file made absolute against ``base_dir`` (the scenario file's folder); ``raw``
+    itself is not changed (the parts that change are copied)."""
+
+    def fixed_key(section: Any, block: str, key: str) -> Any:
+        inner = section.get(block)
+        if not isinstance(inner, dict) or not isinstance(inner.get(key), str):
+            return section
+        spec = absolute_spec(inner[key], base_dir)
+        if spec == inner[key]:
+            return section
+        return {**section, block: {**inner, key: spec}}
 
     def fixed(section: Any) -> Any:
         if not isinstance(section, dict):
             return section
-        control = section.get("control")
-        if not isinstance(control, dict) or not isinstance(control.get("controller"), str):
-            return section
-        spec = absolute_spec(control["controller"], base_dir)
-        if spec == control["controller"]:
-            return section
-        return {**section, "control": {**control, "controller": spec}}
+        return fixed_key(fixed_key(section, "control", "controller"), "task", "success")
 
     out = dict(raw)
     if "defaults" in raw:

@@ -156,7 +156,11 @@ def scenario_from_dict(
     """
     from pydantic import ValidationError
 
-    from robotarena.scenarios.controllers import absolute_controller_paths, check_controllers
+    from robotarena.scenarios.controllers import (
+        absolute_controller_paths,
+        check_controllers,
+        check_success,
+    )
     from robotarena.scenarios.diagnostics import error_items
     from robotarena.scenarios.overrides import normalized_key
     from robotarena.scenarios.schema import Scenario
@@ -171,6 +175,7 @@ def scenario_from_dict(
         found = dict(sources or {})
         items = check_controllers(validated.defaults, validated.robots, validated._placed(),
                                   found, trust)
+        items += check_success(validated.robots, validated._placed(), found, trust)
         if not items:
             scenario = validated.resolved()
             scenario._source = (data, label)

@@ -23,6 +23,9 @@ OWN_PACKAGE = "robotarena"
 
 HOW_TO_TRUST = (f"pass --trust (or set {TRUST_ENV}=1; from Python, load_scenario(..., "
                 "trust=True), or give the controller as an object: controllers={name: obj})")
+HOW_TO_TRUST_CODE = (f"pass --trust (or set {TRUST_ENV}=1; from Python, load_scenario(..., "
+                     "trust=True))")
+"""The same without the object alternative, for code other than a controller."""
 
 
 class TrustSettingError(ValueError):
@@ -85,7 +88,8 @@ def trust_problem(kind: str, target: str, trust: bool | None, what: str = "contr
         code = f"would run the Python file {target} (its top-level code, then the {what})"
     else:
         code = f"would import module {target!r} ({module_origin(target)}) for the {what}"
-    return f"{code}; robotarena runs a scenario's code only if you trust it: {HOW_TO_TRUST}"
+    how = HOW_TO_TRUST if what == "controller" else HOW_TO_TRUST_CODE
+    return f"{code}; robotarena runs a scenario's code only if you trust it: {how}"
 
 
 def foreign_object_problem(spec: str, defined_in: object, trust: bool | None) -> str | None:

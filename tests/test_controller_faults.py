@@ -155,3 +155,13 @@ def test_a_second_signal_ends_a_compute_that_never_returns(
     assert summary["run"]["status"] == "interrupted"
     assert f"stopped by {signal.Signals(signum).name}" in summary["run"]["message"]
     assert pq.read_table(out / "trajectory.parquet").num_rows >= 2 * 5
+
+
+def test_validate_reports_a_reset_that_exits(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """validate tries each controller's reset(): SystemExit there is an error, not ok."""
+    path = _project(tmp_path, {"fault": "exit0", "where": "reset"})
+    code, out, err = run_cli(["validate", str(path)], monkeypatch, capsys)
+    assert code == 2 and not out
+    assert "raised SystemExit in reset()" in err

@@ -177,3 +177,23 @@ def test_the_docs_say_a_trusted_scenario_runs_code() -> None:
         assert "runs that code with your rights" in text or \
             "runs that code, with your rights" in text, doc
         assert "--trust" in text and "ROBOTARENA_TRUST=1" in text
+
+
+def test_a_success_function_in_a_file_needs_trust_too(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "rules.py").write_text(
+        f"{MARKED}\n\ndef near(obs):\n    return obs.x > 1.0\n# {tmp_path}\n", encoding="utf-8")
+    data = _scenario({"mode": "trajectory"})
+    data["defaults"]["task"] = {"kind": "free", "success": "rules.py:near"}
+    data["robots"][0].pop("path")
+    path = tmp_path / "free.yaml"
+    path.write_text(yaml.safe_dump(data))
+    code, _, err = run_cli(["validate", str(path)], monkeypatch, capsys)
+    assert code == 2
+    assert f"defaults.task.success: would run the Python file {tmp_path.resolve()}/rules.py " \
+           "(its top-level code, then the success function)" in err
+    assert not (tmp_path / "imported.txt").exists()
+    code, _, err = run_cli(["validate", str(path), "--trust"], monkeypatch, capsys)
+    assert code == 0, err
+    assert (tmp_path / "imported.txt").exists()

@@ -22,9 +22,9 @@ from robotarena.scenarios.controllers import (
     canonical_params,
     check_interface,
 )
-from robotarena.scenarios.run.bank import ControllerGroup
 from robotarena.scenarios.run.fleet import Fleet
 from robotarena.scenarios.run.observe import group_view
+from robotarena.scenarios.run.outputs import ControllerGroup
 
 BUILTIN = ("", "")
 """The group key of the built-in modes."""

@@ -18,29 +18,34 @@ controller groups (one when every robot uses the built-in modes).
 
 from __future__ import annotations
 
-import traceback
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
 from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
-from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
+from robotarena.control.contract import ArenaInfo, RobotSpecs
+from robotarena.scenarios.run.completion import (
+    Completion,
+    TaskError,
+    stall_rule,
+    task_kind,
+)
 from robotarena.scenarios.run.lane import lane_for
-from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
+from robotarena.scenarios.run.observe import ObservationBuilder
+from robotarena.scenarios.run.outputs import (
+    ControllerError,
+    ControllerGroup,
+    checked,
+    done_of,
+    text,
+    where,
+)
 
 FloatArray = NDArray[np.float64]
 Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
 """Force (N), torque (N m) and which robots they drive (None: all of them)."""
-
-MAX_NAMED = 5
-"""Robots named in a controller's error message before the rest are counted."""
-
-
-class ControllerError(RuntimeError):
-    """A controller failed during a run: it raised, or returned something unusable."""
 
 
 class _Pid(Protocol):
@@ -69,89 +74,6 @@ def speed_loop(configs: Sequence[_Pid]) -> PIDSat:
                   antiwindup=_antiwindup([bool(c.antiwindup) for c in configs]))
 
 
-def robots_text(names: Sequence[str]) -> str:
-    """``robot 'a'`` / ``robots 'a', 'b' and 3 more``."""
-    shown = ", ".join(repr(n) for n in names[:MAX_NAMED])
-    more = len(names) - MAX_NAMED
-    tail = f" and {more} more" if more > 0 else ""
-    return f"robot{'s' if len(names) > 1 else ''} {shown}{tail}"
-
-
-@dataclass
-class ControllerGroup:
-    """One controller and the robots it drives; ``trusted`` outputs are not checked."""
-
-    label: str
-    controller: Any
-    view: GroupView
-    trusted: bool = False
-
-    def failure(self, what: str) -> ControllerError:
-        """A ControllerError naming this controller and its robots."""
-        return ControllerError(f"controller {self.label} ({robots_text(self.view.names)}) "
-                               f"{what}")
-
-
-def _where(exc: BaseException) -> str:
-    frames = traceback.extract_tb(exc.__traceback__)
-    if not frames:
-        return ""
-    last = frames[-1]
-    return f" at {last.filename}:{last.lineno}"
-
-
-def _text(exc: BaseException) -> str:
-    """``: text`` of an exception, or "" when it carries none (``SystemExit()``)."""
-    return f": {exc}" if str(exc) else ""
-
-
-REAL_KINDS = frozenset("fiu")
-"""numpy dtype kinds a controller output may have: float, signed and unsigned int (not
-bool, complex, object, strings or dates)."""
-
-
-def _column(group: ControllerGroup, name: str, value: object) -> FloatArray:
-    """``value`` as a finite float64 array of the group's shape (N,); ControllerError else
-    (also for booleans, complex numbers or objects: their float would be a guess)."""
-    m = group.view.rows.shape[0]
-    try:
-        raw = np.asarray(value)
-        if raw.dtype.kind not in REAL_KINDS:
-            raise group.failure(f"returned {name} of dtype {raw.dtype} ({value!r:.60}); "
-                                "expected real numbers (float or int), one per robot")
-        arr = raw.astype(np.float64, copy=False)
-    except (TypeError, ValueError, OverflowError):
-        raise group.failure(f"returned {name} = {value!r:.80}, which is not numeric") from None
-    if arr.shape != (m,):
-        raise group.failure(f"returned {name} of shape {arr.shape}; expected ({m},), one "
-                            "value per robot of the group") from None
-    if not np.isfinite(arr).all():
-        bad = np.flatnonzero(~np.isfinite(arr))
-        names = [group.view.names[i] for i in bad]
-        kind = "NaN" if np.isnan(arr[bad[0]]) else "inf"
-        raise group.failure(f"returned {name} = {kind} for {robots_text(names)}")
-    return arr
-
-
-def checked(group: ControllerGroup, out: object
-            ) -> tuple[bool, FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
-    """``(is_wrench, a, b, target_x, target_y)`` from a controller's output, checked."""
-    if isinstance(out, SpeedTargets):
-        wrench, a, b = False, _column(group, "v", out.v), _column(group, "w", out.w)
-    elif isinstance(out, Wrench):
-        wrench = True
-        a, b = _column(group, "force", out.force), _column(group, "torque", out.torque)
-    else:
-        raise group.failure(f"returned {type(out).__name__}; compute(obs) must return "
-                            "SpeedTargets(v, w) or Wrench(force, torque)")
-    if (out.target_x is None) != (out.target_y is None):
-        raise group.failure("returned only one of target_x and target_y; give both or neither")
-    if out.target_x is None:
-        return wrench, a, b, None, None
-    return (wrench, a, b, _column(group, "target_x", out.target_x),
-            _column(group, "target_y", out.target_y))
-
-
 class ControlBank:
     """Controllers, path followers and speed loops of N robots (see the module docstring).
 
@@ -163,21 +85,26 @@ class ControlBank:
         groups: the controllers, covering every robot exactly once.
         arena: what controllers know of the arena.
         seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
+        sources: the text of the files that success functions name (path -> text).
+        trust: whether those functions may be imported (see robotarena.scenarios.trust).
     """
 
     def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
-                 groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int) -> None:
+                 groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int,
+                 sources: Mapping[str, str] | None = None, trust: bool | None = None) -> None:
         self.n = n = len(robots)
         ctl = [r.control for r in robots]
         motion = [c.motion for c in ctl]
+        stall = [stall_rule(r) for r in robots]
         self.path = Path2D(_arr([m.v_max for m in motion]), _arr([m.accel for m in motion]),
                            _arr([m.decel for m in motion]), _arr([m.threshold for m in motion]),
-                           stall_timeout=_arr([c.stall_timeout for c in ctl]),
-                           progress_distance=_arr([c.progress_distance for c in ctl]))
+                           stall_timeout=_arr([s[0] for s in stall]),
+                           progress_distance=_arr([s[1] for s in stall]))
         paths = [[tuple(p) for p in r.path] for r in robots]
         self.path.set_paths(paths)
         starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
         self.path.start(starts[:, :2])
+        self.path.release(np.array([task_kind(r) == "free" for r in robots], dtype=bool))
         goals = np.array([p[-1] if p else tuple(s[:2]) for p, s in zip(paths, starts,
                                                                        strict=True)],
                          dtype=np.float64).reshape(-1, 2)
@@ -204,7 +131,12 @@ class ControlBank:
         self.arena = arena
         self.seed = seed
         self._reset_done = False
-        self._lane = lane_for(self)
+        self.completion = (Completion(robots, specs, self.path, sources, trust)
+                           if Completion.needed(robots) else None)
+        """Goals, success functions and controllers' ``done`` (None: paths only)."""
+        self.any_finished = False
+        """Whether the last period completed a robot other than at its last waypoint."""
+        self._lane = lane_for(self) if self.completion is None else None
         """The steady periods' float lane (:mod:`robotarena.scenarios.run.lane`), or None."""
 
     @property
@@ -233,8 +165,8 @@ class ControlBank:
             except KeyboardInterrupt:
                 raise
             except BaseException as exc:  # SystemExit too: a controller cannot end the run
-                raise group.failure(f"raised {type(exc).__name__} in reset(){_where(exc)}"
-                                    f"{_text(exc)}") from exc
+                raise group.failure(f"raised {type(exc).__name__} in reset(){where(exc)}"
+                                    f"{text(exc)}") from exc
 
     def _compute(self, group: ControllerGroup) -> object:
         obs = self.observations.observation(group.view)
@@ -243,8 +175,8 @@ class ControlBank:
         except (ControllerError, KeyboardInterrupt):
             raise
         except BaseException as exc:  # SystemExit, GeneratorExit: failed, never a success
-            raise group.failure(f"raised {type(exc).__name__} in compute(){_where(exc)}"
-                                f"{_text(exc)}") from exc
+            raise group.failure(f"raised {type(exc).__name__} in compute(){where(exc)}"
+                                f"{text(exc)}") from exc
 
     def control(self, dt: float, t: float) -> tuple[FloatArray, FloatArray]:
         """Force (N) and torque (N m) for every robot from the world's state at time ``t``
@@ -264,6 +196,7 @@ class ControlBank:
             self.observations.refresh_status()
         self.observations.begin(t, dt, path.target)
         wrench: Wrenches | None = None
+        done: NDArray[np.bool_] | None = None
         single = self._single
         if single is not None and single.trusted:
             out: Any = self._compute(single)
@@ -271,7 +204,8 @@ class ControlBank:
             if out.target_x is not None:
                 xt, yt = out.target_x, out.target_y
         elif single is not None:
-            is_wrench, a, b, gx, gy = checked(single, self._compute(single))
+            out = self._compute(single)
+            is_wrench, a, b, gx, gy = checked(single, out)
             if gx is not None and gy is not None:
                 xt, yt = gx, gy
             if is_wrench:
@@ -279,8 +213,12 @@ class ControlBank:
                 v_t, w_t = v, w  # the speed loops idle (zero error) while unused
             else:
                 v_t, w_t = a, b
+            done = done_of(single, out)
         else:
-            v_t, w_t, xt, yt, wrench = self._dispatch(xt, yt, v, w)
+            v_t, w_t, xt, yt, wrench, done = self._dispatch(xt, yt, v, w)
+        self.any_finished = False
+        if self.completion is not None or done is not None:
+            self.any_finished = self._settle(done, xt, yt)
         if wrench is None and self.n <= SCALAR_MAX:
             vt = v_t if type(v_t) is list else np.asarray(v_t, dtype=np.float64).tolist()
             wt = w_t if type(w_t) is list else np.asarray(w_t, dtype=np.float64).tolist()
@@ -303,6 +241,21 @@ class ControlBank:
         if self._limit_torque:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
+
+    def _settle(self, done: NDArray[np.bool_] | None, xt: Any, yt: Any) -> bool:
+        """Complete the robots that are done now (goals, success functions, ``done``)."""
+        if self.completion is None:  # plain path tasks: only a controller's done
+            assert done is not None
+            finished = self.path.finish(done, np.asarray(xt, dtype=np.float64),
+                                        np.asarray(yt, dtype=np.float64))
+            if finished.any():
+                self.observations.refresh_status()
+            return bool(finished.any())
+        world = self.observations.world
+        try:
+            return self.completion.settle(self.observations, done, xt, yt, world.x, world.y)
+        except TaskError as exc:
+            raise ControllerError(str(exc)) from exc
 
     def close_loops(self, dt: float, xt: FloatArray, yt: FloatArray, vt: list[float],
                     wt: list[float], v: list[float], w: list[float]
@@ -327,12 +280,14 @@ class ControlBank:
         return np.array(force), np.array(torque)
 
     def _dispatch(self, xt: FloatArray, yt: FloatArray, v: FloatArray, w: FloatArray
-                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None]:
-        """Several groups: gather their outputs into (N,) arrays."""
+                  ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, Wrenches | None,
+                             NDArray[np.bool_] | None]:
+        """Several groups: gather their outputs (and any ``done``) into (N,) arrays."""
         n = self.n
         v_t, w_t = np.zeros(n), np.zeros(n)
         tx, ty = xt.copy(), yt.copy()
         wrench: tuple[FloatArray, FloatArray, NDArray[np.bool_]] | None = None
+        done: NDArray[np.bool_] | None = None
         for group in self.groups:
             out = self._compute(group)
             sel = group.view.select
@@ -341,6 +296,11 @@ class ControlBank:
                 gx, gy = out.target_x, out.target_y  # type: ignore[attr-defined]
             else:
                 is_wrench, a, b, gx, gy = checked(group, out)
+                flags = done_of(group, out)
+                if flags is not None:
+                    if done is None:
+                        done = np.zeros(n, dtype=bool)
+                    done[sel] = flags
             if is_wrench:
                 if wrench is None:
                     wrench = (np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool))
@@ -350,4 +310,4 @@ class ControlBank:
                 v_t[sel], w_t[sel] = a, b
             if gx is not None:
                 tx[sel], ty[sel] = gx, gy
-        return v_t, w_t, tx, ty, wrench
+        return v_t, w_t, tx, ty, wrench, done
