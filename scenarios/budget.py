@@ -1,6 +1,6 @@
-"""The bounds of a whole scenario that protect memory: a neighbour sensor's ``k`` against
-the robot count, a lidar's range beyond its robot's body, and the run's memory estimate
-against what the machine gives a process (:mod:`robotarena.scenarios.limits` holds the
+"""The bounds of a whole scenario that protect memory: a lidar's range beyond its robot's
+body, and the run's memory estimate (robots, neighbour slots, lidar rays) against what the
+machine gives a process (:mod:`robotarena.scenarios.limits` holds the
 numbers). Checked with the other cross-checks, before anything is built."""
 
 from __future__ import annotations
@@ -13,30 +13,23 @@ from robotarena.scenarios.limits import machine_memory_bytes, memory_problem
 from robotarena.scenarios.resolve import Placed
 
 
-def check_budget(placed: Sequence[Placed], defaults: Any, entries: Sequence[Any],
+def check_budget(placed: Sequence[Placed], entries: Sequence[Any],
                  available: int | None = None) -> list[Problem]:
-    """Problems with ``k`` written larger than the robot count (the default k is clamped
-    by the sensor itself) and with a run too large for ``available`` bytes (default: what
-    :func:`~robotarena.scenarios.limits.machine_memory_bytes` finds)."""
-    n = len(placed)
-    problems = []
-    sections = [("defaults", defaults.sensors)]
-    sections += [(f"robots[{i}]", getattr(e, "sensors", None)) for i, e in enumerate(entries)]
-    for where, sensors in sections:
-        sensed = None if sensors is None else sensors.neighbours
-        if sensed is not None and "k" in sensed.model_fields_set and sensed.k > n:
-            problems.append(Problem(f"{where}.sensors.neighbours.k", (
-                f"{sensed.k:,} is more than the {n:,} robot{'s' if n != 1 else ''} of the "
-                f"scenario; allowed: 1 <= k <= {n:,} (the robots there are to sense)")))
-    problems += _short_lidars(placed, entries)
+    """Problems with a lidar whose range ends inside its robot and with a run too large
+    for ``available`` bytes (default: what
+    :func:`~robotarena.scenarios.limits.machine_memory_bytes` finds). A neighbour sensor's
+    ``k`` above the robot count is legal (the rows past the other robots are NaN, and
+    ``--set defaults.sensors.neighbours={k: 8}`` fits every scenario); its (N, k) arrays
+    count in the estimate at the k written."""
+    problems = _short_lidars(placed, entries)
     slots = rays = 0
     for p in placed:
         sensors = p.robot.sensors
         if sensors.neighbours is not None:
-            slots += min(int(sensors.neighbours.k), n)
+            slots += int(sensors.neighbours.k)
         if sensors.lidar is not None:
             rays += int(sensors.lidar.rays)
-    too_big = memory_problem(n, slots, rays, available if available is not None
+    too_big = memory_problem(len(placed), slots, rays, available if available is not None
                              else machine_memory_bytes())
     if too_big is not None:
         problems.append(Problem("robots", too_big))

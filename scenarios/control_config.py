@@ -171,7 +171,8 @@ class NeighboursConfig(StrictModel):
 
     range: Positive = described("Farthest centre distance of a sensed robot", "m", 2.0)
     k: Annotated[int, Strict(), Field(ge=1, le=limits.MAX_ROBOTS)] = described(
-        "Most robots sensed, nearest first (at most the robot count when written)", "", 8)
+        f"Most robots sensed, nearest first (1 to {limits.MAX_ROBOTS}; rows past the other "
+        "robots are NaN)", "", 8)
 
 
 FULL_TURN = 2.0 * math.pi

@@ -144,7 +144,7 @@ class Scenario(StrictModel):
         problems += check_robots(placed, self.robots, self.arena, self.dt)
         problems += check_sensors(placed, self.defaults, self.robots, self.control_period,
                                   self.record.sensors, self.render)
-        problems += check_budget(placed, self.defaults, self.robots)
+        problems += check_budget(placed, self.robots)
         idle = idle_problem(placed) if not problems else None
         if idle is not None:
             problems.append(Problem(idle.path, idle.message))

@@ -21,7 +21,7 @@ from typing import Any
 FULL: dict[str, Any] = {
     "name": "everything",
     "description": "Sets every field of the format once.",
-    "dt": 0.001, "control_dt": 0.002, "duration": 2.0, "seed": 3,
+    "dt": 0.001, "control_dt": 0.002, "duration": 2.0, "seed": 3, "end": "all_done",
     "arena": {"size": [12.0, 10.0], "obstacles": [
         {"type": "box", "center": [6.0, 8.0], "size": [1.0, 0.5], "angle": 0.3},
         {"type": "circle", "center": [9.0, 8.5], "radius": 0.4},
@@ -42,6 +42,7 @@ FULL: dict[str, Any] = {
             "speed_profile": {"v_max": 0.2, "accel": 0.5, "decel": 0.5, "w_max": 2.0,
                               "w_accel": 4.0, "w_decel": 4.0},
             "stall_timeout": 3.0, "progress_distance": 0.01},
+        "task": {"kind": "path", "stall": {"timeout": 3.0, "progress_distance": 0.01}},
         "sensors": {
             "neighbours": {"range": 2.0, "k": 3},
             "lidar": {"rays": 16, "fov": 6.0, "range": 3.0, "min_range": 0.05,
@@ -53,6 +54,10 @@ FULL: dict[str, Any] = {
          "color": "#1f77b4", "mass": 1.0, "radius": 0.15, "linear_friction": 0.8,
          "angular_friction": 0.8, "grip": 0.8, "max_force": 5.0, "max_torque": 4.0,
          "control": {"mode": "speed_profile"}, "sensors": {"neighbours": {"k": 2}}},
+        {"name": "seeker", "start": [10.5, 1.0, 0.0],
+         "task": {"kind": "goal", "goal": [11.0, 3.0], "tolerance": 0.05, "plan": "shortest",
+                  "clearance": 0.05, "success": "robotarena.control.examples:gathered",
+                  "stall": {"timeout": 5.0, "progress_distance": 0.02}}},
         {"group": "grid", "count": 4, "color": "#ff7f0e",
          "layout": {"type": "grid", "region": [[4.0, 1.0], [6.0, 3.0]], "heading": 0.5},
          "goals": {"type": "random", "region": [[4.0, 4.0], [6.0, 6.0]]},

@@ -24,9 +24,6 @@ from robotarena.scenarios.budget import check_budget
     (["defaults.sensors.neighbours={k: 1000000000}"],
      "defaults.sensors.neighbours.k: must be <= 50000, got 1000000000"),
     (["defaults.sensors.neighbours={k: 9223372036854775808}"], "must be <= 50000"),
-    (["defaults.sensors.neighbours={k: 5}"],
-     "defaults.sensors.neighbours.k: 5 is more than the 4 robots of the scenario; allowed: "
-     "1 <= k <= 4"),
     (["control_dt=1e308"], "control_dt: must be <= 1000000.0, got 1e+308"),
     (["control_dt=1e5"], "control_dt: 100000 s is longer than the duration (10 s)"),
     (["arena.size=[1e19, 1e19]"], "arena.size[0]: must be <= 1000000.0, got 1e+19"),
@@ -72,14 +69,15 @@ def test_sweeps_and_bench_are_bounded_before_any_work(
 
 def test_a_run_too_large_for_the_machine_is_refused_with_the_estimate() -> None:
     scenario = load_scenario("crossing", ["defaults.sensors.neighbours={k: 4}"])
+    assert load_scenario("crossing", ["defaults.sensors.neighbours={k: 8}"])  # k > N is legal
     placed = scenario._placed()
-    assert check_budget(placed, scenario.defaults, scenario.robots, available=2**40) == []
+    assert check_budget(placed, scenario.robots, available=2**40) == []
     need = limits.run_memory_bytes(4, 16, 0)
-    problems = check_budget(placed, scenario.defaults, scenario.robots, available=need - 1)
+    problems = check_budget(placed, scenario.robots, available=need - 1)
     assert [p.path for p in problems] == ["robots"]
     assert "4 robots with 16 neighbour slots (sum of k) and 0 lidar rays need at least" \
         in problems[0].message
-    assert check_budget(placed, scenario.defaults, scenario.robots, available=need) == []
+    assert check_budget(placed, scenario.robots, available=need) == []
     assert limits.machine_memory_bytes() is None or limits.machine_memory_bytes() > 2**20
 
 
