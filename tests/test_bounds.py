@@ -81,16 +81,25 @@ def test_a_run_too_large_for_the_machine_is_refused_with_the_estimate() -> None:
     assert limits.machine_memory_bytes() is None or limits.machine_memory_bytes() > 2**20
 
 
+@pytest.mark.parametrize(("error", "said"), [
+    ("memory", "closing trajectory.parquet ran out of memory at t = 0.500 s"),
+    ("threads", "closing trajectory.parquet failed at t = 0.500 s (ArrowException: Failed "
+                "to launch worker thread)"),
+])
 def test_a_memory_error_while_closing_ends_the_run_failed_with_its_summary(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        error: str, said: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
         capsys: pytest.CaptureFixture[str]) -> None:
-    """As under ``ulimit -v`` merging the Parquet parts: the parts stay readable."""
+    """As under ``ulimit -v 700000`` merging the Parquet parts of 5,000 robots (pyarrow
+    then cannot start its threads): the parts stay readable."""
+    import pyarrow as pa
     import pyarrow.parquet as pq
 
     from robotarena.world import recorder
 
     def no_memory(*_args: Any, **_kwargs: Any) -> Any:
-        raise MemoryError
+        if error == "memory":
+            raise MemoryError
+        raise pa.ArrowException("Failed to launch worker thread")
 
     monkeypatch.setattr(recorder.pq, "ParquetWriter", no_memory)
     out = tmp_path / "run"
@@ -99,8 +108,7 @@ def test_a_memory_error_while_closing_ends_the_run_failed_with_its_summary(
     assert code == 1, err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["run"]["status"] == "failed"
-    assert "closing trajectory.parquet ran out of memory at t = 0.500 s" in \
-        summary["run"]["message"]
+    assert said in summary["run"]["message"]
     monkeypatch.undo()
     assert pq.read_table(out / "trajectory.parquet").num_rows == 4 * 51
 

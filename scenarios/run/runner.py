@@ -158,6 +158,10 @@ def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
         except MemoryError:  # merging the parts: they stay, readable as one table
             problem = problem or (f"closing {name} ran out of memory at t = {t:.3f} s; "
                                   "the data written before is kept")
+        except Exception as exc:  # pyarrow short of threads or memory (ulimit -v): the same
+            problem = problem or (f"closing {name} failed at t = {t:.3f} s "
+                                  f"({type(exc).__name__}: {exc}); the data written before "
+                                  "is kept")
     note = ""
     if traj.segmented:
         note = (f"trajectory.parquet is a directory of {traj.parts} Parquet parts "
