@@ -15,45 +15,29 @@ allowed; the loader turns them into scenario errors naming the field, exit statu
 
 from __future__ import annotations
 
-import hashlib
-import importlib
 import inspect
-import sys
 import types
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.components import controller_kind
+from robotarena.scenarios.trust import is_own_module
+from robotarena.scenarios.usercode import (
+    USER_MODULE_PREFIX,
+    ControllerSetupError,
+    load_module,
+    own_object_check,
+    raised,
+    read_source,
+    split_spec,
+    trust_gate,
+)
 
-USER_MODULE_PREFIX = "robotarena_user_controller"
-"""Modules loaded from controller files are registered in ``sys.modules`` under
-``<prefix>_<file stem>_<hash of the text>`` (dataclasses and pickling need an entry)."""
+__all__ = ["USER_MODULE_PREFIX", "ControllerSetupError", "read_source", "split_spec",
+           "trust_gate"]  # loading lives in usercode; these names are used from here too
 
 RESET_ARGS = ("names", "specs", "dt", "rng", "arena")
-
-
-class ControllerSetupError(ValueError):
-    """A controller that cannot be found, built or used; ``field`` is ``controller`` or
-    ``params`` (the key of ``control`` that is wrong)."""
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        self.message = message
-        super().__init__(message)
-
-
-def split_spec(text: str) -> tuple[str, str, str]:
-    """``(kind, target, class name)``: kind ``module``, ``file`` or ``name`` (then the class
-    name is empty). ControllerSetupError for any other text."""
-    kind = controller_kind(text)
-    if kind is None:
-        raise ControllerSetupError("controller", f"{text!r} is not 'package.module:ClassName', "
-                                   "'path/to/file.py:ClassName' or a name")
-    if kind == "name":
-        return kind, text, ""
-    target, _, cls = text.rpartition(":")
-    return kind, target, cls
 
 
 def absolute_spec(text: str, base_dir: Path) -> str:
@@ -68,71 +52,6 @@ def absolute_spec(text: str, base_dir: Path) -> str:
     return f"{path.resolve()}:{cls}"
 
 
-def read_source(path: str, sources: Mapping[str, str] | None) -> str:
-    """The text of controller file ``path``: from ``sources`` when it has it (a sweep task
-    carries the files it needs), else from disk."""
-    if sources is not None and path in sources:
-        return sources[path]
-    try:
-        return Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ControllerSetupError("controller", f"no such file {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ControllerSetupError("controller", f"cannot read {path}: {exc}") from None
-
-
-def _module_from_text(path: str, text: str) -> types.ModuleType:
-    digest = hashlib.sha256(text.encode()).hexdigest()[:12]
-    stem = "".join(c if c.isalnum() else "_" for c in Path(path).stem)
-    name = f"{USER_MODULE_PREFIX}_{stem}_{digest}"
-    module = sys.modules.get(name)
-    if module is not None:
-        return module
-    module = types.ModuleType(name)
-    module.__file__ = path
-    sys.modules[name] = module
-    folder = str(Path(path).parent)
-    beside = folder not in sys.path  # the file may import the modules that sit beside it
-    if beside:
-        sys.path.insert(0, folder)
-    try:
-        # dont_inherit: the file gets only its own __future__ imports, not this module's
-        exec(compile(text, path, "exec", dont_inherit=True), module.__dict__)  # noqa: S102
-    except BaseException as exc:
-        del sys.modules[name]
-        if isinstance(exc, SyntaxError):
-            raise ControllerSetupError("controller", f"{path} line {exc.lineno}: syntax error: "
-                                       f"{exc.msg}") from None
-        if not isinstance(exc, Exception):
-            raise
-        raise ControllerSetupError("controller", f"loading {path} raised "
-                                   f"{type(exc).__name__}: {exc}") from None
-    finally:
-        if beside and folder in sys.path:
-            sys.path.remove(folder)
-    return module
-
-
-def load_module(kind: str, target: str, sources: Mapping[str, str] | None = None,
-                field: str = "controller") -> types.ModuleType:
-    """The module ``target`` names: imported (kind ``module``) or run from a file's text
-    (kind ``file``). Controllers and success functions load through here alike."""
-    if kind == "module":
-        try:
-            return importlib.import_module(target)
-        except ImportError as exc:
-            raise ControllerSetupError(field, f"cannot import module {target!r} "
-                                       f"({exc}); is it installed or on the Python path?"
-                                       ) from None
-        except Exception as exc:
-            raise ControllerSetupError(field, f"importing {target!r} raised "
-                                       f"{type(exc).__name__}: {exc}") from None
-    try:
-        return _module_from_text(target, read_source(target, sources))
-    except ControllerSetupError as exc:
-        raise ControllerSetupError(field, exc.message) from None
-
-
 def _defined(module: types.ModuleType, test: Callable[[Any], bool]) -> str:
     names = sorted(n for n, v in vars(module).items()
                    if test(v) and not n.startswith("_")
@@ -140,38 +59,50 @@ def _defined(module: types.ModuleType, test: Callable[[Any], bool]) -> str:
     return ", ".join(names) if names else "none"
 
 
-def load_class(spec: str, sources: Mapping[str, str] | None = None) -> Any:
-    """The class that ``spec`` (``module:Class`` or ``file.py:Class``) names."""
+def load_class(spec: str, sources: Mapping[str, str] | None = None,
+               trust: bool | None = None) -> Any:
+    """The controller class that ``spec`` (``module:Class`` or ``file.py:Class``) names,
+    imported only if ``trust`` allows (:mod:`robotarena.scenarios.trust`) and checked to be
+    a class with ``reset`` and ``compute`` before anything calls it."""
     kind, target, cls_name = split_spec(spec)
     if kind == "name":
         raise ControllerSetupError("controller", f"{spec!r} is a name, not a class path")
-    module = load_module(kind, target, sources)
+    module = load_module(kind, target, sources, trust=trust)
     try:
         cls = getattr(module, cls_name)
     except AttributeError:
         listed = _defined(module, lambda v: isinstance(v, type))
         raise ControllerSetupError("controller", f"{target} has no {cls_name!r}; classes "
                                    f"defined there: {listed}") from None
+    own_object_check(spec, cls, trust, "controller")
     if not isinstance(cls, type):
         raise ControllerSetupError("controller", f"{spec} is a {type(cls).__name__}, not a "
                                    "class")
+    for method in ("reset", "compute"):
+        if not callable(getattr(cls, method, None)):
+            raise ControllerSetupError(
+                "controller", f"{spec} has no {method}() method; a controller needs "
+                "reset(names, specs, dt, rng, arena) and compute(obs) (see "
+                "robotarena.control.contract.Controller)")
     return cls
 
 
 def load_function(spec: str, sources: Mapping[str, str] | None = None,
-                  field: str = "success") -> Callable[..., Any]:
+                  field: str = "success", trust: bool | None = None) -> Callable[..., Any]:
     """The function that ``spec`` (``module:function`` or ``file.py:function``) names,
-    loaded like a controller class (the same import, the same file handling)."""
+    loaded like a controller class (the same trust gate, import and file handling) and
+    checked to be a function of one argument before it is called."""
     kind, target, fn_name = split_spec(spec)
     if kind == "name":
         raise ControllerSetupError(field, f"{spec!r} is not 'package.module:function' or "
                                    "'path/to/file.py:function'")
-    module = load_module(kind, target, sources, field)
+    module = load_module(kind, target, sources, field, trust, "success function")
     fn = getattr(module, fn_name, None)
     if fn is None:
         listed = _defined(module, lambda v: inspect.isfunction(v))
         raise ControllerSetupError(field, f"{target} has no {fn_name!r}; functions defined "
                                    f"there: {listed}")
+    own_object_check(spec, fn, trust, field)
     if isinstance(fn, type) or not callable(fn):
         raise ControllerSetupError(field, f"{spec} is a {type(fn).__name__}, not a function")
     try:
@@ -206,9 +137,11 @@ def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
     except (TypeError, ValueError) as exc:
         raise ControllerSetupError("params", f"{label} rejected its params "
                                    f"{dict(params)!r}: {exc}") from None
-    except Exception as exc:
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # SystemExit too: the class cannot end robotarena
         raise ControllerSetupError("params", f"{label}({_kwargs(params)}) raised "
-                                   f"{type(exc).__name__}: {exc}") from None
+                                   f"{raised(exc)}") from None
     check_interface(obj, label)
     return obj
 
@@ -239,10 +172,10 @@ def check_interface(obj: object, label: str) -> None:
 
 
 def build_spec(spec: str, params: Mapping[str, Any],
-               sources: Mapping[str, str] | None = None) -> object:
+               sources: Mapping[str, str] | None = None, trust: bool | None = None) -> object:
     """A controller instance for ``spec`` (``module:Class`` or ``file.py:Class``) and
-    ``params``."""
-    return build(load_class(spec, sources), params, spec)
+    ``params``; ``trust`` as for :func:`robotarena.scenarios.trust.granted`."""
+    return build(load_class(spec, sources, trust), params, spec)
 
 
 # ---------------------------------------------------------------- checking a scenario
@@ -263,15 +196,16 @@ def _origin(entry: Any, source: str, key: str) -> str:
     return f"defaults.control.{key}"
 
 
-def check_controllers(defaults: Any, entries: Any, placed: Any,
-                      sources: dict[str, str]) -> list[tuple[str, str]]:
+def check_controllers(defaults: Any, entries: Any, placed: Any, sources: dict[str, str],
+                      trust: bool | None = None) -> list[tuple[str, str]]:
     """``(field path, message)`` for every controller problem of a validated scenario.
 
     ``defaults``, ``entries`` and ``placed`` are the scenario's ``defaults``, ``robots``
     and resolved robots (each with the ``robots[i]`` it came from). Each distinct
     ``(controller, params)`` is built once, to check it; the text of every controller
-    file read is added to ``sources`` (path -> text). Bare names are not checked here
-    (only Python can give them, at run time).
+    file read is added to ``sources`` (path -> text); nothing is read or imported unless
+    :func:`trust_gate` allows it (``trust``). Bare names are not checked here (only
+    Python can give them, at run time).
     """
     problems: list[tuple[str, str]] = []
     built: dict[tuple[str, str], ControllerSetupError | None] = {}
@@ -303,24 +237,40 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
         if key not in built:
             built[key] = None
             try:
+                trust_gate(ctl.controller, trust)
                 if kind == "file":
                     path = ctl.controller.rpartition(":")[0]
                     sources[path] = read_source(path, sources)
-                build_spec(ctl.controller, ctl.params, sources)
+                build_spec(ctl.controller, ctl.params, sources, trust)
             except ControllerSetupError as exc:
                 built[key] = exc
                 problems.append((_origin(entry, source, exc.field), exc.message))
-    dctl = defaults.control
-    forgot_mode = "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set
-    if dctl.controller is not None and forgot_mode and not inherited_used:
-        problems.append(("defaults.control.controller", "is set but no robot has mode: custom "
-                         "(set defaults.control.mode: custom, or mode: custom on a group)"))
-    return problems
+    return problems + _unused_default(defaults.control, inherited_used)
 
 
-def check_success(entries: Any, placed: Any, sources: dict[str, str]) -> list[tuple[str, str]]:
-    """``(field path, message)`` for every ``task.success`` function that cannot be loaded;
-    each distinct one is loaded once, the text of its file added to ``sources``."""
+def _unused_default(dctl: Any, inherited_used: bool) -> list[tuple[str, str]]:
+    """A ``defaults.control.controller`` no robot uses: forgotten ``mode: custom``, or a
+    built-in mode that would ignore it (robotarena's own controllers may stay, as the
+    built-ins leave them for a ``mode:`` switch)."""
+    if dctl.controller is None or inherited_used:
+        return []
+    own = controller_kind(dctl.controller) == "module" and is_own_module(
+        dctl.controller.partition(":")[0])
+    if "mode" in dctl.model_fields_set and dctl.mode != "custom" and not own:
+        return [("defaults.control.controller", f"is used only with mode: custom; "
+                 f"defaults.control.mode is {dctl.mode!r} and no robot with mode: custom "
+                 "inherits it (drop it, or set mode: custom)")]
+    if "controller" in dctl.model_fields_set and "mode" not in dctl.model_fields_set:
+        return [("defaults.control.controller", "is set but no robot has mode: custom "
+                 "(set defaults.control.mode: custom, or mode: custom on a group)")]
+    return []
+
+
+def check_success(entries: Any, placed: Any, sources: dict[str, str],
+                  trust: bool | None = None) -> list[tuple[str, str]]:
+    """``(field path, message)`` for every ``task.success`` function that cannot be loaded
+    (or may not: ``trust``); each distinct one is loaded once, the text of its file added
+    to ``sources``."""
     problems: list[tuple[str, str]] = []
     seen: set[str] = set()
     for item in placed:
@@ -332,10 +282,11 @@ def check_success(entries: Any, placed: Any, sources: dict[str, str]) -> list[tu
         own = entry.task is not None and "success" in entry.task.model_fields_set
         where = f"{item.source}.task.success" if own else "defaults.task.success"
         try:
+            trust_gate(spec, trust, "success function", "success")
             if controller_kind(spec) == "file":
                 path = spec.rpartition(":")[0]
                 sources[path] = read_source(path, sources)
-            load_function(spec, sources)
+            load_function(spec, sources, trust=trust)
         except ControllerSetupError as exc:
             problems.append((where, exc.message))
     return problems

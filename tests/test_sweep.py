@@ -235,11 +235,11 @@ def test_force_reruns_every_finished_run_and_stale_partials_are_cleaned(
 def test_a_diverging_variant_is_recorded_and_the_others_go_on(tiny: Path,
                                                               tmp_path: Path) -> None:
     out = tmp_path / "sweep"
-    result = sweep(tiny, out, grid=["defaults.control.linear_speed.kp=10,1e9"],
-                   overrides=["defaults.control.linear_speed.saturation=1e9"])
+    result = sweep(tiny, out, grid=["defaults.control.linear_speed.kp=10,1e6"],
+                   overrides=["defaults.control.linear_speed.saturation=1e6"])
     rows = {r["defaults.control.linear_speed.kp"]: r for r in table(out)}
-    assert rows[1e9]["status"] == "diverged"
-    assert "left the arena" in rows[1e9]["message"]
+    assert rows[1e6]["status"] == "diverged"
+    assert "left the arena" in rows[1e6]["message"]
     assert rows[10.0]["status"] in ("completed", "timed_out")
     assert rows[10.0]["message"] == ""
     assert len(result.rows) == 2
@@ -284,8 +284,8 @@ def test_a_diverged_run_makes_the_sweep_exit_3_and_a_full_disk_exit_1(
 
     from robotarena.scenarios.cli.main import main
 
-    args = ["sweep", str(tiny), "--grid", "defaults.control.linear_speed.kp=10,1e9", "--set",
-            "defaults.control.linear_speed.saturation=1e9", "--workers", "1", "--out",
+    args = ["sweep", str(tiny), "--grid", "defaults.control.linear_speed.kp=10,1e6", "--set",
+            "defaults.control.linear_speed.saturation=1e6", "--workers", "1", "--out",
             str(tmp_path / "sweep"), "--no-progress"]
 
     def run() -> tuple[int, str, str]:
@@ -490,14 +490,14 @@ def _drive_plan(tmp_path: Path) -> Any:
     """A sweep over a file controller's params, planned; then its file is deleted."""
     from robotarena.scenarios.sweep.driver import plan_sweep
 
-    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab").mkdir(exist_ok=True)
     (tmp_path / "lab" / "drive.py").write_text(DRIVE, encoding="utf-8")
     data = dict(TINY, duration=1.0, defaults={"control": {
         "mode": "custom", "controller": "lab/drive.py:Drive"}})
     path = tmp_path / "drive.yaml"
     path.write_text(yaml.safe_dump(data), encoding="utf-8")
     plan = plan_sweep(SweepConfig(str(path), ["defaults.control.params.v=0.2,0.4"],
-                                  tmp_path / "out", progress=False))
+                                  tmp_path / "out", progress=False, trust=True))
     (tmp_path / "lab" / "drive.py").unlink()  # a worker elsewhere does not have it
     return plan
 
@@ -522,6 +522,28 @@ def test_a_sweep_over_controller_params_carries_the_file_to_each_task(tmp_path: 
         outcomes[task.run_id] = outcome
     slow, fast = _max_speeds(outcomes, plan)
     assert slow == pytest.approx(0.2, abs=0.02) and fast > 0.3
+
+
+def test_an_untrusted_sweep_imports_nothing_and_ships_no_file(tmp_path: Path) -> None:
+    """Without trust the sweep stops before any run, naming the file; a trusted plan's
+    tasks carry the file and the trust (a worker elsewhere does not ask again)."""
+    from robotarena.scenarios.sweep.driver import _tasks, plan_sweep
+
+    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab" / "drive.py").write_text(DRIVE, encoding="utf-8")
+    data = dict(TINY, duration=1.0, defaults={"control": {
+        "mode": "custom", "controller": "lab/drive.py:Drive"}})
+    path = tmp_path / "drive.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    config = SweepConfig(str(path), ["defaults.control.params.v=0.2,0.4"], tmp_path / "out",
+                         progress=False)
+    with pytest.raises(UserError, match=r"would run the Python file .*lab/drive.py.*--trust"):
+        plan_sweep(config)
+    plan = _drive_plan(tmp_path)
+    (tmp_path / "out" / "runs").mkdir(parents=True)
+    tasks = _tasks(config, plan, tmp_path / "out" / "runs", {})
+    assert all(task.trust and list(task.sources) == [str((tmp_path / "lab" / "drive.py").resolve())]
+               for task in tasks)
 
 
 def test_dask_worker_processes_run_a_controller_file_they_cannot_see(

@@ -16,6 +16,8 @@ from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
 from robotarena.scenarios.suspicious import warning_lines
 
+pytestmark = pytest.mark.usefixtures("trusted")  # success rules and controllers in files
+
 Writer = Callable[..., Path]
 CONSENSUS = "robotarena.control.examples:Consensus"
 GATHERED = "robotarena.control.examples:gathered"

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from robotarena.scenarios.cli.options import out_path
+from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.safeio import check_file_target, write_file
 
@@ -82,6 +82,7 @@ def register(app: typer.Typer) -> None:
             list[str] | None,
             typer.Option("--set", help="Override a field: key=value, e.g. defaults.mass=2."),
         ] = None,
+        trust: Annotated[bool, typer.Option("--trust", help=TRUST_HELP)] = False,
     ) -> None:
         """Check SCENARIO (schema and physical checks, each custom controller built and
         reset with its robots); print a one-line summary and a warning line for each legal
@@ -90,7 +91,8 @@ def register(app: typer.Typer) -> None:
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.suspicious import warning_lines
 
-        loaded = load_scenario(scenario, list(set_ or []), set_by="--set")
+        loaded = load_scenario(scenario, list(set_ or []), set_by="--set",
+                               trust=trust_flag(trust))
         from robotarena.scenarios.run.probe import reset_problems
 
         failed = reset_problems(loaded)

@@ -18,36 +18,34 @@ controller groups (one when every robot uses the built-in modes).
 
 from __future__ import annotations
 
-import traceback
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
-from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
+from robotarena.control.contract import ArenaInfo, RobotSpecs
 from robotarena.scenarios.run.completion import (
     Completion,
     TaskError,
-    bools,
     stall_rule,
     task_kind,
 )
 from robotarena.scenarios.run.lane import lane_for
-from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
+from robotarena.scenarios.run.observe import ObservationBuilder
+from robotarena.scenarios.run.outputs import (
+    ControllerError,
+    ControllerGroup,
+    checked,
+    done_of,
+    text,
+    where,
+)
 
 FloatArray = NDArray[np.float64]
 Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
 """Force (N), torque (N m) and which robots they drive (None: all of them)."""
-
-MAX_NAMED = 5
-"""Robots named in a controller's error message before the rest are counted."""
-
-
-class ControllerError(RuntimeError):
-    """A controller failed during a run: it raised, or returned something unusable."""
 
 
 class _Pid(Protocol):
@@ -76,87 +74,6 @@ def speed_loop(configs: Sequence[_Pid]) -> PIDSat:
                   antiwindup=_antiwindup([bool(c.antiwindup) for c in configs]))
 
 
-def robots_text(names: Sequence[str]) -> str:
-    """``robot 'a'`` / ``robots 'a', 'b' and 3 more``."""
-    shown = ", ".join(repr(n) for n in names[:MAX_NAMED])
-    more = len(names) - MAX_NAMED
-    tail = f" and {more} more" if more > 0 else ""
-    return f"robot{'s' if len(names) > 1 else ''} {shown}{tail}"
-
-
-@dataclass
-class ControllerGroup:
-    """One controller and the robots it drives; ``trusted`` outputs are not checked."""
-
-    label: str
-    controller: Any
-    view: GroupView
-    trusted: bool = False
-
-    def failure(self, what: str) -> ControllerError:
-        """A ControllerError naming this controller and its robots."""
-        return ControllerError(f"controller {self.label} ({robots_text(self.view.names)}) "
-                               f"{what}")
-
-
-def _where(exc: BaseException) -> str:
-    frames = traceback.extract_tb(exc.__traceback__)
-    if not frames:
-        return ""
-    last = frames[-1]
-    return f" at {last.filename}:{last.lineno}"
-
-
-def _column(group: ControllerGroup, name: str, value: object) -> FloatArray:
-    """``value`` as a finite float64 array of the group's shape (N,); ControllerError else."""
-    m = group.view.rows.shape[0]
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise group.failure(f"returned {name} = {value!r:.80}, which is not numeric") from None
-    if arr.shape != (m,):
-        raise group.failure(f"returned {name} of shape {arr.shape}; expected ({m},), one "
-                            "value per robot of the group") from None
-    if not np.isfinite(arr).all():
-        bad = np.flatnonzero(~np.isfinite(arr))
-        names = [group.view.names[i] for i in bad]
-        kind = "NaN" if np.isnan(arr[bad[0]]) else "inf"
-        raise group.failure(f"returned {name} = {kind} for {robots_text(names)}")
-    return arr
-
-
-def done_of(group: ControllerGroup, out: object) -> NDArray[np.bool_] | None:
-    """The ``done`` flags a controller returned (one bool per robot of the group), checked;
-    None when it returned none."""
-    done = getattr(out, "done", None)
-    if done is None:
-        return None
-    try:
-        return bools(done, group.view.rows.shape[0], "done")
-    except TaskError as exc:
-        raise group.failure(f"returned {str(exc).removeprefix('done returned ')} for done"
-                            ) from None
-
-
-def checked(group: ControllerGroup, out: object
-            ) -> tuple[bool, FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
-    """``(is_wrench, a, b, target_x, target_y)`` from a controller's output, checked."""
-    if isinstance(out, SpeedTargets):
-        wrench, a, b = False, _column(group, "v", out.v), _column(group, "w", out.w)
-    elif isinstance(out, Wrench):
-        wrench = True
-        a, b = _column(group, "force", out.force), _column(group, "torque", out.torque)
-    else:
-        raise group.failure(f"returned {type(out).__name__}; compute(obs) must return "
-                            "SpeedTargets(v, w) or Wrench(force, torque)")
-    if (out.target_x is None) != (out.target_y is None):
-        raise group.failure("returned only one of target_x and target_y; give both or neither")
-    if out.target_x is None:
-        return wrench, a, b, None, None
-    return (wrench, a, b, _column(group, "target_x", out.target_x),
-            _column(group, "target_y", out.target_y))
-
-
 class ControlBank:
     """Controllers, path followers and speed loops of N robots (see the module docstring).
 
@@ -169,11 +86,12 @@ class ControlBank:
         arena: what controllers know of the arena.
         seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
         sources: the text of the files that success functions name (path -> text).
+        trust: whether those functions may be imported (see robotarena.scenarios.trust).
     """
 
     def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
                  groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int,
-                 sources: Mapping[str, str] | None = None) -> None:
+                 sources: Mapping[str, str] | None = None, trust: bool | None = None) -> None:
         self.n = n = len(robots)
         ctl = [r.control for r in robots]
         motion = [c.motion for c in ctl]
@@ -213,7 +131,7 @@ class ControlBank:
         self.arena = arena
         self.seed = seed
         self._reset_done = False
-        self.completion = (Completion(robots, specs, self.path, sources)
+        self.completion = (Completion(robots, specs, self.path, sources, trust)
                            if Completion.needed(robots) else None)
         """Goals, success functions and controllers' ``done`` (None: paths only)."""
         self.any_finished = False
@@ -244,19 +162,21 @@ class ControlBank:
             view = group.view
             try:
                 group.controller.reset(list(view.names), view.spec, dt, rng, self.arena)
-            except Exception as exc:
-                raise group.failure(f"raised {type(exc).__name__} in reset(){_where(exc)}: "
-                                    f"{exc}") from exc
+            except KeyboardInterrupt:
+                raise
+            except BaseException as exc:  # SystemExit too: a controller cannot end the run
+                raise group.failure(f"raised {type(exc).__name__} in reset(){where(exc)}"
+                                    f"{text(exc)}") from exc
 
     def _compute(self, group: ControllerGroup) -> object:
         obs = self.observations.observation(group.view)
         try:
             return group.controller.compute(obs)
-        except ControllerError:
+        except (ControllerError, KeyboardInterrupt):
             raise
-        except Exception as exc:
-            raise group.failure(f"raised {type(exc).__name__} in compute(){_where(exc)}: "
-                                f"{exc}") from exc
+        except BaseException as exc:  # SystemExit, GeneratorExit: failed, never a success
+            raise group.failure(f"raised {type(exc).__name__} in compute(){where(exc)}"
+                                f"{text(exc)}") from exc
 
     def control(self, dt: float, t: float) -> tuple[FloatArray, FloatArray]:
         """Force (N) and torque (N m) for every robot from the world's state at time ``t``

@@ -107,7 +107,9 @@ class _Success:
         obs = builder.observation(self.view)
         try:
             out = self.fn(obs)
-        except Exception as exc:
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # SystemExit too: a success rule cannot end the run
             raise TaskError(f"{self.label} raised {type(exc).__name__}{_where(exc)}: "
                               f"{exc}") from exc
         return bools(out, self.view.rows.shape[0], self.label)
@@ -117,7 +119,7 @@ class Completion:
     """Goals within tolerance, success functions and controllers' ``done`` of N robots."""
 
     def __init__(self, robots: Sequence[Any], specs: RobotSpecs, path: Path2D,
-                 sources: Mapping[str, str] | None = None) -> None:
+                 sources: Mapping[str, str] | None = None, trust: bool | None = None) -> None:
         self.n = n = len(robots)
         self.path = path
         tasks = [r.task for r in robots]
@@ -137,7 +139,7 @@ class Completion:
         self.success: list[_Success] = []
         for spec, rows in shared.items():
             try:
-                fn = load_function(spec, sources)
+                fn = load_function(spec, sources, trust=trust)
             except ControllerSetupError as exc:
                 raise ValueError(f"robot {names[rows[0]]!r}: task.success: {exc.message}"
                                  ) from None

@@ -32,8 +32,8 @@ def reset_problems(scenario: Any) -> list[str]:
             keys.setdefault((ctl.controller, canonical_params(ctl.params)), []).append(i)
     if not any(controller_kind(spec) != "name" for spec, _ in keys):
         return []
-    from robotarena.scenarios.run.bank import ControllerGroup
     from robotarena.scenarios.run.observe import all_specs, arena_info, group_view
+    from robotarena.scenarios.run.outputs import ControllerGroup
     from robotarena.world import obstacle_from_dict
 
     specs = all_specs([r.spec() for r in robots])
@@ -55,7 +55,8 @@ def reset_problems(scenario: Any) -> list[str]:
         rows = keys[key]
         view = group_view(rows, len(robots), names, specs, [None] * len(robots))
         try:
-            controller = build_spec(spec, robots[rows[0]].control.params, sources)
+            controller = build_spec(spec, robots[rows[0]].control.params, sources,
+                                    getattr(scenario, "trust", None))
         except ControllerSetupError as exc:
             problems.append(f"controller {spec!r}: {exc.message}")
             continue
@@ -64,7 +65,9 @@ def reset_problems(scenario: Any) -> list[str]:
         try:
             controller.reset(list(view.names), view.spec,  # type: ignore[attr-defined]
                              scenario.control_period, rng, arena)
-        except Exception as exc:  # noqa: BLE001 - any error of the user's code is reported
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # noqa: BLE001 - SystemExit too: validate reports it
             problems.append(str(group.failure(f"raised {type(exc).__name__} in reset(): "
                                               f"{exc}")))
     return problems

@@ -24,7 +24,6 @@ import numpy as np
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.gcpause import gc_frozen, gc_paused
-from robotarena.scenarios.run.bank import ControllerError
 from robotarena.scenarios.run.digests import file_digests, text_sha256
 from robotarena.scenarios.run.jsontext import dumps_indented
 from robotarena.scenarios.run.outdir import (
@@ -34,8 +33,9 @@ from robotarena.scenarios.run.outdir import (
     stale_partials,
     update_marker,
 )
+from robotarena.scenarios.run.outputs import ControllerError
 from robotarena.scenarios.run.progress import draw_progress
-from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
+from robotarena.scenarios.run.signals import StopFlag, StopRun, stop_on_signals
 from robotarena.scenarios.run.simulation import MODELS, Simulation
 from robotarena.scenarios.run.versions import versions
 from robotarena.scenarios.safeio import output_path, write_file
@@ -140,6 +140,9 @@ def _failure(exc: Exception, t: float, rec: _Recorders) -> str:
         if failed is not None and exc is failed:
             return _write_problem(failed, name,
                                   f"at t = {t:.3f} s, and the run stopped there")
+    if isinstance(exc, MemoryError):
+        return (f"ran out of memory at t = {t:.3f} s ({type(exc).__name__}: {exc}); the "
+                "data recorded until then is kept")
     return f"{type(exc).__name__}: {exc}"
 
 
@@ -154,6 +157,13 @@ def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
         except OSError as exc:
             problem = problem or _write_problem(exc, name,
                                                 f"while closing the run at t = {t:.3f} s")
+        except MemoryError:  # merging the parts: they stay, readable as one table
+            problem = problem or (f"closing {name} ran out of memory at t = {t:.3f} s; "
+                                  "the data written before is kept")
+        except Exception as exc:  # pyarrow short of threads or memory (ulimit -v): the same
+            problem = problem or (f"closing {name} failed at t = {t:.3f} s "
+                                  f"({type(exc).__name__}: {exc}); the data written before "
+                                  "is kept")
     note = ""
     if traj.segmented:
         note = (f"trajectory.parquet is a directory of {traj.parts} Parquet parts "
@@ -263,17 +273,19 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None,
                  controllers: Mapping[str, object] | None = None,
-                 marker: Mapping[str, object] | None = None) -> RunResult:
+                 marker: Mapping[str, object] | None = None,
+                 trust: bool | None = None) -> RunResult:
     """Run a loaded scenario and write its run directory at ``out``.
 
     ``model`` is ``engine`` (pymunk, collisions) or ``analytic`` (the slides' Cart2D);
     ``force`` replaces an existing run or compare directory (never anything robotarena did
     not write: :mod:`~robotarena.scenarios.run.outdir`); ``progress`` draws a bar on stderr;
     ``on_step(sim)`` is called after every physics step; ``controllers`` gives the
-    controllers that robots name in ``control.controller`` (see :class:`Simulation`);
-    ``marker`` adds keys to the directory's marker (a sweep's ``depends``). ``out`` is
-    made absolute first (``~`` expanded), so a controller that changes the working
-    directory does not move it; the result's ``run_dir`` is that absolute path.
+    controllers that robots name in ``control.controller`` (see :class:`Simulation`) and
+    ``trust`` whether the code the scenario names may be imported (default: the
+    scenario's); ``marker`` adds keys to the directory's marker (a sweep's ``depends``).
+    ``out`` is made absolute first (``~`` expanded), so a controller that changes the
+    working directory does not move it; the result's ``run_dir`` is that absolute path.
     Returns the run's status and summary (times in s); ``interrupted``, ``diverged`` and
     ``failed`` runs (a controller that raised or returned something unusable, say) still
     produce a complete directory with the data recorded so far.
@@ -282,9 +294,12 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     if model not in MODELS:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
     try:
-        sim = Simulation(scenario, model, controllers=controllers)
+        sim = Simulation(scenario, model, controllers=controllers, trust=trust)
     except ValueError as exc:
         raise UserError(str(exc)) from None
+    except MemoryError as exc:
+        raise UserError(f"not enough memory to set up {scenario.name} ({exc or 'MemoryError'})"
+                        "; fewer robots, rays or obstacles would fit") from None
     tmp = prepare_out_dir(out, force, "run", source_files(scenario))
     try:
         with gc_paused():
@@ -310,6 +325,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     # out of the collector's walks while the loop runs
     with stop_on_signals(flag), gc_frozen():
         try:
+            flag.abortable = True  # a second signal ends even a compute() that never returns
             _record(rec, sim)
             recorded_step = 0
             while sim.steps < total_steps:
@@ -336,12 +352,16 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
                     bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
             if recorded_step != sim.steps:
                 _record(rec, sim)  # the final state, whatever ended the run
-        except KeyboardInterrupt:
-            stopped, message = "interrupted", "stopped by SIGINT"
+        except KeyboardInterrupt as exc:
+            flag.abortable = False
+            stopped, message = "interrupted", f"stopped by {flag.reason or 'SIGINT'}"
+            if isinstance(exc, StopRun):
+                message += f" ({exc} ended the step that had not finished)"
         except ControllerError as exc:  # the message names the controller and its robots
             stopped, message = "failed", str(exc)
         except Exception as exc:  # keep what was recorded and say what happened
             stopped, message = "failed", _failure(exc, sim.t, rec)
+        flag.abortable = False
         statuses = sim.status.copy()
         closing, note = _close_recorders(rec, sim.t)
         if closing and stopped != "failed":

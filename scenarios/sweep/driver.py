@@ -68,6 +68,7 @@ from robotarena.scenarios.sweep.worker import (
     check_finished,
     finished_outcome,
 )
+from robotarena.scenarios.trust import TrustSettingError, granted
 
 MANIFEST = "sweep.json"
 
@@ -78,7 +79,8 @@ class SweepConfig:
 
     ``out`` None means ``sweeps/<scenario name>``; ``overrides`` apply to every run
     before the grid (``--set``, ``--duration``); ``workers`` None means one per
-    available core; ``force`` reruns runs that are already finished.
+    available core; ``force`` reruns runs that are already finished; ``trust`` lets the
+    runs import the code the scenario names (None: ``ROBOTARENA_TRUST`` decides).
     """
 
     scenario: str
@@ -94,6 +96,7 @@ class SweepConfig:
     report: bool = False
     force: bool = False
     progress: bool = True
+    trust: bool | None = None
 
 
 @dataclass
@@ -121,7 +124,8 @@ class SweepResult:
 class SweepPlan:
     """The validated runs of a sweep and the scenario data they start from; ``base_dir``
     (absolute) is what relative controller files are relative to and ``sources`` the text
-    of those files, which every task carries to its worker."""
+    of those files, which every task carries to its worker (only when ``trusted``: then
+    the workers import them without asking again)."""
 
     raw: dict[str, Any]
     label: str
@@ -132,6 +136,7 @@ class SweepPlan:
     sources: dict[str, str] = field(default_factory=dict)
     depends: dict[str, str] = field(default_factory=dict)
     """SHA-256 of the scenario file and each controller or function file (path -> hex)."""
+    trusted: bool = False
 
 
 def dependency_hashes(label: str, sources: dict[str, str]) -> dict[str, str]:
@@ -158,10 +163,17 @@ def plan_sweep(config: SweepConfig) -> SweepPlan:
     axes = parse_grids(config.grid)
     raw, label = read_raw(config.scenario)
     sources: dict[str, str] = {}
-    specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources)
+    specs = plan_runs(raw, label, axes, config.repeat, config.overrides, sources,
+                      trust=config.trust)
     name = str(raw.get("name", Path(label).stem))
-    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)), sources,
-                     dependency_hashes(label, sources))
+    try:
+        trusted = granted(config.trust)
+    except TrustSettingError as exc:
+        raise UserError(str(exc)) from None
+    # the hashes cover every file the runs depend on, trusted or not; only trusted
+    # sweeps ship the files' text to the workers
+    return SweepPlan(raw, label, name, axes, specs, str(base_dir_of(label)),
+                     sources if trusted else {}, dependency_hashes(label, sources), trusted)
 
 
 def check_out_dir(out: Path) -> None:
@@ -275,7 +287,7 @@ def _tasks(config: SweepConfig, plan: SweepPlan, runs_dir: Path,
                              config.model, config.video and (done is None or needs_video),
                              render_only=done is not None, base_dir=plan.base_dir,
                              sources=plan.sources, report=config.report,
-                             depends=plan.depends))
+                             depends=plan.depends, trust=plan.trusted))
     return tasks
 
 

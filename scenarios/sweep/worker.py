@@ -36,7 +36,8 @@ class RunTask:
     ``raw`` is the scenario file's data and ``overrides`` this run's ``key=value`` list,
     so workers on other machines need not see the scenario file; ``sources`` holds the
     text of its controller files (absolute path -> text, paths relative to ``base_dir``),
-    so they need not see those either; ``run_dir`` is an absolute path that every worker
+    so they need not see those either (only a trusted sweep carries them, and ``trust``
+    lets the worker import them); ``run_dir`` is an absolute path that every worker
     must reach (a shared file system).
     """
 
@@ -54,6 +55,7 @@ class RunTask:
     depends: dict[str, str] = field(default_factory=dict)
     """The SHA-256 of every file the run depends on (path -> hex), kept in its marker so a
     resumed sweep reruns it when one changed."""
+    trust: bool = False
 
 
 @dataclass
@@ -154,7 +156,7 @@ def execute_run(task: RunTask) -> RunOutcome:
             raw = apply_overrides(task.raw, task.overrides, label=task.label)
             base_dir = Path(task.base_dir) if task.base_dir else None
             scenario = scenario_from_dict(raw, task.label, task.overrides, base_dir=base_dir,
-                                          sources=task.sources)
+                                          sources=task.sources, trust=task.trust)
             result = run_scenario(scenario, run_dir, model=task.model, force=True,
                                   marker={"depends": task.depends})
             summary, status, message = result.summary, result.status, result.message
