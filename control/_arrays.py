@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -17,6 +18,11 @@ FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 #: A float or a numpy array of shape (N,).
 FloatOrArray = float | FloatArray
+Numeric: TypeAlias = Any
+"""A Python float (or bool) or a numpy array of shape (N,): the control and motion laws run
+unchanged on either (the float path is several times faster for a few robots). Typed as Any
+on purpose, once: numpy's stubs cannot say "the kind that came in goes out" for code made of
+operators only (a constrained TypeVar fails on numpy's scalar and bool promotions)."""
 #: What the public API accepts for a per-robot quantity.
 ArrayLikeFloat = float | int | Sequence[float] | FloatArray
 

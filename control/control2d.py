@@ -18,6 +18,7 @@ from robotarena.control._arrays import (
     BoolArray,
     FloatArray,
     FloatOrArray,
+    Numeric,
     check_dt,
     common_size,
     const,
@@ -58,7 +59,7 @@ def _signed_polar(dx: FloatArray, dy: FloatArray, theta: ArrayLikeFloat
     return (bearing, *polar_law(bearing, dx, dy, theta))
 
 
-def polar_law(bearing: Any, dx: Any, dy: Any, theta: Any, sqrt: Op = np.sqrt,
+def polar_law(bearing: Numeric, dx: Numeric, dy: Numeric, theta: Numeric, sqrt: Op = np.sqrt,
               rint: Op = np.rint, floor: Op = np.floor,
               constants: tuple[Any, ...] = _ARRAY_CONSTANTS) -> tuple[Any, Any, Any]:
     """``(distance, heading_error, sign)`` of :func:`_signed_polar` from the bearing
@@ -144,7 +145,8 @@ class Polar2DController:
         return self.linear.evaluate_floats(dt, distance), self.angular.evaluate_floats(dt, error)
 
 
-def line_target(distance: Any, p: Any, inv: Any, end: Any, delta: Any) -> Any:
+def line_target(distance: Numeric, p: Numeric, inv: Numeric, end: Numeric,
+                delta: Numeric) -> Numeric:
     """The target on the segment ending at ``end`` with vector ``delta`` after ``p`` of
     ``distance`` (m; ``inv`` = 1/distance): arrays ((2, N) rows), or one robot's floats
     (pairs) alike, rounding alike."""

@@ -10,12 +10,15 @@ among the k nearest (a Verlet list). World frame, m and m/s.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from robotarena.control.contract import Neighbours
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -57,7 +60,7 @@ def position_tree(x: ArrayLike, y: ArrayLike) -> Any:
     return cKDTree(points, balanced_tree=False, compact_nodes=False)
 
 
-def nearest_neighbours(tree: Any, rows: IntArray, theta: FloatArray, vx: FloatArray,
+def nearest_neighbours(tree: cKDTree, rows: IntArray, theta: FloatArray, vx: FloatArray,
                        vy: FloatArray, k: IntArray, max_range: FloatArray) -> Neighbours:
     """The ``k[i]`` nearest other robots within ``max_range[i]`` (m) of robot ``rows[i]``.
 

@@ -16,6 +16,7 @@ from robotarena.control._arrays import (
     BoolArray,
     FloatArray,
     FloatOrArray,
+    Numeric,
     as_floats,
     check_dt,
     const,
@@ -30,8 +31,9 @@ Point = Sequence[float]
 Op = Callable[[Any], Any]
 
 
-def progress_law(ex: Any, ey: Any, best: Any, timer: Any, dt: Any, threshold: Any,
-                 progress_distance: Any, sqrt: Op = np.sqrt) -> tuple[Any, Any, Any, Any]:
+def progress_law(ex: Numeric, ey: Numeric, best: Numeric, timer: Numeric, dt: Numeric,
+                 threshold: Numeric, progress_distance: Numeric,
+                 sqrt: Op = np.sqrt) -> tuple[Numeric, Numeric, Numeric, Numeric]:
     """Arrival and progress of robots ``(ex, ey)`` (m) from their waypoints, on arrays or
     on one robot's floats alike: ``(distance, reached, progress, timer + dt)``; where
     ``progress`` the caller sets ``best`` (the closest distance so far, m) to the

@@ -13,6 +13,7 @@ from robotarena.control._arrays import (
     BoolArray,
     FloatArray,
     FloatOrArray,
+    Numeric,
     as_floats,
     check_dt,
     common_size,
@@ -25,9 +26,9 @@ from robotarena.control._arrays import (
 )
 
 
-def pid_law(e: Any, prev: Any, integral: Any, unsat: Any, kp: Any, ki_dt: Any, kd: Any,
-            dt: Any, integrating: bool, derivative: bool, u_plus_integral: bool
-            ) -> tuple[Any, Any]:
+def pid_law(e: Numeric, prev: Numeric, integral: Numeric, unsat: Numeric, kp: Numeric,
+            ki_dt: Numeric, kd: Numeric, dt: Numeric, integrating: bool, derivative: bool,
+            u_plus_integral: bool) -> tuple[Numeric, Numeric]:
     """The PID's unclamped output and new integral, on floats or on arrays alike.
 
     ``e`` the error, ``prev`` the previous one, ``unsat`` the previous output's
@@ -120,13 +121,13 @@ class PIDSat:
         self._n = n
         # up to SCALAR_MAX robots the state is kept as lists of floats (see _floats)
         self._on_floats = n <= SCALAR_MAX
-        zeros: Any = [0.0] * n if self._on_floats else np.zeros(n)
-        self._integral: Any = zeros
-        self._prev_error: Any = zeros.copy()
+        zeros: Numeric = [0.0] * n if self._on_floats else np.zeros(n)
+        self._integral: Numeric = zeros
+        self._prev_error: Numeric = zeros.copy()
         # the flags of the last output, or None: derive them from the unclamped output
         # ``_raw`` when needed (the anti-windup loop needs them every step, others rarely)
-        self._unsat: Any = [True] * n if self._on_floats else np.ones(n, dtype=bool)
-        self._raw: Any = zeros.copy()
+        self._unsat: Numeric = [True] * n if self._on_floats else np.ones(n, dtype=bool)
+        self._raw: Numeric = zeros.copy()
 
     def reset(self) -> None:
         """Zero the integral and the previous error; clear the saturation flags."""
@@ -184,15 +185,15 @@ class PIDSat:
             self._scalar_out = self._scalar_params
         if self._on_floats:
             errors = e.tolist() if e.ndim else [float(e)] * self._n
-            out = self._floats(errors, e.ndim == 0)
-            return out[0] if self._scalar_out else np.array(out)
+            floats = self._floats(errors, e.ndim == 0)
+            return floats[0] if self._scalar_out else np.array(floats)
         aw = self._integrating and self.antiwindup
         u, self._integral = pid_law(
             e, self._prev_error, self._integral, self._unsaturated if aw else None,
             self._kp, self._ki_dt, self._kd, self._dt, self._integrating, self._derivative,
             u_plus_integral=e.ndim == 0 or e.shape[0] != self._n)
         self._prev_error[...] = e
-        out = np.maximum(np.minimum(u, self._saturation), self._neg_saturation)
+        out: Numeric = np.maximum(np.minimum(u, self._saturation), self._neg_saturation)
         if aw:
             # unclamped == clamped exactly where |u| <= saturation (NaN counts as saturated)
             self._unsat = out == u

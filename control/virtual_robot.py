@@ -15,6 +15,7 @@ from robotarena.control._arrays import (
     BoolArray,
     FloatArray,
     FloatOrArray,
+    Numeric,
     as_floats,
     check_dt,
     common_size,
@@ -29,9 +30,9 @@ Op = Callable[[Any], Any]
 Op2 = Callable[[Any, Any], Any]
 
 
-def profile_law(p: Any, v: Any, distance: Any, accel_dt: Any, v_max: Any, two_decel: Any,
-                dt: Any, sqrt: Op = np.sqrt, minimum: Op2 = np.minimum
-                ) -> tuple[Any, Any, Any, Any, Any]:
+def profile_law(p: Numeric, v: Numeric, distance: Numeric, accel_dt: Numeric, v_max: Numeric,
+                two_decel: Numeric, dt: Numeric, sqrt: Op = np.sqrt,
+                minimum: Op2 = np.minimum) -> tuple[Any, Any, Any, Any, Any]:
     """One trapezoidal step of :class:`VirtualRobot` on arrays (numpy's functions) or on
     one robot's floats (:func:`math.sqrt`, :func:`fmin`: bitwise the same):
     ``(p, v, v_capped, v_brake, v_new)`` after it (m, m/s; the last three feed ``phase``)."""

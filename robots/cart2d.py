@@ -21,6 +21,8 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robotarena.control._arrays import Numeric
+
 FloatArray = NDArray[np.float64]
 Trig = Callable[[Any], Any]
 
@@ -42,7 +44,8 @@ class CartState(NamedTuple):
     w: FloatArray
 
 
-def linear_speed_update(v: Any, force: Any, dt: float, mass: Any, b: Any) -> Any:
+def linear_speed_update(v: Numeric, force: Numeric, dt: float, mass: Numeric,
+                        b: Numeric) -> Numeric:
     """``v (1 - b dt / M) + dt F / M``: the slides' speed update, m/s.
 
     The engine cylinder (:func:`robotarena.robots.engine.drive`) repeats this arithmetic
@@ -52,9 +55,9 @@ def linear_speed_update(v: Any, force: Any, dt: float, mass: Any, b: Any) -> Any
     return v * (1 - b * dt / mass) + dt * force / mass
 
 
-def cart2d_update(x: Any, y: Any, theta: Any, v: Any, w: Any, force: Any, torque: Any,
-                  dt: float, mass: Any, b: Any, beta: Any, Iz: Any, cos: Trig = np.cos,
-                  sin: Trig = np.sin) -> tuple[Any, Any, Any, Any, Any]:
+def cart2d_update(x: Numeric, y: Numeric, theta: Numeric, v: Numeric, w: Numeric, force: Numeric,
+                  torque: Numeric, dt: float, mass: Numeric, b: Numeric, beta: Numeric, Iz: Numeric,
+                  cos: Trig = np.cos, sin: Trig = np.sin) -> tuple[Any, Any, Any, Any, Any]:
     """The model's step ``dt`` (s) on floats (one robot, with ``math.cos``/``math.sin``) or
     on arrays (N robots, with numpy's): ``(x, y, theta, v, w)`` after it, units as above."""
     return (x + v * dt * cos(theta), y + v * dt * sin(theta), theta + dt * w,

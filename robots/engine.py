@@ -34,13 +34,13 @@ import math
 import struct
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
 from numpy.typing import ArrayLike, NDArray
 
+from robotarena.control._arrays import Numeric
 from robotarena.robots.bodies import ROBOT_COLLISION_TYPE, build_cylinders
 from robotarena.robots.cart2d import SCALAR_MAX, Trig
 from robotarena.robots.spec import RobotSpec
@@ -67,28 +67,29 @@ class SpeedFactors:
     """The per-robot factors of one step ``dt`` (s) of the slides' speed updates: numpy arrays
     (N,) for all robots, or the floats of one robot."""
 
-    lin_keep: Any
+    lin_keep: Numeric
     """``1 - b dt / M``: what is left of the heading speed after the friction of one step."""
-    ang_keep: Any
+    ang_keep: Numeric
     """``1 - beta dt / Iz``: likewise for the turn rate."""
-    mass: Any
+    mass: Numeric
     """M, kg."""
-    moment: Any
+    moment: Numeric
     """Iz, kg m^2."""
-    mass_dt: Any
+    mass_dt: Numeric
     """M / dt, kg/s: the force that changes the speed by 1 m/s in one step."""
-    moment_dt: Any
+    moment_dt: Numeric
     """Iz / dt, kg m^2/s: the torque that changes the turn rate by 1 rad/s in one step."""
 
 
-def heading_speed(vx: Any, vy: Any, cos_theta: Any, sin_theta: Any) -> Any:
+def heading_speed(vx: Numeric, vy: Numeric, cos_theta: Numeric, sin_theta: Numeric) -> Numeric:
     """Speed along the heading (``cos_theta``, ``sin_theta``), m/s, of the world-frame
     velocity (``vx``, ``vy``) in m/s: floats or arrays alike."""
     return vx * cos_theta + vy * sin_theta
 
 
-def drive(theta: Any, vx: Any, vy: Any, w: Any, v: Any, force: Any, torque: Any, dt: float,
-          k: SpeedFactors, cos: Trig, sin: Trig) -> tuple[Any, Any, Any, Any, Any, Any]:
+def drive(theta: Numeric, vx: Numeric, vy: Numeric, w: Numeric, v: Numeric, force: Numeric,
+          torque: Numeric, dt: float, k: SpeedFactors, cos: Trig, sin: Trig
+          ) -> tuple[Numeric, Numeric, Numeric, Numeric, Numeric, Numeric]:
     """The engine inputs of one step from the state after the previous one.
 
     Takes heading ``theta`` (rad), velocity ``vx``, ``vy`` (m/s, world frame), turn rate

@@ -11,7 +11,7 @@ import math
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +24,11 @@ from robotarena.scenarios.geometry import (
 from robotarena.scenarios.limits import MAX_ROBOTS, MAX_SCAN_RAYS, steps_problem
 from robotarena.scenarios.resolve import Placed
 from robotarena.scenarios.robot_errors import robots_text, stability_groups
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.components import RenderConfig, RobotDefaults
+    from robotarena.scenarios.control_config import LidarConfig, SensorsConfig
+
 
 MAX_REPORTED = 25
 """At most this many problems of one kind are listed; the rest are counted."""
@@ -77,7 +82,7 @@ def _where(placed: Placed, field: str, entries: Sequence[RobotEntry | GroupEntry
     return f"{placed.source}.{field}" if field else placed.source
 
 
-def robot_count_problem(entries: Any) -> Problem | None:
+def robot_count_problem(entries: object) -> Problem | None:
     """A Problem when the raw ``robots`` list holds more than MAX_ROBOTS robots, else None.
 
     Works on the unvalidated data (a group counts as its ``count``), so a group of 10^7
@@ -290,16 +295,16 @@ def _check_waypoints(
     )
 
 
-def check_sensors(placed: list[Placed], defaults: Any,
+def check_sensors(placed: list[Placed], defaults: RobotDefaults,
                   entries: Sequence[RobotEntry | GroupEntry], control_period: float,
-                  record_sensors: bool, render: Any) -> list[Problem]:
+                  record_sensors: bool, render: RenderConfig) -> list[Problem]:
     """Sensor rates not above the control rate (a sensor is read at control ticks);
     min_range below range once merged; at most MAX_SCAN_RAYS lidar rays over all robots;
     the lidars of one custom controller's robots of one model (its scan is one (N, R)
     array); frames that draw sensors drawing recorded ones."""
     problems: list[Problem] = []
     control_rate = 1.0 / control_period
-    sections = [("defaults", defaults.sensors)]
+    sections: list[tuple[str, SensorsConfig | None]] = [("defaults", defaults.sensors)]
     sections += [(f"robots[{i}]", e.sensors) for i, e in enumerate(entries)]
     for where, sensors in sections:
         for kind in ("lidar", "odometry"):
@@ -356,7 +361,7 @@ def check_sensors(placed: list[Placed], defaults: Any,
     return problems
 
 
-def _lidar_model(config: Any) -> tuple[int, float] | None:
+def _lidar_model(config: LidarConfig | None) -> tuple[int, float] | None:
     return None if config is None else (int(config.rays), float(config.fov))
 
 

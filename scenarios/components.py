@@ -136,6 +136,7 @@ PHYSICAL_FIELDS = (
     "max_torque",
 )
 
+# Any: the defaults read as attributes, each of its own type
 _STYLE: Any = SimpleNamespace(**{f.name: f.default for f in fields(RenderStyle)})
 """The renderer's defaults, the one source of the ``render`` section's defaults (read from
 the dataclass fields, so importing the schema does not import pygame)."""
@@ -211,7 +212,7 @@ class RobotOverrides(StrictModel):
         mode="before",
     )
     @classmethod
-    def _no_null(cls, value: Any) -> Any:
+    def _no_null(cls, value: object) -> object:
         if value is None:
             raise ValueError("null is not allowed here; leave the key out to inherit from defaults")
         return value
@@ -328,7 +329,7 @@ class GroupEntry(RobotOverrides):
         return self
 
 
-def entry_kind(value: Any) -> str:
+def entry_kind(value: object) -> str:
     """Discriminator of a ``robots`` list entry: ``group`` when it has the key ``group``."""
     if isinstance(value, GroupEntry) or (isinstance(value, dict) and "group" in value):
         return "group"

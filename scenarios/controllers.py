@@ -20,11 +20,17 @@ import importlib
 import inspect
 import sys
 import types
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.components import controller_kind
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.components import GroupEntry, RobotDefaults, RobotEntry
+    from robotarena.scenarios.resolve import Placed
+    from robotarena.scenarios.schema import Scenario
+
 
 USER_MODULE_PREFIX = "robotarena_user_controller"
 """Modules loaded from controller files are registered in ``sys.modules`` under
@@ -146,7 +152,7 @@ def _signature(cls: Callable[..., Any]) -> str:
     return f"{cls.__name__}{sig}"
 
 
-def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
+def build(cls: Callable[..., object], params: Mapping[str, Any], label: str) -> object:
     """``cls(**params)``, checked to be a controller; ControllerSetupError otherwise."""
     try:
         inspect.signature(cls).bind(**params)
@@ -209,7 +215,7 @@ def canonical_params(params: Mapping[str, Any]) -> str:
     return json.dumps(params, sort_keys=True, separators=(",", ":"), default=repr)
 
 
-def _origin(entry: Any, source: str, key: str) -> str:
+def _origin(entry: RobotEntry | GroupEntry, source: str, key: str) -> str:
     """Where ``control.<key>`` of a robot was written: its entry or ``defaults``."""
     control = getattr(entry, "control", None)
     if control is not None and key in control.model_fields_set:
@@ -217,7 +223,8 @@ def _origin(entry: Any, source: str, key: str) -> str:
     return f"defaults.control.{key}"
 
 
-def check_controllers(defaults: Any, entries: Any, placed: Any,
+def check_controllers(defaults: RobotDefaults, entries: Sequence[RobotEntry | GroupEntry],
+                      placed: Sequence[Placed],
                       sources: dict[str, str]) -> list[tuple[str, str]]:
     """``(field path, message)`` for every controller problem of a validated scenario.
 
@@ -272,14 +279,14 @@ def check_controllers(defaults: Any, entries: Any, placed: Any,
     return problems
 
 
-def python_names(scenario: Any) -> list[str]:
+def python_names(scenario: Scenario) -> list[str]:
     """The controllers that ``scenario``'s robots name by a bare name (only Python's
     ``controllers=`` can give them), in order of first use."""
     names: list[str] = []
     for robot in scenario.robots_resolved():
         spec = robot.control.controller
         named = robot.control.mode == "custom" and spec and controller_kind(spec) == "name"
-        if named and spec not in names:
+        if named and spec is not None and spec not in names:
             names.append(spec)
     return names
 
@@ -289,7 +296,7 @@ def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, 
     absolute against ``base_dir`` (the scenario file's folder); ``raw`` itself is not
     changed (the parts that change are copied)."""
 
-    def fixed(section: Any) -> Any:
+    def fixed(section: object) -> object:
         if not isinstance(section, dict):
             return section
         control = section.get("control")

@@ -49,7 +49,7 @@ def format_path(parts: Sequence[PathPart]) -> str:
 # ---------------------------------------------------------------- walking the model types
 
 
-def strip_type(tp: Any) -> Any:
+def strip_type(tp: object) -> Any:
     """Remove Annotated wrappers and a None member from Optional."""
     while typing.get_origin(tp) is typing.Annotated:
         tp = typing.get_args(tp)[0]
@@ -60,15 +60,15 @@ def strip_type(tp: Any) -> Any:
     return tp
 
 
-def is_union(tp: Any) -> bool:
+def is_union(tp: object) -> bool:
     return typing.get_origin(tp) in (typing.Union, types.UnionType)
 
 
-def _is_model(tp: Any) -> bool:
+def _is_model(tp: object) -> bool:
     return isinstance(tp, type) and issubclass(tp, BaseModel)
 
 
-def union_members(tp: Any) -> list[tuple[str | None, Any]]:
+def union_members(tp: object) -> list[tuple[str | None, Any]]:
     """(tag, type) of each member of a (discriminated) union, tags from Tag or ``type``."""
     out: list[tuple[str | None, Any]] = []
     for member in typing.get_args(_strip_annotated(tp)):
@@ -85,13 +85,13 @@ def union_members(tp: Any) -> list[tuple[str | None, Any]]:
     return out
 
 
-def _strip_annotated(tp: Any) -> Any:
+def _strip_annotated(tp: object) -> Any:
     while typing.get_origin(tp) is typing.Annotated:
         tp = typing.get_args(tp)[0]
     return tp
 
 
-def field_names(tp: Any) -> list[str]:
+def field_names(tp: object) -> list[str]:
     """Keys allowed for a model type (all members' keys for a union of models)."""
     tp = strip_type(tp)
     if _is_model(tp):
@@ -104,7 +104,7 @@ def field_names(tp: Any) -> list[str]:
     return []
 
 
-def descend(tp: Any, part: PathPart) -> tuple[Any, bool] | None:
+def descend(tp: object, part: PathPart) -> tuple[Any, bool] | None:
     """Type reached from ``tp`` by one path part, and whether the part was a union tag.
 
     None when the part does not exist there (unknown key, index into a non-list).
@@ -132,10 +132,10 @@ def descend(tp: Any, part: PathPart) -> tuple[Any, bool] | None:
     return None
 
 
-def walk(root: Any, loc: Sequence[PathPart]) -> tuple[list[PathPart], Any]:
+def walk(root: object, loc: Sequence[PathPart]) -> tuple[list[PathPart], Any]:
     """Display path of a pydantic ``loc`` (union tags removed) and the type at its end."""
     shown: list[PathPart] = []
-    tp: Any = root
+    tp: object = root
     for part in loc:
         step = descend(tp, part) if tp is not None else None
         if step is None:
@@ -151,7 +151,7 @@ def walk(root: Any, loc: Sequence[PathPart]) -> tuple[list[PathPart], Any]:
 # ---------------------------------------------------------------- one error -> one line
 
 
-def short(value: Any, limit: int = 80) -> str:
+def short(value: object, limit: int = 80) -> str:
     """A compact repr of an offending value, at most ``limit`` characters.
 
     Only as much of the value is looked at as can be shown, so a huge or deeply nested
@@ -176,7 +176,7 @@ _REPR_DEPTH = 8
 """Levels of nested lists and mappings shown by :func:`short` before ``...``."""
 
 
-def _bounded_repr(value: Any, budget: int, depth: int = 0) -> str:
+def _bounded_repr(value: object, budget: int, depth: int = 0) -> str:
     """repr(value), cut off once about ``budget`` characters are written."""
     if isinstance(value, list | tuple | dict):
         if depth >= _REPR_DEPTH:
@@ -212,7 +212,7 @@ def _quoted(text: str) -> list[str]:
     return re.findall(r"'([^']*)'", text)
 
 
-def _length_text(err: dict[str, Any], tp: Any) -> str:
+def _length_text(err: dict[str, Any], tp: object) -> str:
     ctx = err.get("ctx", {})
     actual = ctx.get("actual_length")
     args = typing.get_args(strip_type(tp)) if tp is not None else ()
@@ -223,7 +223,7 @@ def _length_text(err: dict[str, Any], tp: Any) -> str:
     return f"must have at most {ctx.get('max_length')} items, got {actual}"
 
 
-def describe(err: dict[str, Any], parent: Any, tp: Any, key: PathPart | None) -> str:
+def describe(err: dict[str, Any], parent: object, tp: object, key: PathPart | None) -> str:
     """What is wrong and what is allowed, for one pydantic error dict."""
     kind = err["type"]
     ctx = err.get("ctx", {})

@@ -37,6 +37,7 @@ class StrictModel(BaseModel):
 def described(
     meaning: str,
     unit: str = "",
+    # Any: a field default, of the field's type
     default: Any = ...,
     *,
     default_factory: Callable[[], Any] | None = None,

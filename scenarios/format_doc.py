@@ -50,7 +50,7 @@ def _anchor(name: str) -> str:
     return name.lower()
 
 
-def _num(value: Any) -> str:
+def _num(value: object) -> str:
     return f"{value:,}" if isinstance(value, int) and not isinstance(value, bool) else f"{value:g}"
 
 
@@ -155,7 +155,7 @@ def _sections(schema: dict[str, Any]) -> list[tuple[str, dict[str, Any], list[st
     return [(name, models[name], used[name]) for name in order]
 
 
-def _refs(node: Any) -> list[str]:
+def _refs(node: object) -> list[str]:
     """Every model a node refers to, in order."""
     if isinstance(node, dict):
         name = _ref_name(node)

@@ -80,7 +80,7 @@ def normalized_key(text: str) -> str:
         return key.strip()
 
 
-def _pick_member(tp: Any, node: Any) -> Any:
+def _pick_member(tp: object, node: object) -> object:
     """For a union type, the member that the raw data ``node`` selects (or the union)."""
     stripped = strip_type(tp)
     if not is_union(stripped):
@@ -95,13 +95,13 @@ def _pick_member(tp: Any, node: Any) -> Any:
     return stripped
 
 
-def _open_mapping(tp: Any) -> bool:
+def _open_mapping(tp: object) -> bool:
     """True for a field of free-form keys, such as ``control.params`` (dict[str, Any])."""
     stripped = strip_type(tp)
     return stripped is Any or typing.get_origin(stripped) is dict
 
 
-def _type_name(tp: Any) -> str:
+def _type_name(tp: object) -> str:
     origin = typing.get_origin(strip_type(tp))
     if origin in (list, tuple):
         return "a list"
@@ -110,7 +110,8 @@ def _type_name(tp: Any) -> str:
 
 def key_problem(raw: dict[str, Any], parts: Sequence[PathPart]) -> str | None:
     """Why ``parts`` is not a settable field path of the scenario ``raw``, or None if it is."""
-    tp: Any = Scenario
+    tp: object = Scenario
+    # Any: the walk goes down types (typing forms) and raw YAML data alike
     node: Any = raw
     for i, part in enumerate(parts):
         here = format_path(parts[:i]) or "the top level"
@@ -162,6 +163,7 @@ def check_key(raw: dict[str, Any], key: str, label: str = "<scenario>") -> list[
     return parts
 
 
+# Any: the override's value and the raw data it walks are YAML values of any type
 def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: str,
             own: set[int]) -> None:
     """Set ``parts`` of ``data`` to ``value``; every list or mapping on the way whose id is

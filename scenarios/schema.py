@@ -118,7 +118,7 @@ class Scenario(StrictModel):
 
     @model_validator(mode="before")
     @classmethod
-    def _count_robots_first(cls, data: Any) -> Any:
+    def _count_robots_first(cls, data: object) -> object:
         # before pydantic validates (and the groups expand) every one of 10^7 robots
         problem = robot_count_problem(data.get("robots") if isinstance(data, dict) else None)
         if problem is not None:

@@ -48,7 +48,7 @@ _FlowDumper.add_representer(list, _represent_list)
 _FlowDumper.add_representer(dict, _represent_dict)
 
 
-def dump_yaml(data: Any) -> str:
+def dump_yaml(data: object) -> str:
     """``data`` as YAML in the scenario style (PyYAML, no shortcuts)."""
     return yaml.dump(data, Dumper=_FlowDumper, sort_keys=False, allow_unicode=True, width=WIDTH)
 
@@ -92,7 +92,7 @@ class _EntryWriter:
         self.block_ids: dict[tuple[str, int], str] = {}  # the same, by the mapping's id
         self.lines: dict[tuple[str, str], str] = {}
 
-    def entry(self, robot: Any) -> str:
+    def entry(self, robot: object) -> str:
         if not isinstance(robot, dict) or not robot:
             return dump_yaml([robot])
         lines: list[str] = []
@@ -106,7 +106,7 @@ class _EntryWriter:
         lines[0] = "- " + lines[0][2:]
         return "".join(lines)
 
-    def value_text(self, key: str, value: Any) -> str | None:
+    def value_text(self, key: str, value: object) -> str | None:
         """``  key: value\n`` as PyYAML writes it inside an entry, or None if unsure."""
         if isinstance(value, dict):
             return self.block(key, value)
@@ -119,7 +119,7 @@ class _EntryWriter:
         if _PLAIN_NUMBERS.match(shown) and not isinstance(value, bool):
             text: str | None = shown  # decimal numbers and lists of them read the same in YAML
         else:
-            text = self.flow_list(value) if is_list else self.scalar(value)
+            text = self.flow_list(value) if isinstance(value, list) else self.scalar(value)
         if text is None:
             return None
         line = f"  {key}: {text}\n"
@@ -158,7 +158,7 @@ class _EntryWriter:
             return None
         return "[" + ", ".join(item for item in items if item is not None) + "]"
 
-    def scalar(self, value: Any) -> str | None:
+    def scalar(self, value: object) -> str | None:
         """PyYAML's text for a scalar in block context, or None if not simple."""
         if value is None:
             return "null"

@@ -13,12 +13,15 @@ built on it.
 from __future__ import annotations
 
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
+from yaml.error import Mark
 from yaml.events import (
     AliasEvent,
+    CollectionStartEvent,
     DocumentStartEvent,
+    Event,
     MappingEndEvent,
     MappingStartEvent,
     ScalarEvent,
@@ -26,6 +29,9 @@ from yaml.events import (
     SequenceStartEvent,
     StreamEndEvent,
 )
+
+if TYPE_CHECKING:  # the C parser's marks (libyaml may be absent at run time)
+    from yaml._yaml import Mark as CMark
 
 _STR = "tag:yaml.org,2002:str"
 _MAP = "tag:yaml.org,2002:map"
@@ -107,10 +113,11 @@ def _printable(text: str) -> str:
                    for c in text)
 
 
-def place(mark: Any) -> tuple[int | None, int | None]:
+def place(mark: Mark | CMark | None) -> tuple[int | None, int | None]:
     return (None, None) if mark is None else (mark.line + 1, mark.column + 1)
 
 
+# Any: a PyYAML loader (C or Python, no common stub type); the data is any YAML value
 def build_document(loader: Any, max_depth: int, max_nodes: int) -> Any:
     """The document ``loader`` (a PyYAML parser with the safe resolver and constructors)
     holds, as plain data; None for an empty stream. Raises YamlError at the problem."""
@@ -120,6 +127,7 @@ def build_document(loader: Any, max_depth: int, max_nodes: int) -> Any:
 class _Builder:
     """Plain data from a parser's events, without composing a node tree first."""
 
+    # Any: a PyYAML loader, C or Python (the stubs give them no common type)
     def __init__(self, loader: Any, max_depth: int, max_nodes: int) -> None:
         self.loader = loader
         self.max_depth = max_depth
@@ -128,7 +136,7 @@ class _Builder:
         self.anchors: dict[str, tuple[Any, int]] = {}  # anchor -> (value, values under it)
         self.open_anchors: set[str] = set()
 
-    def fail(self, problem: str, event: Any) -> YamlError:
+    def fail(self, problem: str, event: Event) -> YamlError:
         return YamlError(problem, *place(event.start_mark))
 
     def document(self) -> Any:
@@ -147,7 +155,7 @@ class _Builder:
                             "'---' line or split the file)", event)
         return data
 
-    def scalar(self, event: Any) -> Any:
+    def scalar(self, event: ScalarEvent) -> Any:
         tag = event.tag
         if tag is None or tag == "!":
             if not event.implicit[0]:
@@ -168,13 +176,15 @@ class _Builder:
             return event.value
         return self.construct(tag, event)
 
-    def construct(self, tag: str, event: Any) -> Any:
+    def construct(self, tag: str, event: ScalarEvent) -> Any:
         constructor = yaml.SafeLoader.yaml_constructors.get(tag)
         if constructor is None or tag in (_MAP, _SEQ) or tag.endswith(("omap", "pairs", "set")):
             raise self.fail(f"tag {_short_tag(event.tag or tag)} is not allowed here; scenario "
                             "files hold plain numbers, text, true/false, null, lists and "
                             "mappings", event)
-        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark, event.style)
+        # the C parser's marks are yaml._yaml.Mark, which the stubs keep apart from yaml.Mark
+        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark,  # type: ignore[arg-type]
+                               event.style)
         try:
             return constructor(self.loader, node)
         except (ValueError, TypeError, ArithmeticError, yaml.YAMLError) as exc:
@@ -192,6 +202,8 @@ class _Builder:
         plain = self.plain
         max_nodes = self.max_nodes
         frames: list[tuple[Any, ...]] = []  # the enclosing containers' saved state
+        # Any below: YAML values (and the open collection) of any type, and the events that
+        # began them (a scalar, mapping or sequence event: read by what each kind has)
         cur: Any = None  # the open list or dict (None at the top)
         is_map = False
         key: Any = _NO_KEY  # a mapping's pending key, _NO_KEY or _MERGE_KEY
@@ -259,7 +271,8 @@ class _Builder:
                     cur[key] = value
                 key = _NO_KEY
 
-    def odd_key(self, key: Any, event: Any, merges: list[dict[Any, Any]] | None) -> Any:
+    # Any: a YAML key or value, of any type the document holds
+    def odd_key(self, key: Any, event: Event, merges: list[dict[Any, Any]] | None) -> Any:
         """A mapping key that is not plain text: the merge key '<<', or checked hashable."""
         if (
             isinstance(event, ScalarEvent) and key == "<<" and event.implicit[0]
@@ -278,14 +291,14 @@ class _Builder:
         return key
 
     def add_merge(self, merges: list[dict[Any, Any]] | None, value: Any,
-                  event: Any) -> list[dict[Any, Any]]:
+                  event: Event) -> list[dict[Any, Any]]:
         sources = value if isinstance(value, list) else [value]
         if not sources or not all(isinstance(m, dict) for m in sources):
             raise self.fail("a merge key '<<' takes a mapping or a list of mappings "
                             "(e.g. '<<: *defaults')", event)
         return [*(merges or []), *sources]
 
-    def open_collection(self, event: Any, mapping: bool, depth: int) -> None:
+    def open_collection(self, event: CollectionStartEvent, mapping: bool, depth: int) -> None:
         """Check a list or mapping about to open: its tag, the depth, its anchor."""
         tag = event.tag
         if not (tag is None or tag == "!" or tag == (_MAP if mapping else _SEQ)):
@@ -300,13 +313,14 @@ class _Builder:
                 raise self.fail(f"anchor &{anchor} is defined twice", event)
             self.open_anchors.add(anchor)
 
-    def define(self, anchor: str, value: Any, size: int, event: Any) -> None:
+    # Any: a YAML value, of any type the document holds
+    def define(self, anchor: str, value: Any, size: int, event: Event) -> None:
         if anchor in self.anchors:
             raise self.fail(f"anchor &{anchor} is defined twice", event)
         self.anchors[anchor] = (value, size)
 
-    def alias(self, event: Any) -> tuple[Any, int]:
-        found = self.anchors.get(event.anchor)
+    def alias(self, event: AliasEvent) -> tuple[Any, int]:
+        found = self.anchors.get(event.anchor or "")  # an alias event always names one
         if found is not None:
             return found
         if event.anchor in self.open_anchors:
@@ -315,7 +329,7 @@ class _Builder:
         raise self.fail(f"alias *{event.anchor} names no anchor defined before it "
                         f"(define it with &{event.anchor} first)", event)
 
-    def too_many(self, event: Any) -> YamlError:
+    def too_many(self, event: Event) -> YamlError:
         return self.fail(f"the document holds more than {self.max_nodes:,} values (each use of "
                          "an alias counts everything under its anchor); allowed: at most "
                          f"{self.max_nodes:,}", event)

@@ -28,6 +28,7 @@ from robotarena.scenarios.yamlevents import YamlError, build_document, place
 
 __all__ = ["YamlError", "parse_yaml"]
 
+# Any: CSafeLoader exists only where PyYAML was built with libyaml
 _CParser: Any = getattr(yaml, "CSafeLoader", None)
 
 _FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")

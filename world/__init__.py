@@ -15,9 +15,9 @@ if TYPE_CHECKING:
         AnalyticWorld,
         Arena,
         Contacts,
-        World,
         partner_name,
     )
+    from robotarena.world.models import World
     from robotarena.world.obstacles import (
         Box,
         Circle,
@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     )
 
 _HOME = {"WALL": "arena", "AnalyticWorld": "arena", "Arena": "arena", "Contacts": "arena",
-         "World": "arena", "partner_name": "arena", "Box": "obstacles", "Circle": "obstacles",
+         "World": "models", "partner_name": "arena", "Box": "obstacles", "Circle": "obstacles",
          "Obstacle": "obstacles", "Polygon": "obstacles", "Segment": "obstacles",
          "obstacle_from_dict": "obstacles"}
 

@@ -369,5 +369,3 @@ class AnalyticWorld:
         """Nothing ever touches in the analytic world."""
         return NO_EVENTS
 
-
-World = Arena | AnalyticWorld

@@ -32,7 +32,7 @@ from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from functools import partial
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -44,6 +44,11 @@ from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
 from robotarena.scenarios.run.simulation import Simulation, build_world
 from robotarena.scenarios.run.versions import versions as run_versions
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
+    from robotarena.world.models import World
+
 
 FloatArray = NDArray[np.float64]
 
@@ -137,7 +142,7 @@ class _Track:
     list (one array made at the end: cheaper than three row copies a step), otherwise as
     rows of an array of ``steps + 1`` poses."""
 
-    def __init__(self, world: Any, steps: int) -> None:
+    def __init__(self, world: World, steps: int) -> None:
         self.world, self.n = world, world.n
         self.floats = self.n <= SCALAR_MAX
         self._values: list[float] = []
@@ -169,7 +174,7 @@ class _Track:
         return Poses(rows[:, 0].copy(), rows[:, 1].copy(), rows[:, 2].copy())
 
 
-def run_analytic(scenario: Any, dt: float, total: int
+def run_analytic(scenario: Scenario, dt: float, total: int
                  ) -> tuple[Poses, FloatArray, FloatArray]:
     """Closed loop on Cart2D for at most ``total`` steps, stopping when all robots are done.
 
@@ -192,7 +197,7 @@ def run_analytic(scenario: Any, dt: float, total: int
     return track.poses(), force, torque
 
 
-def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
+def run_engine_closed(scenario: Scenario, dt: float, steps: int) -> Poses:
     """Closed loop on the engine for exactly ``steps`` steps."""
     sim = Simulation(scenario, "engine", dt)
     track = _Track(sim.world, steps)
@@ -202,7 +207,7 @@ def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
     return track.poses()
 
 
-def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt: float,
+def replay_engine(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray, dt: float,
                   force: FloatArray, torque: FloatArray) -> Poses:
     """The force/torque sequence (K, N) replayed open loop on a fresh engine world."""
     world = build_world(scenario, specs, starts, "engine")
@@ -274,13 +279,13 @@ class ModelRuns:
     torque: FloatArray
 
 
-def _specs_starts(scenario: Any) -> tuple[list[RobotSpec], FloatArray]:
+def _specs_starts(scenario: Scenario) -> tuple[list[RobotSpec], FloatArray]:
     robots = scenario.robots_resolved()
     starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
     return [r.spec() for r in robots], starts
 
 
-def run_models(scenario: Any, dt: float) -> ModelRuns:
+def run_models(scenario: Scenario, dt: float) -> ModelRuns:
     """The analytic and engine closed loops and the engine replay at one ``dt`` (s)."""
     total = max(1, round(scenario.duration / dt))
     specs, starts = _specs_starts(scenario)
@@ -291,7 +296,7 @@ def run_models(scenario: Any, dt: float) -> ModelRuns:
     return ModelRuns(dt, steps, analytic, engine, replay, force, torque)
 
 
-def finish_dt(scenario: Any, runs: ModelRuns) -> DtRun:
+def finish_dt(scenario: Scenario, runs: ModelRuns) -> DtRun:
     """The continuous-time model under ``runs``' inputs (step 4) and every error."""
     specs, starts = _specs_starts(scenario)
     cont = continuous_poses(specs, starts, runs.dt, runs.force, runs.torque)
@@ -307,7 +312,7 @@ def finish_dt(scenario: Any, runs: ModelRuns) -> DtRun:
                  runs.force, runs.torque, pos_err, head_err)
 
 
-def run_dt(scenario: Any, dt: float) -> DtRun:
+def run_dt(scenario: Scenario, dt: float) -> DtRun:
     """The four runs and their errors at one ``dt`` (s)."""
     return finish_dt(scenario, run_models(scenario, dt))
 
@@ -321,7 +326,7 @@ def _import_continuous() -> None:
     import robotarena.scenarios.compare.continuous  # noqa: F401
 
 
-def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
+def run_dts(scenario: Scenario, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
             workers: int = 1, while_busy: Callable[[], object] | None = None
             ) -> list[DtRun]:
     """:func:`run_dt` at every ``dt`` (s), in the order given.
@@ -366,7 +371,7 @@ def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] 
     return [finished[dt] for dt in values]
 
 
-def compare_scenario(scenario: Any, dts: Sequence[float],
+def compare_scenario(scenario: Scenario, dts: Sequence[float],
                      on_dt: Callable[[DtRun], None] | None = None,
                      workers: int = 1, while_busy: Callable[[], object] | None = None
                      ) -> CompareResult:

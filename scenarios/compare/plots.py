@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 from robotarena.scenarios.compare.crosscheck import COMPARISONS, CompareResult, DtRun  # noqa: E402
@@ -132,7 +133,7 @@ def plot_error_vs_time(result: CompareResult, path: Path) -> None:
     plt.close(fig)
 
 
-def _first_order_reference(ax: Any, runs: list[DtRun], dts: np.ndarray) -> None:
+def _first_order_reference(ax: Axes, runs: list[DtRun], dts: np.ndarray) -> None:
     """A slope-1 line (error proportional to dt) through the analytic model's error at the
     finest dt, a little below it: what a first-order method's points run parallel to."""
     worst = [float(r.position_error["analytic_vs_continuous"].max()) if r.steps else 0.0

@@ -120,6 +120,7 @@ def write_frames(
         elapsed = time.perf_counter() - start
         return f"{done / elapsed:.0f} frames/s" if elapsed > 0 and done else ""
 
+    # Any: typer's progress bar is a generic click type without a usable stub
     bar: Any = typer.progressbar(length=count, label=label, file=sys.stderr,
                             item_show_func=lambda _: rate())  # fmt: skip
     try:

@@ -45,7 +45,7 @@ def write_report(run_dir: Path, out: Path | None = None) -> Path:
                       data_names("run"))
 
 
-def _get(mapping: Any, *keys: str) -> Any:
+def _get(mapping: object, *keys: str) -> Any:
     for key in keys:
         if not isinstance(mapping, dict):
             return None

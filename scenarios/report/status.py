@@ -12,6 +12,7 @@ Times in s, distances in m.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -36,7 +37,7 @@ def _control(rec: RunRecording, entry: dict[str, Any], key: str, default: float)
     return default
 
 
-def _xy(point: Any) -> str:
+def _xy(point: Sequence[float]) -> str:
     return f"({float(point[0]):.3g}, {float(point[1]):.3g})"
 
 

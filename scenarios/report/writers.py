@@ -107,6 +107,7 @@ class Mp4Writer:
         self.target = path
         self.paths: list[Path] = []
         self.count = 0
+        # Any: imageio's writers are untyped
         self._writer: Any = imageio.get_writer(
             str(path), format="FFMPEG", mode="I", fps=fps, codec="libx264",
             pixelformat="yuv420p", macro_block_size=1, quality=None,

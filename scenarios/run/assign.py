@@ -11,7 +11,7 @@ Groups come in the order of their first robot.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robotarena.control.contract import RobotSpecs
 from robotarena.scenarios.components import controller_kind
@@ -26,11 +26,15 @@ from robotarena.scenarios.run.bank import ControllerGroup
 from robotarena.scenarios.run.fleet import Fleet
 from robotarena.scenarios.run.observe import group_view
 
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+
+
 BUILTIN = ("", "")
 """The group key of the built-in modes."""
 
 
-def _sensor(robot: Any) -> tuple[int, float] | None:
+def _sensor(robot: ResolvedRobot) -> tuple[int, float] | None:
     sensors = getattr(robot, "sensors", None)
     neighbours = None if sensors is None else sensors.neighbours
     return None if neighbours is None else (int(neighbours.k), float(neighbours.range))

@@ -21,7 +21,7 @@ from __future__ import annotations
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -30,6 +30,11 @@ from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
 from robotarena.scenarios.run.lane import lane_for
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.world.models import World
+
 
 FloatArray = NDArray[np.float64]
 Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
@@ -82,6 +87,7 @@ class ControllerGroup:
     """One controller and the robots it drives; ``trusted`` outputs are not checked."""
 
     label: str
+    # Any: a user's controller, checked by duck typing (control/contract.py)
     controller: Any
     view: GroupView
     trusted: bool = False
@@ -150,7 +156,7 @@ class ControlBank:
         seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
     """
 
-    def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
+    def __init__(self, robots: Sequence[ResolvedRobot], specs: RobotSpecs, world: World,
                  groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int) -> None:
         self.n = n = len(robots)
         ctl = [r.control for r in robots]
@@ -249,6 +255,7 @@ class ControlBank:
         wrench: Wrenches | None = None
         single = self._single
         if single is not None and single.trusted:
+            # Any: what a trusted (built-in) controller returns, read without checks
             out: Any = self._compute(single)
             v_t, w_t = out.v, out.w
             if out.target_x is not None:

@@ -10,18 +10,17 @@ holds a raw line break inside a string, so the only line breaks are the separato
 from __future__ import annotations
 
 import json
-from typing import Any
 
 _SCALARS = (str, int, float, bool, type(None))
 
 
-def dumps_indented(data: Any, indent: int = 2) -> str:
+def dumps_indented(data: object, indent: int = 2) -> str:
     """The same text as ``json.dumps(data, indent=indent)`` (and the same TypeError for what
     JSON cannot hold) for data without reference cycles."""
     return _text(data, indent, 0)
 
 
-def _text(value: Any, indent: int, level: int) -> str:
+def _text(value: object, indent: int, level: int) -> str:
     pad = "\n" + " " * (indent * (level + 1))  # before each item
     end = "\n" + " " * (indent * level)  # before the closing bracket
     if isinstance(value, dict) and all(type(key) is str for key in value):

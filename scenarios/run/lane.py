@@ -38,6 +38,7 @@ from robotarena.control.virtual_robot import profile_law
 FloatArray = NDArray[np.float64]
 
 
+# Any: the ControlBank and Fleet live a layer up (run/bank.py, run/fleet.py)
 def lane_for(bank: Any) -> SteadyLane | None:
     """A lane for ``bank`` (a :class:`~robotarena.scenarios.run.bank.ControlBank`) when
     its robots qualify: at most SCALAR_MAX, one built-in group (the trusted
@@ -58,6 +59,7 @@ def lane_for(bank: Any) -> SteadyLane | None:
 class SteadyLane:
     """Steady control periods of ``bank``'s robots (see the module docstring)."""
 
+    # Any: the ControlBank and Fleet live a layer up
     def __init__(self, bank: Any, fleet: Any) -> None:
         self.bank = bank
         self.path: Path2D = bank.path

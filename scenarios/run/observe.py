@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,6 +29,11 @@ from robotarena.control.contract import (
 )
 from robotarena.control.neighbours import NeighbourTracker
 from robotarena.world import Box, Circle, Obstacle, Polygon, Segment
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.run.sensing import Sensing
+    from robotarena.world.models import World
+
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -70,7 +75,7 @@ def all_specs(specs: Sequence[Any]) -> RobotSpecs:
                       col("angular_friction"), col("grip"), col("max_force"), col("max_torque"))
 
 
-def remaining_lengths(paths: Sequence[Sequence[tuple[float, float]]]) -> FloatArray:
+def remaining_lengths(paths: Sequence[Sequence[tuple[float, ...]]]) -> FloatArray:
     """(N, L): the path length (m) from waypoint j to the last one, per robot (0 past it)."""
     longest = max((len(p) for p in paths), default=0)
     out = np.zeros((len(paths), max(1, longest)))
@@ -124,7 +129,7 @@ def group_view(rows: Sequence[int], n: int, names: Sequence[str], specs: RobotSp
 class ObservationBuilder:
     """Observations of every controller group, from the world and the path follower."""
 
-    def __init__(self, world: Any, path: Path2D, paths: Sequence[Sequence[tuple[float, float]]],
+    def __init__(self, world: World, path: Path2D, paths: Sequence[Sequence[tuple[float, ...]]],
                  goals: FloatArray) -> None:
         self.world = world
         self.path = path
@@ -143,7 +148,7 @@ class ObservationBuilder:
         self._stalled: BoolArray = self._done
         self._trackers: dict[int, NeighbourTracker] = {}
         self._velocity: tuple[FloatArray, FloatArray] | None = None
-        self.sensing: Any = None
+        self.sensing: Sensing | None = None
         """The run's :class:`~robotarena.scenarios.run.sensing.Sensing`, or None."""
         self.refresh_status()
 

@@ -34,9 +34,13 @@ import socket
 import stat
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robotarena.scenarios.errors import UserError
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
+
 
 MARKER = ".robotarena"
 """The marker file robotarena writes in every output directory it creates."""
@@ -199,7 +203,7 @@ def _not_a_directory(mode: int) -> str:
     return "not a directory"
 
 
-def source_files(scenario: Any) -> list[Path]:
+def source_files(scenario: Scenario) -> list[Path]:
     """The file a loaded scenario came from (none for a mapping): ``--out`` never holds it."""
     source = getattr(scenario, "source", None)
     if source is None:

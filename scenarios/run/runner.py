@@ -17,7 +17,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,12 +35,19 @@ from robotarena.scenarios.run.outdir import (
 )
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
-from robotarena.scenarios.run.simulation import MODELS, Simulation
+from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.run.versions import versions
 from robotarena.world import partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
+from robotarena.world.models import MODELS
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 from robotarena.world.sensor_recorder import SensorRecorder
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from robotarena.scenarios.run.simulation import ContactChange
+    from robotarena.scenarios.schema import Scenario
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
                 Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
@@ -93,7 +100,7 @@ class _Recorders:
     trajectory: TrajectoryRecorder
     events: EventRecorder
     sensors: SensorRecorder | None = None
-    sensing_rows: Any = None
+    sensing_rows: NDArray[np.int64] | None = None
 
     def named(self) -> list[tuple[TrajectoryRecorder | EventRecorder | SensorRecorder, str]]:
         """Each recorder with its file name."""
@@ -104,7 +111,7 @@ class _Recorders:
         return out
 
 
-def _open_sensors(tmp: Path, sim: Simulation) -> tuple[SensorRecorder, Any]:
+def _open_sensors(tmp: Path, sim: Simulation) -> tuple[SensorRecorder, NDArray[np.int64]]:
     """The sensors recorder of a run that records them (rows: the sensing robots)."""
     sensing = sim.sensing
     rows = np.zeros(0, dtype=np.int64) if sensing is None else sensing.carriers()
@@ -118,7 +125,7 @@ def _record(rec: _Recorders, sim: Simulation) -> None:
     parts = rec.trajectory.parts
     rec.trajectory.record(sim.t, (w.x, w.y, w.theta, w.v, w.w, sim.force, sim.torque,
                                   sim.bank.target_x, sim.bank.target_y))
-    if rec.sensors is not None and sim.sensing is not None:
+    if rec.sensors is not None and sim.sensing is not None and rec.sensing_rows is not None:
         poses, origins, scans = sim.sensing.readings(rec.sensing_rows)
         rec.sensors.record(sim.t, poses, origins, scans)
     if rec.trajectory.parts != parts:
@@ -158,7 +165,7 @@ def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
     return problem, note
 
 
-def _events(ev: EventRecorder, sim: Simulation, change: Any) -> None:
+def _events(ev: EventRecorder, sim: Simulation, change: ContactChange) -> None:
     names = sim.names
     t = sim.t
     for a, b, imp in zip(change.begin_a, change.begin_b, change.begin_impulse, strict=True):
@@ -199,7 +206,7 @@ def _summary(sim: Simulation, status: str, wall: float, robot_status: list[str],
     return {"scenario": sim.scenario.name, "run": run, "robots": robots}
 
 
-def robot_statuses(statuses: Any, stopped: str) -> list[str]:
+def robot_statuses(statuses: NDArray[np.int8], stopped: str) -> list[str]:
     """Each robot's status from its path follower's (``statuses``, Path2D codes) and why the
     run stopped: a robot still under way in an interrupted or failed run has that status."""
     names = [STATUS_NAMES[int(s)] for s in statuses]
@@ -230,7 +237,14 @@ def record_tick(step: int, ticks_per_step: float) -> int:
     return math.floor(step * ticks_per_step + 1e-9)
 
 
-def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
+def require_model(model: str) -> None:
+    """UserError (exit 2) naming the registered models when ``model`` is not one of them
+    (:data:`robotarena.world.models.MODELS`)."""
+    if model not in MODELS:
+        raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
+
+
+def run_scenario(scenario: Scenario, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None,
                  controllers: Mapping[str, object] | None = None) -> RunResult:
@@ -246,8 +260,7 @@ def run_scenario(scenario: Any, out: Path | str, *, model: str = "engine",
     produce a complete directory with the data recorded so far.
     """
     out = Path(out)
-    if model not in MODELS:
-        raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
+    require_model(model)
     try:
         sim = Simulation(scenario, model, controllers=controllers)
     except ValueError as exc:

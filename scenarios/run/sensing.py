@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +34,11 @@ from robotarena.control.odometry import DeadReckoning
 from robotarena.world.lidar import Lidar
 from robotarena.world.lidar_scene import StaticScene
 from robotarena.world.obstacles import Obstacle
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.world.models import World
+
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -86,7 +91,7 @@ class Sensing:
         seed: the scenario seed.
     """
 
-    def __init__(self, robots: Sequence[Any], world: Any, radius: FloatArray,
+    def __init__(self, robots: Sequence[ResolvedRobot], world: World, radius: FloatArray,
                  obstacles: Sequence[Obstacle], seed: int) -> None:
         self.world = world
         self.radius = radius
@@ -104,7 +109,7 @@ class Sensing:
         longest = max((c.range for c in lidars if c is not None), default=1.0)
         scene = StaticScene(world.size, obstacles, longest) if carriers else None
         for m, ((rays, fov), rows) in enumerate(carriers.items()):
-            configs = [lidars[i] for i in rows]
+            configs = [c for i in rows if (c := lidars[i]) is not None]  # every row has one
             lidar = Lidar(world.size, obstacles, rows, rays, fov,
                           max_range=[c.range for c in configs],
                           min_range=[c.min_range for c in configs],

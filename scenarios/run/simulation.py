@@ -8,12 +8,12 @@ middle of it):
    every controller group, speed loops; :mod:`robotarena.scenarios.run.bank`) maps the
    state to force and torque (held constant in between: the control rate may be
    below the physics rate);
-2. the world (engine :class:`~robotarena.world.Arena` or analytic
-   :class:`~robotarena.world.AnalyticWorld`) steps by ``dt``;
+2. the world (any :class:`~robotarena.world.models.World`: the engine arena, the analytic
+   Cart2D or another registered model) steps by ``dt``;
 3. metrics and contact begin/end pairs are updated from the new state;
 4. the state is checked for divergence (non-finite, or outside the arena).
 
-Recording and output files are the runner's business (scenarios.runner).
+Recording and output files are the runner's business (:mod:`robotarena.scenarios.run.runner`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,11 +35,14 @@ from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
-from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
+from robotarena.world import World, obstacle_from_dict
+from robotarena.world.models import build_world as build_model_world
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
 FloatArray = NDArray[np.float64]
 
-MODELS = ("engine", "analytic")
 SMALL_FLEET = SCALAR_MAX
 """Up to this many robots the divergence screen and the metrics read the world's floats."""
 
@@ -55,15 +58,13 @@ class ContactChange:
     end_b: NDArray[np.int64]
 
 
-def build_world(scenario: Any, specs: list[RobotSpec], starts: FloatArray, model: str) -> World:
-    """The engine arena or the analytic world for a validated scenario."""
+def build_world(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray,
+                model: str) -> World:
+    """The world of ``model`` (see :data:`robotarena.world.models.MODELS`) for a validated
+    scenario; ValueError naming the models for an unknown one."""
     size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
-    if model == "engine":
-        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
-        return Arena(size, obstacles, specs, starts)
-    if model == "analytic":
-        return AnalyticWorld(size, specs, starts)
-    raise ValueError(f"model {model!r} is not one of {', '.join(MODELS)}")
+    obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+    return build_model_world(model, size, obstacles, specs, starts)
 
 
 class Simulation:
@@ -71,7 +72,8 @@ class Simulation:
 
     Args:
         scenario: a validated :class:`robotarena.scenarios.schema.Scenario`.
-        model: ``engine`` (pymunk, collisions) or ``analytic`` (Cart2D).
+        model: a name in :data:`robotarena.world.models.MODELS`: ``engine`` (pymunk,
+            collisions) or ``analytic`` (Cart2D).
         dt: physics step override, s (default: the scenario's).
         controllers: controllers by name, for robots whose ``control.controller`` is a
             name: an object with ``reset`` and ``compute`` (see
@@ -82,7 +84,7 @@ class Simulation:
     """
 
     @gc_paused()  # 10,000 robots: tens of thousands of engine objects at once
-    def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None,
+    def __init__(self, scenario: Scenario, model: str = "engine", dt: float | None = None,
                  controllers: Mapping[str, object] | None = None) -> None:
         self.scenario = scenario
         self.model = model

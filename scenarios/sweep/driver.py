@@ -119,10 +119,9 @@ class SweepPlan:
 
 def plan_sweep(config: SweepConfig) -> SweepPlan:
     """Parse and validate everything; UserError (exit 2) before anything is written."""
-    from robotarena.scenarios.run.runner import MODELS
+    from robotarena.scenarios.run.runner import require_model
 
-    if config.model not in MODELS:
-        raise UserError(f"--model {config.model!r} is not one of {', '.join(MODELS)}")
+    require_model(config.model)
     axes = parse_grids(config.grid)
     raw, label = read_raw(config.scenario)
     sources: dict[str, str] = {}

@@ -218,6 +218,7 @@ def connect_scheduler(address: str, timeout: float) -> Any:
                         f"that this machine can reach it") from None
 
 
+# Any: dask's Client, an optional extra (not importable for typing here)
 def _discard_half_made(exc: BaseException, client_type: Any) -> None:
     """Stop the event loop of the Client whose constructor raised ``exc`` and mark it closed.
 
@@ -226,7 +227,7 @@ def _discard_half_made(exc: BaseException, client_type: Any) -> None:
     """
     tb = exc.__traceback__
     while tb is not None:
-        client: Any = tb.tb_frame.f_locals.get("self")
+        client: Any = tb.tb_frame.f_locals.get("self")  # a frame local: any type
         tb = tb.tb_next
         if isinstance(client, client_type) and client.status != "closed":
             with contextlib.suppress(Exception):
@@ -234,6 +235,7 @@ def _discard_half_made(exc: BaseException, client_type: Any) -> None:
             client.status = "closed"
 
 
+# Any: dask's Client (optional extra)
 def worker_count(client: Any) -> int:
     """How many workers the cluster has right now."""
     try:
@@ -242,6 +244,7 @@ def worker_count(client: Any) -> int:
         return 0
 
 
+# Any: dask's Client (optional extra)
 def run_dask(client: Any, tasks: Sequence[RunTask], on_outcome: OnOutcome) -> bool:
     """Submit every task to the Dask cluster of ``client`` and report them as they finish.
 

@@ -98,7 +98,7 @@ def split_values(text: str) -> list[str]:
     return items
 
 
-def canonical(value: Any) -> str:
+def canonical(value: object) -> str:
     """A stable text for a parsed value (JSON, keys sorted), used for hashing and comparing."""
     return json.dumps(value, sort_keys=True, separators=(",", ":"), default=str)
 

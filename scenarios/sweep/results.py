@@ -88,7 +88,7 @@ def _mean(values: list[float]) -> float | None:
     return sum(values) / len(values) if values else None
 
 
-def _finite(value: Any) -> float | None:
+def _finite(value: float | str | None) -> float | None:
     if value is None:
         return None
     number = float(value)
@@ -169,6 +169,7 @@ def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Ta
     columns: dict[str, Any] = {}
     fields = []
 
+    # Any: a pyarrow DataType (pyarrow ships no stubs) and the column's values
     def add(name: str, kind: Any, values: list[Any]) -> None:
         doc = RESULT_FIELDS.get(name) or parameter_doc(name)
         columns[name] = pa.array(values, type=kind)
@@ -193,7 +194,7 @@ def to_table(rows: Sequence[dict[str, Any]], param_keys: Sequence[str]) -> pa.Ta
                                 metadata=schema_metadata(what, docs)))
 
 
-def _csv_cell(value: Any) -> Any:
+def _csv_cell(value: object) -> Any:
     if value is None:
         return ""
     if isinstance(value, float):
