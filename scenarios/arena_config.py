@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from robotarena.scenarios import limits
 from robotarena.scenarios.fields import (
@@ -21,6 +21,7 @@ from robotarena.scenarios.fields import (
     described,
 )
 from robotarena.scenarios.shapes import convex_polygon_problem
+from robotarena.world import obstacles as world
 
 
 class BoxObstacle(StrictModel):
@@ -31,6 +32,10 @@ class BoxObstacle(StrictModel):
     size: Size = described("Width and height before turning", "m")
     angle: Number = described("Turn about the centre, counter-clockwise", "rad", 0.0)
 
+    def build(self) -> world.Box:
+        """The world's obstacle (:class:`robotarena.world.obstacles.Box`)."""
+        return world.Box(self.center, self.size, self.angle)
+
 
 class CircleObstacle(StrictModel):
     """A disk of ``radius`` (m) centred at ``center`` (m)."""
@@ -38,6 +43,10 @@ class CircleObstacle(StrictModel):
     type: Literal["circle"] = described("Obstacle kind: a disk")
     center: Point = described("Centre (x, y), world frame", "m")
     radius: Positive = described("Disk radius", "m")
+
+    def build(self) -> world.Circle:
+        """The world's obstacle (:class:`robotarena.world.obstacles.Circle`)."""
+        return world.Circle(self.center, self.radius)
 
 
 class PolygonObstacle(StrictModel):
@@ -54,6 +63,10 @@ class PolygonObstacle(StrictModel):
             raise ValueError(problem)
         return self
 
+    def build(self) -> world.Polygon:
+        """The world's obstacle (:class:`robotarena.world.obstacles.Polygon`)."""
+        return world.Polygon(tuple(self.points))
+
 
 class SegmentObstacle(StrictModel):
     """A wall segment from ``a`` to ``b`` (m), thickened by ``radius`` (m) on each side."""
@@ -69,6 +82,10 @@ class SegmentObstacle(StrictModel):
             raise ValueError(f"segment end points a and b must differ, both are {list(self.a)}")
         return self
 
+    def build(self) -> world.Segment:
+        """The world's obstacle (:class:`robotarena.world.obstacles.Segment`)."""
+        return world.Segment(self.a, self.b, self.radius)
+
 
 Obstacle = Annotated[
     BoxObstacle | CircleObstacle | PolygonObstacle | SegmentObstacle, Field(discriminator="type")
@@ -81,3 +98,11 @@ class ArenaConfig(StrictModel):
     size: Size = described("Width w (along x) and height h (along y) of the walled arena", "m")
     obstacles: Annotated[list[Obstacle], Field(max_length=limits.MAX_OBSTACLES)] = described(
         "Static obstacles inside the arena", "", default_factory=list)
+    _shapes: tuple[world.Obstacle, ...] | None = PrivateAttr(default=None)
+
+    def shapes(self) -> tuple[world.Obstacle, ...]:
+        """The obstacles as the world's objects (:mod:`robotarena.world.obstacles`), scenario
+        order; built on first use and kept (the model is frozen)."""
+        if self._shapes is None:
+            self._shapes = tuple(o.build() for o in self.obstacles)
+        return self._shapes

@@ -216,14 +216,14 @@ def _check_starts(
             )
         )
     blocked = []
-    for k, obstacle in enumerate(arena.obstacles):
+    for k, obstacle in enumerate(arena.shapes()):
         for i in np.flatnonzero(disks_overlap_obstacle(x, y, r, obstacle)).tolist():
             p = placed[i]
             blocked.append(
                 Problem(
                     _where(p, "start", entries),
                     f"robot {p.robot.name!r} at {_fmt(p.robot.start[:2])} with radius "
-                    f"{p.robot.radius:g} overlaps arena.obstacles[{k}] ({obstacle.type})",
+                    f"{p.robot.radius:g} overlaps arena.obstacles[{k}] ({obstacle.kind})",
                 )
             )
     crowded = []
@@ -280,14 +280,14 @@ def _check_waypoints(
             )
         )
     blocked = []
-    for k, obstacle in enumerate(arena.obstacles):
+    for k, obstacle in enumerate(arena.shapes()):
         for i in np.flatnonzero(disks_overlap_obstacle(x, y, r, obstacle)).tolist():
             path, what = where(i)
             blocked.append(
                 Problem(
                     path,
                     f"{what} {_fmt(pts[i])} cannot be reached: a robot of radius {r[i]:g} there "
-                    f"overlaps arena.obstacles[{k}] ({obstacle.type})",
+                    f"overlaps arena.obstacles[{k}] ({obstacle.kind})",
                 )
             )
     return _capped(outside, "waypoints outside the arena") + _capped(

@@ -39,7 +39,7 @@ from robotarena.world.contacts import (
     group_pairs,
     pair_key,
 )
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment, border_walls
+from robotarena.world.obstacles import Obstacle, border_walls
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -156,18 +156,10 @@ class Arena:
 
     def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
         body = self._static_body(-2 - index)
-        shape: pymunk.Shape
-        if isinstance(obstacle, Circle):
-            body.position = obstacle.center
-            shape = pymunk.Circle(body, obstacle.radius)
-        elif isinstance(obstacle, Box | Polygon):
-            shape = pymunk.Poly(body, obstacle.vertices())
-        elif isinstance(obstacle, Segment):
-            shape = pymunk.Segment(body, obstacle.a, obstacle.b, obstacle.radius)
-        else:  # pragma: no cover - the union is closed
-            raise TypeError(f"unknown obstacle {obstacle!r}")
-        shape.friction = 0.3
-        self.space.add(body, shape)
+        shapes = obstacle.engine_shapes(body)
+        for shape in shapes:
+            shape.friction = 0.3
+        self.space.add(body, *shapes)
 
     # -- state -------------------------------------------------------------------------
     @property

@@ -19,7 +19,7 @@ import numpy as np
 import pymunk
 from numpy.typing import NDArray
 
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment, border_walls
+from robotarena.world.obstacles import Obstacle, border_walls
 from robotarena.world.raycast import unit_normals
 
 FloatArray = NDArray[np.float64]
@@ -152,6 +152,29 @@ class _Grid:
         return point[inside], item[inside]
 
 
+class _Primitives:
+    """A :class:`~robotarena.world.obstacles.Pen` that keeps the outlines by kind, in order:
+    disks (x, y, r), capsules (ax, ay, bx, by, r) and convex hulls (the engine's, CCW)."""
+
+    def __init__(self) -> None:
+        self.circles: list[tuple[float, float, float]] = []
+        self.capsules: list[tuple[float, float, float, float, float]] = []
+        self.hulls: list[list[tuple[float, float]]] = []
+
+    def disc(self, center: tuple[float, float], radius: float) -> None:
+        """Keep a disk."""
+        self.circles.append((center[0], center[1], radius))
+
+    def capsule(self, a: tuple[float, float], b: tuple[float, float], radius: float) -> None:
+        """Keep a capsule."""
+        self.capsules.append((a[0], a[1], b[0], b[1], radius))
+
+    def polygon(self, points: list[tuple[float, float]]) -> None:
+        """Keep the convex hull the engine makes of ``points``."""
+        self.hulls.append([(float(v.x), float(v.y))
+                           for v in pymunk.Poly(None, points).get_vertices()])
+
+
 class StaticScene:
     """Walls and obstacles of an arena as the engine builds them, with grids for culling.
 
@@ -171,22 +194,24 @@ class StaticScene:
         if not cell > 0:
             raise ValueError(f"cell must be > 0 m, got {cell!r}")
         self.size = (float(size[0]), float(size[1]))
-        circles = [o for o in obstacles if isinstance(o, Circle)]
         walls = border_walls(size)
         self.walls = len(walls)
         """The first ``walls`` capsules are the border walls, in
         :func:`~robotarena.world.obstacles.border_walls` order."""
-        segments = walls + [o for o in obstacles if isinstance(o, Segment)]
-        hulls = [[(float(v.x), float(v.y)) for v in pymunk.Poly(None, o.vertices()).get_vertices()]
-                 for o in obstacles if isinstance(o, Box | Polygon)]
-        self.circle_x = _array([c.center[0] for c in circles])
-        self.circle_y = _array([c.center[1] for c in circles])
-        self.circle_r = _array([c.radius for c in circles])
-        self.seg_ax = _array([s.a[0] for s in segments])
-        self.seg_ay = _array([s.a[1] for s in segments])
-        self.seg_bx = _array([s.b[0] for s in segments])
-        self.seg_by = _array([s.b[1] for s in segments])
-        self.seg_r = _array([s.radius for s in segments])
+        parts = _Primitives()
+        for wall in walls:
+            wall.trace(parts)
+        for obstacle in obstacles:
+            obstacle.trace(parts)
+        circles, segments, hulls = parts.circles, parts.capsules, parts.hulls
+        self.circle_x = _array([c[0] for c in circles])
+        self.circle_y = _array([c[1] for c in circles])
+        self.circle_r = _array([c[2] for c in circles])
+        self.seg_ax = _array([s[0] for s in segments])
+        self.seg_ay = _array([s[1] for s in segments])
+        self.seg_bx = _array([s[2] for s in segments])
+        self.seg_by = _array([s[3] for s in segments])
+        self.seg_r = _array([s[4] for s in segments])
         self.seg_nx, self.seg_ny = unit_normals(self.seg_ax, self.seg_ay, self.seg_bx,
                                                 self.seg_by)
         self.faces = f = Faces.build(hulls)

@@ -30,7 +30,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.obstacles import Obstacle  # noqa: E402
 from robotarena.world.render_legend import Legend  # noqa: E402
 from robotarena.world.render_marks import (  # noqa: E402
     PATH_ALPHA,
@@ -104,6 +104,32 @@ def scale_bar_length(arena_width: float) -> float:
     return 0.01
 
 
+class _SurfacePen:
+    """Draws obstacle outlines (:class:`~robotarena.world.obstacles.Pen`) on a surface."""
+
+    def __init__(self, renderer: Renderer, surface: pygame.Surface, color: RGB) -> None:
+        self.px, self.scale = renderer._px, renderer.transform.scale
+        self.surface, self.color = surface, color
+
+    def disc(self, center: tuple[float, float], radius: float) -> None:
+        """A filled disk, at least one pixel across."""
+        pygame.draw.circle(self.surface, self.color, self.px(center),
+                           max(1, round(radius * self.scale)))
+
+    def capsule(self, a: tuple[float, float], b: tuple[float, float], radius: float) -> None:
+        """A thick line with round ends (ends left square below a pixel)."""
+        half = radius * self.scale
+        pa, pb = self.px(a), self.px(b)
+        pygame.draw.line(self.surface, self.color, pa, pb, max(1, round(2 * half)))
+        if half >= 1:
+            pygame.draw.circle(self.surface, self.color, pa, round(half))
+            pygame.draw.circle(self.surface, self.color, pb, round(half))
+
+    def polygon(self, points: list[tuple[float, float]]) -> None:
+        """A filled polygon."""
+        pygame.draw.polygon(self.surface, self.color, [self.px(p) for p in points])
+
+
 class Renderer:
     """Draws frames of one scene in one style; reuse it for every frame of a video.
 
@@ -172,19 +198,7 @@ class Renderer:
         return pygame.Rect(left, top, right - left, bottom - top)
 
     def _draw_obstacle(self, surface: pygame.Surface, obstacle: Obstacle, color: RGB) -> None:
-        scale = self.transform.scale
-        if isinstance(obstacle, Circle):
-            r = max(1, round(obstacle.radius * scale))
-            pygame.draw.circle(surface, color, self._px(obstacle.center), r)
-        elif isinstance(obstacle, Box | Polygon):
-            pygame.draw.polygon(surface, color, [self._px(p) for p in obstacle.vertices()])
-        elif isinstance(obstacle, Segment):
-            half = obstacle.radius * scale
-            a, b = self._px(obstacle.a), self._px(obstacle.b)
-            pygame.draw.line(surface, color, a, b, max(1, round(2 * half)))
-            if half >= 1:
-                pygame.draw.circle(surface, color, a, round(half))
-                pygame.draw.circle(surface, color, b, round(half))
+        obstacle.trace(_SurfacePen(self, surface, color))
 
     def _draw_static(self) -> pygame.Surface:
         layer = self._new_surface()

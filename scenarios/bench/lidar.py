@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.scenarios.loader import load_scenario
-from robotarena.world import Box, Circle, Obstacle, Polygon, Segment, obstacle_from_dict
+from robotarena.world import Box, Obstacle
 from robotarena.world.lidar import Lidar
 
 FloatArray = NDArray[np.float64]
@@ -49,29 +49,17 @@ class LidarScene:
     tiles: int
 
 
-def _shifted(obstacle: Obstacle, dx: float, dy: float) -> Obstacle:
-    if isinstance(obstacle, Box):
-        return Box((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.size,
-                   obstacle.angle)
-    if isinstance(obstacle, Circle):
-        return Circle((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.radius)
-    if isinstance(obstacle, Polygon):
-        return Polygon(tuple((x + dx, y + dy) for x, y in obstacle.points))
-    return Segment((obstacle.a[0] + dx, obstacle.a[1] + dy),
-                   (obstacle.b[0] + dx, obstacle.b[1] + dy), obstacle.radius)
-
-
 def lidar_scene(n: int, seed: int = 0) -> LidarScene:
     """N robots in ceil(N / 100) warehouses (see the module docstring)."""
     if n < 1:
         raise ValueError(f"n must be >= 1 robot, got {n}")
     warehouse = load_scenario("warehouse")
     (w, h), radius = warehouse.arena.size, warehouse.robots_resolved()[0].radius
-    shelves = [obstacle_from_dict(o.model_dump()) for o in warehouse.arena.obstacles]
+    shelves = warehouse.arena.shapes()
     tiles = math.ceil(n / ROBOTS_PER_TILE)
     cols = math.ceil(math.sqrt(tiles))
     rows = math.ceil(tiles / cols)
-    obstacles = [_shifted(o, w * (t % cols), h * (t // cols)) for t in range(tiles)
+    obstacles = [o.shifted(w * (t % cols), h * (t // cols)) for t in range(tiles)
                  for o in shelves]
     size = (w * cols, h * rows)
     # free places: a lattice over the tiles used, minus anything within reach of a shelf

@@ -38,7 +38,7 @@ from robotarena.scenarios.report.styles import (  # noqa: E402
 )
 from robotarena.scenarios.run import events  # noqa: E402
 from robotarena.scenarios.run.recording import RunRecording  # noqa: E402
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.obstacles import Obstacle  # noqa: E402
 
 MAX_SERIES_POINTS = 1500
 XY_LEGEND_MAX = 24  # the x-y plot names every robot up to this many, else each group
@@ -67,15 +67,30 @@ def _stride(n: int) -> int:
     return max(1, math.ceil(n / MAX_SERIES_POINTS))
 
 
+@dataclass
+class _AxesPen:
+    """Draws obstacle outlines (:class:`~robotarena.world.obstacles.Pen`) on matplotlib axes."""
+
+    ax: Axes
+    color: str
+
+    def disc(self, center: tuple[float, float], radius: float) -> None:
+        """A filled circle patch."""
+        self.ax.add_patch(CirclePatch(center, radius, color=self.color))
+
+    def capsule(self, a: tuple[float, float], b: tuple[float, float], radius: float) -> None:
+        """A 2-point line with round caps (its thickness is not to scale)."""
+        self.ax.plot([a[0], b[0]], [a[1], b[1]], color=self.color, linewidth=2,
+                     solid_capstyle="round")
+
+    def polygon(self, points: list[tuple[float, float]]) -> None:
+        """A filled polygon patch."""
+        self.ax.add_patch(PolygonPatch(points, closed=True, color=self.color))
+
+
 def draw_obstacle(ax: Axes, obstacle: Obstacle, color: str = "#9e9e9e") -> None:
     """Add ``obstacle`` to ``ax`` as a filled patch (world coordinates, m)."""
-    if isinstance(obstacle, Circle):
-        ax.add_patch(CirclePatch(obstacle.center, obstacle.radius, color=color))
-    elif isinstance(obstacle, Box | Polygon):
-        ax.add_patch(PolygonPatch(obstacle.vertices(), closed=True, color=color))
-    elif isinstance(obstacle, Segment):
-        (ax_, ay), (bx, by) = obstacle.a, obstacle.b
-        ax.plot([ax_, bx], [ay, by], color=color, linewidth=2, solid_capstyle="round")
+    obstacle.trace(_AxesPen(ax, color))
 
 
 def _handles(styles: Sequence[RobotStyle], robots: Sequence[int]) -> list[Line2D]:

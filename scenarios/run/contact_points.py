@@ -8,37 +8,14 @@ the robot. All coordinates in m, world frame (origin lower-left, y up).
 
 from __future__ import annotations
 
-import math
 import re
 
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
+from robotarena.world.obstacle_math import toward as _toward
+from robotarena.world.obstacles import Obstacle
 
 Point = tuple[float, float]
 
 _OBSTACLE_RE = re.compile(r"^obstacle\[(\d+)\]$")
-
-
-def closest_on_segment(p: Point, a: Point, b: Point) -> Point:
-    """The point of segment ``a``-``b`` closest to ``p``.
-
-    >>> closest_on_segment((1.0, 1.0), (0.0, 0.0), (2.0, 0.0))
-    (1.0, 0.0)
-    """
-    ax, ay = a
-    dx, dy = b[0] - ax, b[1] - ay
-    length2 = dx * dx + dy * dy
-    if length2 == 0.0:
-        return a
-    s = min(1.0, max(0.0, ((p[0] - ax) * dx + (p[1] - ay) * dy) / length2))
-    return (ax + s * dx, ay + s * dy)
-
-
-def _toward(origin: Point, target: Point, distance: float) -> Point:
-    dx, dy = target[0] - origin[0], target[1] - origin[1]
-    norm = math.hypot(dx, dy)
-    if norm == 0.0:
-        return origin
-    return (origin[0] + distance * dx / norm, origin[1] + distance * dy / norm)
 
 
 def closest_on_obstacle(obstacle: Obstacle, p: Point) -> Point:
@@ -49,21 +26,7 @@ def closest_on_obstacle(obstacle: Obstacle, p: Point) -> Point:
     >>> closest_on_obstacle(Box((0.0, 0.0), (2.0, 2.0)), (3.0, 0.5))
     (1.0, 0.5)
     """
-    if isinstance(obstacle, Circle):
-        return _toward(obstacle.center, p, obstacle.radius)
-    if isinstance(obstacle, Segment):
-        core = closest_on_segment(p, obstacle.a, obstacle.b)
-        return _toward(core, p, obstacle.radius)
-    if isinstance(obstacle, Box | Polygon):
-        vertices = obstacle.vertices()
-        best, best_d = vertices[0], math.inf
-        for i, a in enumerate(vertices):
-            q = closest_on_segment(p, a, vertices[(i + 1) % len(vertices)])
-            d = math.hypot(q[0] - p[0], q[1] - p[1])
-            if d < best_d:
-                best, best_d = q, d
-        return best
-    raise TypeError(f"obstacle: {obstacle!r} is not a Box, Circle, Polygon or Segment")
+    return obstacle.nearest_point(p)
 
 
 def closest_on_walls(p: Point, arena_size: Point) -> Point:

@@ -28,7 +28,7 @@ from robotarena.control.contract import (
     obstacle_code,
 )
 from robotarena.control.neighbours import NeighbourTracker
-from robotarena.world import Box, Circle, Obstacle, Polygon, Segment
+from robotarena.world import Obstacle
 
 if TYPE_CHECKING:
     from robotarena.scenarios.run.sensing import Sensing
@@ -40,30 +40,46 @@ IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 
 
+class _Surfaces:
+    """A :class:`~robotarena.world.obstacles.Pen` that keeps what :class:`ArenaInfo` holds:
+    disks (x, y, r) and edges (ax, ay, bx, by, r: a capsule, or a polygon side with r 0),
+    each with the partner ``code`` of the obstacle being traced."""
+
+    def __init__(self) -> None:
+        self.code = 0
+        self.circles: list[tuple[float, float, float]] = []
+        self.circle_code: list[int] = []
+        self.edges: list[tuple[float, float, float, float, float]] = []
+        self.edge_code: list[int] = []
+
+    def disc(self, center: tuple[float, float], radius: float) -> None:
+        """Keep a disk."""
+        self.circles.append((*center, radius))
+        self.circle_code.append(self.code)
+
+    def capsule(self, a: tuple[float, float], b: tuple[float, float], radius: float) -> None:
+        """Keep a capsule as one edge."""
+        self.edges.append((*a, *b, radius))
+        self.edge_code.append(self.code)
+
+    def polygon(self, points: list[tuple[float, float]]) -> None:
+        """Keep each side as an edge of no thickness."""
+        for a, b in zip(points, points[1:] + points[:1], strict=True):
+            self.edges.append((*a, *b, 0.0))
+            self.edge_code.append(self.code)
+
+
 def arena_info(size: tuple[float, float], obstacles: Sequence[Obstacle]) -> ArenaInfo:
     """The arena as a controller sees it (:class:`ArenaInfo`): size and obstacle surfaces."""
-    circles: list[tuple[float, float, float]] = []
-    circle_code: list[int] = []
-    edges: list[tuple[float, float, float, float, float]] = []
-    edge_code: list[int] = []
+    surfaces = _Surfaces()
     for i, obstacle in enumerate(obstacles):
-        code = obstacle_code(i)
-        if isinstance(obstacle, Circle):
-            circles.append((*obstacle.center, obstacle.radius))
-            circle_code.append(code)
-        elif isinstance(obstacle, Segment):
-            edges.append((*obstacle.a, *obstacle.b, obstacle.radius))
-            edge_code.append(code)
-        elif isinstance(obstacle, Box | Polygon):
-            pts = obstacle.vertices()
-            for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
-                edges.append((*a, *b, 0.0))
-                edge_code.append(code)
+        surfaces.code = obstacle_code(i)
+        obstacle.trace(surfaces)
     return ArenaInfo((float(size[0]), float(size[1])),
-                     np.array(circles, dtype=np.float64).reshape(-1, 3),
-                     np.array(edges, dtype=np.float64).reshape(-1, 5),
-                     np.array(circle_code, dtype=np.int64),
-                     np.array(edge_code, dtype=np.int64))
+                     np.array(surfaces.circles, dtype=np.float64).reshape(-1, 3),
+                     np.array(surfaces.edges, dtype=np.float64).reshape(-1, 5),
+                     np.array(surfaces.circle_code, dtype=np.int64),
+                     np.array(surfaces.edge_code, dtype=np.int64))
 
 
 def all_specs(specs: Sequence[Any]) -> RobotSpecs:

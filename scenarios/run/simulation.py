@@ -35,7 +35,7 @@ from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
-from robotarena.world import World, obstacle_from_dict
+from robotarena.world import World
 from robotarena.world.models import build_world as build_model_world
 
 if TYPE_CHECKING:
@@ -63,8 +63,7 @@ def build_world(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray,
     """The world of ``model`` (see :data:`robotarena.world.models.MODELS`) for a validated
     scenario; ValueError naming the models for an unknown one."""
     size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
-    obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
-    return build_model_world(model, size, obstacles, specs, starts)
+    return build_model_world(model, size, scenario.arena.shapes(), specs, starts)
 
 
 class Simulation:
@@ -103,7 +102,7 @@ class Simulation:
         specs = all_specs(self.specs)
         groups = controller_groups(self.robots, specs, controllers,
                                    getattr(scenario, "controller_sources", None))
-        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+        obstacles = scenario.arena.shapes()
         self.bank = ControlBank(self.robots, specs, self.world, groups,
                                 arena_info(self.world.size, obstacles), int(scenario.seed))
         sensing = Sensing(self.robots, self.world, self.radius, obstacles, int(scenario.seed))
