@@ -21,6 +21,7 @@ _OBSTACLE_RE = re.compile(r"^obstacle\[(\d+)\]$")
 def closest_on_obstacle(obstacle: Obstacle, p: Point) -> Point:
     """The point on the surface of ``obstacle`` closest to ``p`` (``p`` outside it).
 
+    >>> from robotarena.world.obstacles import Box, Circle
     >>> closest_on_obstacle(Circle((0.0, 0.0), 1.0), (3.0, 0.0))
     (1.0, 0.0)
     >>> closest_on_obstacle(Box((0.0, 0.0), (2.0, 2.0)), (3.0, 0.5))
