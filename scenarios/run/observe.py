@@ -27,11 +27,10 @@ from robotarena.control.contract import (
     RobotSpecs,
     obstacle_code,
 )
-from robotarena.control.neighbours import NeighbourTracker
 from robotarena.world import Obstacle
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.run.sensing import Sensing
+    from robotarena.scenarios.run.sensor import Sensor
     from robotarena.world.models import World
 
 
@@ -162,10 +161,10 @@ class ObservationBuilder:
         self._target: FloatArray = np.zeros((self.n, 2))
         self._done: BoolArray = np.zeros(self.n, dtype=bool)
         self._stalled: BoolArray = self._done
-        self._trackers: dict[int, NeighbourTracker] = {}
         self._velocity: tuple[FloatArray, FloatArray] | None = None
-        self.sensing: Sensing | None = None
-        """The run's :class:`~robotarena.scenarios.run.sensing.Sensing`, or None."""
+        self.sensors: dict[str, Sensor] = {}
+        """The run's sensors by the Observation field each fills
+        (:attr:`~robotarena.scenarios.run.sensing.Sensing.by_field`)."""
         self.refresh_status()
 
     def refresh_status(self) -> None:
@@ -210,16 +209,9 @@ class ObservationBuilder:
             self._velocity = (v * c - lat * s, v * s + lat * c)
         return self._velocity
 
-    def neighbours(self, group: GroupView, theta: FloatArray) -> Any:
-        """The neighbours of ``group``'s robots (headings ``theta``, rad) for this period,
-        from the group's own :class:`NeighbourTracker` (it keeps candidates between
-        periods)."""
-        tracker = self._trackers.get(id(group))
-        if tracker is None:
-            tracker = self._trackers[id(group)] = NeighbourTracker()
-        vx, vy = self.velocity()
-        return tracker.query(self._state[0], self._state[1], group.rows, theta, vx, vy,
-                             group.k, group.max_range)
+    def positions(self) -> tuple[FloatArray, FloatArray]:
+        """Every robot's (x, y) at the start of this period, m."""
+        return self._state[0], self._state[1]
 
     def contacts(self, group: GroupView) -> ContactsSeen:
         """The last step's contacts of ``group``'s robots, both sides of robot pairs."""
@@ -262,15 +254,5 @@ class _Parts:
             return to_waypoint if name == "distance_to_waypoint" else to_goal
         if name == "contacts":
             return builder.contacts(group)
-        if name == "neighbours":
-            if not group.senses_neighbours:
-                return None
-            return builder.neighbours(group, obs.theta)
-        sensing = builder.sensing
-        if sensing is None:
-            return None
-        if name == "lidar":
-            return sensing.lidar(group.rows)
-        if name == "odometry":
-            return sensing.odometry(group.rows)
-        return None
+        sensor = builder.sensors.get(name)
+        return None if sensor is None else sensor.observe(group, obs, builder)

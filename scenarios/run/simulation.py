@@ -107,10 +107,10 @@ class Simulation:
                                 arena_info(self.world.size, obstacles), int(scenario.seed))
         sensing = Sensing(self.robots, self.world, self.radius, obstacles, int(scenario.seed))
         self.sensing = sensing if sensing.any else None
-        """The lidars and odometry (None when no robot carries any)."""
+        """The sensors that take readings (None when no robot carries a lidar or odometry)."""
         if self.sensing is not None:
             self.sensing.update(0.0)  # the first readings, before anything is recorded
-        self.bank.observations.sensing = self.sensing
+        self.bank.observations.sensors = sensing.by_field
         self._contacts_observed = not all(group.trusted for group in self.bank.groups)
         """Whether a controller may read the step's contacts (only the user's do)."""
         self.size = self.world.size
