@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.int64]
 #: A float or a numpy array of shape (N,).
 FloatOrArray = float | FloatArray
 Numeric: TypeAlias = Any

@@ -30,8 +30,9 @@ from functools import cached_property
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from robotarena.control._arrays import BoolArray
 from robotarena.control.observed import (
     WALL_CODE,
     ContactsSeen,
@@ -49,7 +50,6 @@ __all__ = [
     "Wrench", "obstacle_code",
 ]
 
-BoolArray = NDArray[np.bool_]
 
 # ---------------------------------------------------------------- what reset() receives
 

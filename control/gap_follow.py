@@ -24,12 +24,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import BaseController, Observation, SpeedTargets
-
-FloatArray = NDArray[np.float64]
 
 
 def _positive(name: str, value: float) -> float:

@@ -15,13 +15,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.control.contract import Neighbours
 
 if TYPE_CHECKING:
     from scipy.spatial import cKDTree
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
 BRUTE_FORCE_MAX = 48

@@ -14,12 +14,9 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.control.angles import normalize_angle
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 WALL_CODE = -1
 """Partner code of the arena's border walls in :class:`ContactsSeen` (obstacle i: -2 - i)."""

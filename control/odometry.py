@@ -31,9 +31,10 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-FloatArray = NDArray[np.float64]
+from robotarena.control._arrays import FloatArray
+
 NoisePer = Literal["sqrt_s", "step"]
 NOISE_PER: tuple[NoisePer, ...] = ("sqrt_s", "step")
 

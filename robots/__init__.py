@@ -5,8 +5,9 @@ The names below load on first use (PEP 562): ``RobotSpec`` alone does not import
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from robotarena.robots._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from robotarena.robots.cart2d import Cart2D, CartState, cart2d_step
@@ -22,12 +23,4 @@ _HOME = {"Cart2D": "cart2d", "CartState": "cart2d", "cart2d_step": "cart2d",
 __all__ = ["Cart2D", "CartState", "EngineCart", "EngineCylinders", "GRAVITY", "RobotSpec",
            "RoboticSystem", "cart2d_step"]
 
-
-def __getattr__(name: str) -> Any:
-    """Load a public name from its module on first use."""
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'robotarena.robots' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"robotarena.robots.{home}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(__name__, _HOME)

@@ -19,11 +19,10 @@ from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from robotarena.control._arrays import Numeric
+from robotarena.control._arrays import FloatArray, Numeric
 
-FloatArray = NDArray[np.float64]
 Trig = Callable[[Any], Any]
 
 SCALAR_MAX = 8

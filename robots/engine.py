@@ -38,14 +38,12 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 import pymunk.batch as batch
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from robotarena.control._arrays import Numeric
+from robotarena.control._arrays import FloatArray, Numeric
 from robotarena.robots.bodies import ROBOT_COLLISION_TYPE, build_cylinders
 from robotarena.robots.cart2d import SCALAR_MAX, Trig
 from robotarena.robots.spec import RobotSpec
-
-FloatArray = NDArray[np.float64]
 
 _READ = (batch.BodyFields.ANGLE | batch.BodyFields.POSITION | batch.BodyFields.VELOCITY
          | batch.BodyFields.ANGULAR_VELOCITY)

@@ -12,8 +12,9 @@ directory), ``report/`` (report, frames, video), ``compare/`` (analytic vs engin
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from robotarena.robots._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from robotarena.scenarios.api import (
@@ -50,11 +51,4 @@ __all__ = [
     "write_report",
 ]
 
-
-def __getattr__(name: str) -> Any:
-    """Load a public name from :mod:`robotarena.scenarios.api` on first use (PEP 562)."""
-    if name not in __all__:
-        raise AttributeError(f"module 'robotarena.scenarios' has no attribute {name!r}")
-    value = getattr(importlib.import_module("robotarena.scenarios.api"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(__name__, dict.fromkeys(__all__, "api"))

@@ -12,10 +12,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control._arrays import BoolArray, FloatArray
 from robotarena.world.obstacles import Obstacle
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 TOUCH_TOLERANCE = 1e-9
 """Overlaps shallower than this (m) count as touching, so a robot may sit against a wall."""

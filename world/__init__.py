@@ -6,8 +6,9 @@ scenario format reads ``world.render_style`` for its defaults) does not import t
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from robotarena.robots._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from robotarena.world.arena import (
@@ -35,12 +36,4 @@ _HOME = {"WALL": "arena", "AnalyticWorld": "arena", "Arena": "arena", "Contacts"
 __all__ = ["WALL", "AnalyticWorld", "Arena", "Box", "Circle", "Contacts", "Obstacle", "Polygon",
            "Segment", "World", "obstacle_from_dict", "partner_name"]
 
-
-def __getattr__(name: str) -> Any:
-    """Load a public name from its module on first use."""
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'robotarena.world' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"robotarena.world.{home}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_exports(__name__, _HOME)

@@ -21,8 +21,9 @@ from functools import cached_property
 import numpy as np
 import pymunk
 import pymunk.batch as batch
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.robots.cart2d import (
     SCALAR_MAX,
     CartState,
@@ -40,9 +41,6 @@ from robotarena.world.contacts import (
     pair_key,
 )
 from robotarena.world.obstacles import Obstacle, border_walls
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 WALL = -1
 """Contact partner code of the border walls; obstacle i has code ``-2 - i``."""

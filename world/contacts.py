@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
+from robotarena.control._arrays import FloatArray, IntArray
+
 IdArray = NDArray[np.uint64]
 
 MAX_EDITS = 24

@@ -27,15 +27,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.world.lidar_cast import cast_rays
 from robotarena.world.lidar_rays import TWO_PI, Rays, angle_step, ray_angles
 from robotarena.world.lidar_scene import StaticScene
 from robotarena.world.obstacles import Obstacle
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 
 def _per_robot(name: str, value: ArrayLike, count: int) -> FloatArray:

@@ -30,12 +30,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.world import raycast
 from robotarena.world.lidar_rays import TWO_PI, RayHits, Rays
 from robotarena.world.lidar_scene import StaticScene
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 ARC_MARGIN = 1e-6
 """rad added on each side of a shape's angular extent: far wider than the engine's rounding

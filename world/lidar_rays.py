@@ -13,12 +13,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.world.raycast import MISS
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 TWO_PI = 2.0 * math.pi
 FOV_TOLERANCE = 1e-9

@@ -17,14 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import pymunk
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.world.obstacles import Obstacle, border_walls
 from robotarena.world.raycast import unit_normals
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-
 
 DENSE_PAIRS = 20_000
 """Up to this many (point, box) pairs a containment query tests them all, without the grid."""

@@ -16,8 +16,9 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Protocol
 
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
+
+from robotarena.control._arrays import FloatArray
 
 if TYPE_CHECKING:
     from robotarena.robots.spec import RobotSpec
@@ -25,7 +26,6 @@ if TYPE_CHECKING:
     from robotarena.world.contacts import ContactEvents
     from robotarena.world.obstacles import Obstacle
 
-FloatArray = NDArray[np.float64]
 Floats = tuple[list[float], list[float], list[float], list[float], list[float]]
 
 

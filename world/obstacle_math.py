@@ -10,10 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+from robotarena.control._arrays import BoolArray, FloatArray
+
 Point = tuple[float, float]
 
 ARC_STEP = math.pi / 16

@@ -28,11 +28,8 @@ from dataclasses import dataclass, fields
 from typing import Self
 
 import numpy as np
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 
 MISS = 1.0
 """alpha of a ray that hits nothing (the engine's initial ``alpha``; a hit must be below it)."""

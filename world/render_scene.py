@@ -16,10 +16,9 @@ from typing import TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control._arrays import BoolArray, FloatArray
 from robotarena.world.obstacles import Obstacle
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 Point = tuple[float, float]
 _T = TypeVar("_T", float, FloatArray)
 

@@ -17,12 +17,10 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.world.data_dictionary import SENSOR_FIELDS, field_metadata, schema_metadata
 from robotarena.world.recorder import FLUSH_BYTES, FLUSH_SECONDS, PartedParquet, string_column
-
-FloatArray = NDArray[np.float64]
 
 SENSOR_SCHEMA = pa.schema(
     [pa.field(name, kind, metadata=field_metadata(SENSOR_FIELDS[name]))

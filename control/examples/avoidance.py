@@ -31,7 +31,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control._arrays import param
+from robotarena.control._arrays import FloatArray, param
 from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import (
     ArenaInfo,
@@ -40,8 +40,6 @@ from robotarena.control.contract import (
     RobotSpecs,
     SpeedTargets,
 )
-
-FloatArray = NDArray[np.float64]
 
 
 class ReactiveAvoidance(BaseController):

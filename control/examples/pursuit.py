@@ -16,9 +16,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
-from robotarena.control._arrays import param
+from robotarena.control._arrays import FloatArray, param
 from robotarena.control.contract import (
     ArenaInfo,
     BaseController,
@@ -26,8 +25,6 @@ from robotarena.control.contract import (
     RobotSpecs,
     SpeedTargets,
 )
-
-FloatArray = NDArray[np.float64]
 
 
 class PurePursuit(BaseController):

@@ -19,13 +19,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.loader import load_scenario
 from robotarena.world import Box, Obstacle
 from robotarena.world.lidar import Lidar
-
-FloatArray = NDArray[np.float64]
 
 ROBOTS_PER_TILE = 100
 RANGE = 5.0

@@ -34,15 +34,12 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from robotarena.scenarios.bench.seed_baseline import SeedStyleRobot
 from robotarena.scenarios.loader import scenario_from_dict
 from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.schema import ResolvedRobot, Scenario
 from robotarena.world import Arena
-
-FloatArray = NDArray[np.float64]
 
 DEFAULT_ROBOTS = (1, 10, 100, 1000, 10000)
 BENCH_DT = 1e-3

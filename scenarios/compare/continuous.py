@@ -39,12 +39,11 @@ from functools import partial
 from itertools import accumulate
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
+from robotarena.control._arrays import FloatArray
 from robotarena.robots.cart2d import CartState
-
-FloatArray = NDArray[np.float64]
 
 RTOL = 1e-10
 ATOL = 1e-12

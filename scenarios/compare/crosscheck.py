@@ -35,9 +35,9 @@ from functools import partial
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, normalize_angle
+from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.robot_errors import check_all_stable
@@ -50,7 +50,6 @@ if TYPE_CHECKING:
     from robotarena.world.models import World
 
 
-FloatArray = NDArray[np.float64]
 
 DEFAULT_DTS = (2e-3, 1e-3, 5e-4, 2.5e-4)
 COMPARISONS = ("closed_loop", "open_loop", "analytic_vs_continuous", "engine_vs_continuous")

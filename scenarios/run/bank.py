@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
+from robotarena.control._arrays import FloatArray
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
 from robotarena.scenarios.run.lane import lane_for
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder
@@ -36,7 +37,6 @@ if TYPE_CHECKING:
     from robotarena.world.models import World
 
 
-FloatArray = NDArray[np.float64]
 Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
 """Force (N), torque (N m) and which robots they drive (None: all of them)."""
 

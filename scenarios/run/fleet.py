@@ -19,7 +19,6 @@ from collections.abc import Sequence
 from typing import Protocol
 
 import numpy as np
-from numpy.typing import NDArray
 
 from robotarena.control import (
     SCALAR_MAX,
@@ -28,9 +27,8 @@ from robotarena.control import (
     SpeedProfileGenerator2D,
     normalize_angle,
 )
+from robotarena.control._arrays import FloatArray
 from robotarena.control.contract import ArenaInfo, Observation, RobotSpecs, SpeedTargets
-
-FloatArray = NDArray[np.float64]
 
 BUILTIN_MODES = ("trajectory", "speed_profile")
 """The ``control.mode`` values that :class:`Fleet` implements."""

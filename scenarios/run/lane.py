@@ -26,16 +26,13 @@ import math
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, fclamp, fmin
-from robotarena.control._arrays import ffloor, frint
+from robotarena.control._arrays import FloatArray, ffloor, frint
 from robotarena.control.control2d import _FLOAT_CONSTANTS, line_target, polar_law
 from robotarena.control.path import progress_law
 from robotarena.control.pid import pid_float
 from robotarena.control.virtual_robot import profile_law
-
-FloatArray = NDArray[np.float64]
 
 
 # Any: the ControlBank and Fleet live a layer up (run/bank.py, run/fleet.py)

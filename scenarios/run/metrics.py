@@ -16,8 +16,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX
+from robotarena.control._arrays import FloatArray
 
-FloatArray = NDArray[np.float64]
 Floats = FloatArray | list[float]
 """Per-robot values (N,): an array, or a list of floats (the small-N paths)."""
 

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import Path2D
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 from robotarena.control.contract import (
     ArenaInfo,
     ContactsSeen,
@@ -34,9 +35,6 @@ if TYPE_CHECKING:
     from robotarena.world.models import World
 
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 
 class _Surfaces:

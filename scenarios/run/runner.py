@@ -46,8 +46,8 @@ from robotarena.world.sensor_recorder import SensorRecorder
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
-    from robotarena.scenarios.run.simulation import ContactChange
     from robotarena.scenarios.schema import Scenario
+    from robotarena.world.contacts import ContactEvents
 
 STATUS_NAMES = {Path2D.ACTIVE: "timed_out", Path2D.COMPLETED: "completed",
                 Path2D.STALLED: "stalled", Path2D.EMPTY: "completed"}
@@ -165,7 +165,7 @@ def _close_recorders(rec: _Recorders, t: float) -> tuple[str, str]:
     return problem, note
 
 
-def _events(ev: EventRecorder, sim: Simulation, change: ContactChange) -> None:
+def _events(ev: EventRecorder, sim: Simulation, change: ContactEvents) -> None:
     names = sim.names
     t = sim.t
     for a, b, imp in zip(change.begin_a, change.begin_b, change.begin_impulse, strict=True):

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
-from numpy.typing import NDArray
+
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 
 if TYPE_CHECKING:
     from robotarena.control.contract import Observation
@@ -25,9 +26,6 @@ if TYPE_CHECKING:
     from robotarena.world.models import World
     from robotarena.world.obstacles import Obstacle
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 SENSOR_SEED = 12
 """Second word of the sensors' seed sequence (the first is the scenario seed)."""

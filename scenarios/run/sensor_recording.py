@@ -17,12 +17,9 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.scenarios.errors import UserError
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
 
 SENSOR_COLUMNS = ("t", "robot", "odo_x", "odo_y", "odo_theta", "scan_x", "scan_y",
                   "scan_theta", "angle_min", "angle_step", "range_max", "ranges")

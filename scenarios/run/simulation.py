@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D
+from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
@@ -36,26 +36,15 @@ from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
 from robotarena.world import World
+from robotarena.world.contacts import ContactEvents
 from robotarena.world.models import build_world as build_model_world
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
 
-FloatArray = NDArray[np.float64]
 
 SMALL_FLEET = SCALAR_MAX
 """Up to this many robots the divergence screen and the metrics read the world's floats."""
-
-
-@dataclass
-class ContactChange:
-    """Pairs that started or stopped touching in the last step (robot index, partner code)."""
-
-    begin_a: NDArray[np.int64]
-    begin_b: NDArray[np.int64]
-    begin_impulse: FloatArray
-    end_a: NDArray[np.int64]
-    end_b: NDArray[np.int64]
 
 
 def build_world(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray,
@@ -126,8 +115,6 @@ class Simulation:
         self._tally = MetricsTally(self._metrics, self.world.x, self.world.y)
         self._no_flags = np.zeros(self.n, dtype=bool)
         self._no_flags.flags.writeable = False
-        none = np.zeros(0, dtype=np.int64)
-        self._no_change = ContactChange(none, none, np.zeros(0), none, none)
         self.reached = self._no_flags
         self.newly_completed = self._no_flags
         self.newly_stalled = self._no_flags
@@ -168,7 +155,7 @@ class Simulation:
         ``newly_completed``, ``newly_stalled``)."""
         return self._path_events
 
-    def step(self) -> ContactChange:
+    def step(self) -> ContactEvents:
         """Advance one physics step; return the contacts that began or ended."""
         self.control_phase()
         self.world.step(self.dt, self.force, self.torque)
@@ -209,7 +196,7 @@ class Simulation:
         else:
             self.reached = self.newly_completed = self.newly_stalled = self._no_flags
 
-    def finish_step(self) -> ContactChange:
+    def finish_step(self) -> ContactEvents:
         """Step 3, after the world stepped: the clock, metrics and contact changes."""
         self.advance_clock()
         self.update_metrics()
@@ -230,18 +217,15 @@ class Simulation:
             return
         self._tally.add(world.x, world.y, self.bank.target_x, self.bank.target_y, world.v)
 
-    def contact_phase(self) -> ContactChange:
-        """The contacts that began or ended in the last world step; counts collisions."""
+    def contact_phase(self) -> ContactEvents:
+        """The contacts that began or ended in the last world step (robot index, partner
+        code; see :class:`~robotarena.world.contacts.ContactEvents`); counts collisions."""
         events = self.world.contact_changes()
-        if events.empty:
-            return self._no_change
-        change = ContactChange(events.begin_a, events.begin_b, events.begin_impulse,
-                               events.end_a, events.end_b)
-        if change.begin_a.size:
-            np.add.at(self._metrics.collisions, change.begin_a, 1)
-            robot_b = change.begin_b[change.begin_b >= 0]
+        if events.begin_a.size:
+            np.add.at(self._metrics.collisions, events.begin_a, 1)
+            robot_b = events.begin_b[events.begin_b >= 0]
             np.add.at(self._metrics.collisions, robot_b, 1)
-        return change
+        return events
 
     def divergence(self) -> str | None:
         """A message naming the first diverged robot, or None while the state is sound.
