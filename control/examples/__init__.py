@@ -1,9 +1,14 @@
 """Example controllers on the controller contract, shipped with robotarena.
 
-- :class:`ReactiveAvoidance`: a sampled reciprocal-velocity-obstacle law that follows the
-  path target and avoids robots (neighbour sensor), obstacles and walls;
+- :class:`ReactiveAvoidance`: a potential field toward the path target with a keep-right
+  vortex around neighbours on a collision course (neighbour sensor), obstacles and walls,
+  and a barrier that caps how fast any gap may close;
 - :class:`PurePursuit`: pure pursuit along each path segment, lookahead as a parameter;
 - :class:`ConstantSpeed`: constant speed targets (the trivial controller of ``bench``).
+
+:class:`~robotarena.control.gap_follow.GapFollower` (navigation by lidar and odometry alone,
+the built-in ``warehouse_lidar``) lives beside the slides' controllers in
+``control/gap_follow.py``, the path its scenarios name.
 
 In a scenario: ``control: {mode: custom, controller: "robotarena.control.examples:PurePursuit",
 params: {lookahead: 0.2}}``.

@@ -1,2 +1,2 @@
-"""Running a scenario: the controller bank (fleet), one step (simulation), the run
-directory (runner) and reading it back (recording)."""
+"""Running a scenario: the control bank (bank), one step (simulation), the sensors
+(sensing), the run directory (runner) and reading it back (recording)."""
