@@ -36,9 +36,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robotarena.control import SCALAR_MAX, normalize_angle
+from robotarena.control import normalize_angle
 from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.compare.track import Poses, Track
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
@@ -47,23 +48,11 @@ from robotarena.scenarios.run.versions import versions as run_versions
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
-    from robotarena.world.models import World
-
-
 
 DEFAULT_DTS = (2e-3, 1e-3, 5e-4, 2.5e-4)
 COMPARISONS = ("closed_loop", "open_loop", "analytic_vs_continuous", "engine_vs_continuous")
 MAX_SAMPLES = 2_000_000
 """Largest steps x robots per dt: compare keeps every step of four runs in memory."""
-
-
-@dataclass
-class Poses:
-    """Poses at every step: arrays of shape (K+1, N), row 0 the start (m, m, rad)."""
-
-    x: FloatArray
-    y: FloatArray
-    theta: FloatArray
 
 
 @dataclass
@@ -132,47 +121,6 @@ def check_dts(dts: Sequence[float], specs: Sequence[RobotSpec], duration: float)
                 "every step in memory); use a shorter --duration, a coarser --dt or fewer robots")
 
 
-def _poses(rows: FloatArray) -> Poses:
-    return Poses(rows[:, :, 0].copy(), rows[:, :, 1].copy(), rows[:, :, 2].copy())
-
-
-class _Track:
-    """A world's poses after each step, (K+1, N): for a few robots kept as floats in one
-    list (one array made at the end: cheaper than three row copies a step), otherwise as
-    rows of an array of ``steps + 1`` poses."""
-
-    def __init__(self, world: World, steps: int) -> None:
-        self.world, self.n = world, world.n
-        self.floats = self.n <= SCALAR_MAX
-        self._values: list[float] = []
-        self._rows = np.empty((0 if self.floats else steps + 1, self.n, 3))
-        self._k = 0
-        self.add()
-
-    def add(self) -> None:
-        """Keep the world's pose now."""
-        world = self.world
-        if self.floats:
-            x, y, theta, _, _ = world.floats()
-            values = self._values
-            values += x
-            values += y
-            values += theta
-            return
-        rows = self._rows[self._k]
-        rows[:, 0] = world.x
-        rows[:, 1] = world.y
-        rows[:, 2] = world.theta
-        self._k += 1
-
-    def poses(self) -> Poses:
-        """The poses kept, (K+1, N) each."""
-        if not self.floats:
-            return _poses(self._rows[:self._k])
-        rows = np.array(self._values).reshape(-1, 3, self.n)
-        return Poses(rows[:, 0].copy(), rows[:, 1].copy(), rows[:, 2].copy())
-
-
 def run_analytic(scenario: Scenario, dt: float, total: int
                  ) -> tuple[Poses, FloatArray, FloatArray]:
     """Closed loop on Cart2D for at most ``total`` steps, stopping when all robots are done.
@@ -180,7 +128,7 @@ def run_analytic(scenario: Scenario, dt: float, total: int
     Returns the poses (K+1, N) and the applied force (N) and torque (N m), (K, N).
     """
     sim = Simulation(scenario, "analytic", dt)
-    track = _Track(sim.world, total)
+    track = Track(sim.world, total)
     forces: list[FloatArray] = []
     torques: list[FloatArray] = []
     while sim.steps < total:
@@ -199,7 +147,7 @@ def run_analytic(scenario: Scenario, dt: float, total: int
 def run_engine_closed(scenario: Scenario, dt: float, steps: int) -> Poses:
     """Closed loop on the engine for exactly ``steps`` steps."""
     sim = Simulation(scenario, "engine", dt)
-    track = _Track(sim.world, steps)
+    track = Track(sim.world, steps)
     while sim.steps < steps:
         sim.advance()
         track.add()
@@ -210,7 +158,7 @@ def replay_engine(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray
                   force: FloatArray, torque: FloatArray) -> Poses:
     """The force/torque sequence (K, N) replayed open loop on a fresh engine world."""
     world = build_world(scenario, specs, starts, "engine")
-    track = _Track(world, force.shape[0])
+    track = Track(world, force.shape[0])
     for k in range(force.shape[0]):
         world.step(dt, force[k], torque[k], contacts=False)  # the replay never reads them
         track.add()
