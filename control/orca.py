@@ -29,11 +29,8 @@ program was infeasible. Units: m, m/s, s; world frame.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-IntArray = NDArray[np.int64]
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 
 EPSILON = 1e-5
 """Lines whose directions' cross product is at most this are parallel (RVO2's epsilon)."""

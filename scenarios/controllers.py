@@ -366,7 +366,7 @@ def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, 
     ``.py`` file made absolute against ``base_dir`` (the scenario file's folder); ``raw``
     itself is not changed (the parts that change are copied)."""
 
-    def fixed_key(section: Any, block: str, key: str) -> Any:
+    def fixed_key(section: dict[str, Any], block: str, key: str) -> dict[str, Any]:
         inner = section.get(block)
         if not isinstance(inner, dict) or not isinstance(inner.get(key), str):
             return section

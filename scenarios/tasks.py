@@ -14,13 +14,17 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robotarena.scenarios.components import ArenaConfig, GroupEntry, RobotEntry
 from robotarena.scenarios.resolve import Placed
 from robotarena.scenarios.robot_errors import robots_text
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+
 
 Entries = Sequence[RobotEntry | GroupEntry]
 
@@ -194,7 +198,7 @@ def _goal_where(p: Placed, entries: Entries) -> str:
     return task_field(entries, p.source, "goal")
 
 
-def is_goal_task(robot: Any) -> bool:
+def is_goal_task(robot: ResolvedRobot) -> bool:
     """True for a robot whose path was made from its task's goal."""
     task = getattr(robot, "task", None)
     return task is not None and task.kind == "goal"

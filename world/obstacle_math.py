@@ -125,3 +125,23 @@ def inflated_convex(vertices: list[Point], radius: float) -> FloatArray:
             turn = math.pi  # a segment's ends turn half a circle
         out += _arc_points(vertices[i][0], vertices[i][1], radius, start, turn)
     return np.array(out, dtype=np.float64).reshape(-1, 2)
+
+
+def convex_hull(points: FloatArray) -> FloatArray:
+    """Counter-clockwise convex hull of (P, 2) points without collinear or repeated points
+    (Andrew's monotone chain); one or two rows when the points are a point or a line."""
+    pts = sorted({(float(x), float(y)) for x, y in points})
+    if len(pts) <= 2:
+        return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
+    return np.array(hull, dtype=np.float64).reshape(-1, 2)

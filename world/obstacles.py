@@ -95,6 +95,11 @@ class Obstacle(ABC):
         """The same obstacle moved by (dx, dy), m."""
 
     @abstractmethod
+    def core(self) -> tuple[om.FloatArray, float]:
+        """Its *core*: the convex hull of a few points ((K, 2), m, CCW) and the radius (m) it
+        is grown by (the planner's view: every kind is a hull grown by a radius)."""
+
+    @abstractmethod
     def inflated(self, clearance: float) -> om.FloatArray:
         """(K, 2) convex CCW polygon holding every point within ``clearance`` m of it (its
         rounded parts circumscribed: at most ``R (1 / cos(ARC_STEP / 2) - 1)`` beyond the
@@ -131,6 +136,9 @@ class _Convex(Obstacle):
 
     def nearest_point(self, p: Point) -> Point:
         return om.closest_on_polygon(p, self.vertices())
+
+    def core(self) -> tuple[om.FloatArray, float]:
+        return om.convex_hull(np.array(self.vertices(), dtype=np.float64)), 0.0
 
     def inflated(self, clearance: float) -> om.FloatArray:
         return om.inflated_convex(om.counter_clockwise(self.vertices()), clearance)
@@ -213,6 +221,9 @@ class Circle(Obstacle):
     def shifted(self, dx: float, dy: float) -> Circle:
         return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
 
+    def core(self) -> tuple[om.FloatArray, float]:
+        return np.array([self.center], dtype=np.float64), float(self.radius)
+
     def inflated(self, clearance: float) -> om.FloatArray:
         return om.circle_outline(self.center, self.radius + clearance)
 
@@ -284,6 +295,9 @@ class Segment(Obstacle):
     def shifted(self, dx: float, dy: float) -> Segment:
         return Segment((self.a[0] + dx, self.a[1] + dy), (self.b[0] + dx, self.b[1] + dy),
                        self.radius)
+
+    def core(self) -> tuple[om.FloatArray, float]:
+        return np.array([self.a, self.b], dtype=np.float64), float(self.radius)
 
     def inflated(self, clearance: float) -> om.FloatArray:
         return om.inflated_convex([self.a, self.b], self.radius + clearance)

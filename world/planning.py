@@ -25,10 +25,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 from robotarena.world.obstacles import Obstacle
 from robotarena.world.planning_geometry import (
     TOLERANCE,
@@ -41,10 +42,6 @@ from robotarena.world.planning_geometry import (
     segment_core_distance,
     segments_through,
 )
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
 
 __all__ = ["PlanningError", "blocked_segments", "inflated_outline", "plan_shortest"]
 

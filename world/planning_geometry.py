@@ -20,12 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+from robotarena.control._arrays import BoolArray, FloatArray
+from robotarena.world.obstacles import Obstacle
 
 ARC_PIECES = 32
 """Tangent pieces per full turn of a rounded corner (see the module docstring)."""
@@ -36,35 +33,9 @@ does not count as passing through it."""
 
 
 def obstacle_core(obstacle: Obstacle) -> tuple[FloatArray, float]:
-    """The obstacle as (hull points (K, 2) in m, core radius in m); the only dispatch on
-    the obstacle's kind in the planner."""
-    if isinstance(obstacle, Circle):
-        return np.array([obstacle.center], dtype=np.float64), float(obstacle.radius)
-    if isinstance(obstacle, Segment):
-        return np.array([obstacle.a, obstacle.b], dtype=np.float64), float(obstacle.radius)
-    if isinstance(obstacle, Box | Polygon):
-        return convex_hull(np.array(obstacle.vertices(), dtype=np.float64)), 0.0
-    raise TypeError(f"unknown obstacle {obstacle!r}")  # pragma: no cover - closed union
-
-
-def convex_hull(points: FloatArray) -> FloatArray:
-    """Counter-clockwise convex hull of (P, 2) points without collinear or repeated points
-    (Andrew's monotone chain); one or two rows when the points are a point or a line."""
-    pts = sorted({(float(x), float(y)) for x, y in points})
-    if len(pts) <= 2:
-        return np.array(pts, dtype=np.float64).reshape(-1, 2)
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
-                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
-    return np.array(hull, dtype=np.float64).reshape(-1, 2)
+    """The obstacle as (hull points (K, 2) in m, core radius in m): its
+    :meth:`~robotarena.world.obstacles.Obstacle.core`."""
+    return obstacle.core()
 
 
 def rounded_outline(hull: FloatArray, radius: float) -> FloatArray:

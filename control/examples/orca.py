@@ -32,9 +32,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from numpy.typing import NDArray
 
-from robotarena.control._arrays import param
+from robotarena.control._arrays import FloatArray, param
 from robotarena.control.angles import normalize_angle
 from robotarena.control.contract import (
     ArenaInfo,
@@ -44,8 +43,6 @@ from robotarena.control.contract import (
     SpeedTargets,
 )
 from robotarena.control.orca import orca_velocity
-
-FloatArray = NDArray[np.float64]
 
 
 class ORCA(BaseController):

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
-from robotarena.control._arrays import FloatArray
+from robotarena.control._arrays import FloatArray, Numeric
 from robotarena.control.contract import ArenaInfo, RobotSpecs, SpeedTargets, Wrench
 from robotarena.scenarios.run.completion import (
     Completion,
@@ -329,7 +329,7 @@ class ControlBank:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
 
-    def _settle(self, done: NDArray[np.bool_] | None, xt: Any, yt: Any) -> bool:
+    def _settle(self, done: NDArray[np.bool_] | None, xt: Numeric, yt: Numeric) -> bool:
         """Complete the robots that are done now (goals, success functions, ``done``)."""
         if self.completion is None:  # plain path tasks: only a controller's done
             assert done is not None

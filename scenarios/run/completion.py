@@ -20,18 +20,20 @@ from __future__ import annotations
 import math
 import traceback
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from robotarena.control import Path2D
+from robotarena.control._arrays import BoolArray, FloatArray, Numeric
 from robotarena.control.contract import RobotSpecs
 from robotarena.scenarios.controllers import ControllerSetupError, load_function
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder, group_view
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+
+
 
 MAX_NAMED = 5
 """Robots named in a message before the rest are counted."""
@@ -65,13 +67,13 @@ def bools(value: object, m: int, what: str) -> BoolArray:
     return arr
 
 
-def task_kind(robot: Any) -> str:
+def task_kind(robot: ResolvedRobot) -> str:
     """A resolved robot's task kind (``path`` for one without a task)."""
     task = getattr(robot, "task", None)
     return "path" if task is None else str(task.kind)
 
 
-def stall_rule(robot: Any) -> tuple[float, float]:
+def stall_rule(robot: ResolvedRobot) -> tuple[float, float]:
     """A robot's stall rule: (timeout s, progress distance m); an infinite timeout is none
     (free robots and ``task: {stall: null}``); keys the task leaves out come from
     ``control.stall_timeout`` and ``control.progress_distance``."""
@@ -85,7 +87,7 @@ def stall_rule(robot: Any) -> tuple[float, float]:
     return float(timeout), float(progress)
 
 
-def _neighbour_sensor(robot: Any) -> tuple[int, float] | None:
+def _neighbour_sensor(robot: ResolvedRobot) -> tuple[int, float] | None:
     sensors = getattr(robot, "sensors", None)
     seen = None if sensors is None else sensors.neighbours
     return None if seen is None else (int(seen.k), float(seen.range))
@@ -152,8 +154,8 @@ class Completion:
         return any(t is not None and (t.kind != "path" or t.success is not None)
                    for t in tasks)
 
-    def settle(self, builder: ObservationBuilder, done: BoolArray | None, xt: Any,
-               yt: Any, x: FloatArray, y: FloatArray) -> bool:
+    def settle(self, builder: ObservationBuilder, done: BoolArray | None, xt: Numeric,
+               yt: Numeric, x: FloatArray, y: FloatArray) -> bool:
         """Complete the ACTIVE robots that are done now (see the module docstring), which
         hold their targets ``xt``, ``yt`` (m); robots at ``x``, ``y`` (m). True when any
         was completed (the observations' statuses are refreshed then)."""

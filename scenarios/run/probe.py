@@ -9,7 +9,7 @@ from Python by a bare name cannot be tried here and are skipped.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,8 +20,12 @@ from robotarena.scenarios.controllers import (
     canonical_params,
 )
 
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
-def reset_problems(scenario: Any) -> list[str]:
+
+
+def reset_problems(scenario: Scenario) -> list[str]:
     """One line per custom controller of ``scenario`` that cannot be built or whose
     ``reset`` raises: ``controller 'spec' (robots ...): reset() raised Error: message``."""
     robots = scenario.robots_resolved()
@@ -37,7 +41,7 @@ def reset_problems(scenario: Any) -> list[str]:
 
     specs = all_specs([r.spec() for r in robots])
     names = [r.name for r in robots]
-    arena = arena_info(tuple(scenario.arena.size), scenario.arena.shapes())
+    arena = arena_info(scenario.arena.size, scenario.arena.shapes())
     sources = getattr(scenario, "controller_sources", None)
     builtin = [i for i, r in enumerate(robots) if r.control.mode != "custom"]
     order = ([("", "")] if builtin else []) + list(keys)  # group i's rng, as in a run
