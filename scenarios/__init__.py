@@ -18,6 +18,7 @@ from robotarena.robots._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from robotarena.scenarios.api import (
+        LiveTrack,
         RunRecording,
         RunResult,
         Scenario,
@@ -35,6 +36,7 @@ if TYPE_CHECKING:
     )
 
 __all__ = [
+    "LiveTrack",
     "RunRecording",
     "RunResult",
     "Scenario",

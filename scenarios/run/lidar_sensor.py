@@ -101,10 +101,13 @@ class LidarSensor:
                 model.origin[due] = np.column_stack((x[robots], y[robots], theta[robots]))
 
     def observe(self, view: SensorView, obs: Observation, period: Period) -> LidarScan | None:
-        """The latest scan of the group's robots, or None when none of them carries a
-        lidar; the rows of robots without one are NaN (the scenario check makes those that
-        have one share one model)."""
-        rows = view.rows
+        """The latest scan of the group's robots (:meth:`scan`)."""
+        return self.scan(view.rows)
+
+    def scan(self, rows: IntArray) -> LidarScan | None:
+        """The latest scan of the robots ``rows`` (global indices), or None when none of them
+        carries a lidar; the rows of robots without one are NaN (the scenario check makes
+        those that have one share one model)."""
         models = self.model_of[rows]
         with_lidar = (models >= 0).nonzero()[0]
         if with_lidar.size == 0:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robotarena.control.contract import LidarScan
 from robotarena.scenarios.run.lidar_sensor import LidarSensor
 from robotarena.scenarios.run.neighbours_sensor import NeighboursSensor
 from robotarena.scenarios.run.odometry_sensor import OdometrySensor
@@ -86,6 +87,12 @@ class Sensing:
         if isinstance(lidar, LidarSensor):
             return lidar.ray_layout(rows)
         return [0] * rows.size, [(np.nan, np.nan, np.nan)] * rows.size
+
+    def lidar(self, rows: IntArray) -> LidarScan | None:
+        """The latest scans of the robots ``rows``, or None when none carries a lidar (for
+        readers outside a control period, such as the environments)."""
+        lidar = self.by_field.get("lidar")
+        return lidar.scan(rows) if isinstance(lidar, LidarSensor) else None
 
     def readings(self, rows: IntArray) -> tuple[FloatArray, FloatArray, list[FloatArray | None]]:
         """Of the robots ``rows``: the odometry poses (M, 3; NaN without odometry), the poses
