@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import inspect
 import types
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.components import controller_kind
 from robotarena.scenarios.trust import is_own_module
@@ -33,6 +33,12 @@ from robotarena.scenarios.usercode import (
     split_spec,
     trust_gate,
 )
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.components import GroupEntry, RobotDefaults, RobotEntry
+    from robotarena.scenarios.control_config import ControlConfig
+    from robotarena.scenarios.resolve import Placed
+    from robotarena.scenarios.schema import Scenario
 
 __all__ = ["USER_MODULE_PREFIX", "ControllerSetupError", "read_source", "split_spec",
            "trust_gate"]  # loading lives in usercode; these names are used from here too
@@ -123,7 +129,7 @@ def _signature(cls: Callable[..., Any]) -> str:
     return f"{cls.__name__}{sig}"
 
 
-def build(cls: Any, params: Mapping[str, Any], label: str) -> object:
+def build(cls: Callable[..., object], params: Mapping[str, Any], label: str) -> object:
     """``cls(**params)``, checked to be a controller; ControllerSetupError otherwise."""
     try:
         inspect.signature(cls).bind(**params)
@@ -188,7 +194,7 @@ def canonical_params(params: Mapping[str, Any]) -> str:
     return json.dumps(params, sort_keys=True, separators=(",", ":"), default=repr)
 
 
-def _origin(entry: Any, source: str, key: str) -> str:
+def _origin(entry: RobotEntry | GroupEntry, source: str, key: str) -> str:
     """Where ``control.<key>`` of a robot was written: its entry or ``defaults``."""
     control = getattr(entry, "control", None)
     if control is not None and key in control.model_fields_set:
@@ -196,7 +202,8 @@ def _origin(entry: Any, source: str, key: str) -> str:
     return f"defaults.control.{key}"
 
 
-def check_controllers(defaults: Any, entries: Any, placed: Any, sources: dict[str, str],
+def check_controllers(defaults: RobotDefaults, entries: Sequence[RobotEntry | GroupEntry],
+                      placed: Sequence[Placed], sources: dict[str, str],
                       trust: bool | None = None) -> list[tuple[str, str]]:
     """``(field path, message)`` for every controller problem of a validated scenario.
 
@@ -248,7 +255,7 @@ def check_controllers(defaults: Any, entries: Any, placed: Any, sources: dict[st
     return problems + _unused_default(defaults.control, inherited_used)
 
 
-def _unused_default(dctl: Any, inherited_used: bool) -> list[tuple[str, str]]:
+def _unused_default(dctl: ControlConfig, inherited_used: bool) -> list[tuple[str, str]]:
     """A ``defaults.control.controller`` no robot uses: forgotten ``mode: custom``, or a
     built-in mode that would ignore it (robotarena's own controllers may stay, as the
     built-ins leave them for a ``mode:`` switch)."""
@@ -266,8 +273,8 @@ def _unused_default(dctl: Any, inherited_used: bool) -> list[tuple[str, str]]:
     return []
 
 
-def check_success(entries: Any, placed: Any, sources: dict[str, str],
-                  trust: bool | None = None) -> list[tuple[str, str]]:
+def check_success(entries: Sequence[RobotEntry | GroupEntry], placed: Sequence[Placed],
+                  sources: dict[str, str], trust: bool | None = None) -> list[tuple[str, str]]:
     """``(field path, message)`` for every ``task.success`` function that cannot be loaded
     (or may not: ``trust``); each distinct one is loaded once, the text of its file added
     to ``sources``."""
@@ -292,14 +299,14 @@ def check_success(entries: Any, placed: Any, sources: dict[str, str],
     return problems
 
 
-def python_names(scenario: Any) -> list[str]:
+def python_names(scenario: Scenario) -> list[str]:
     """The controllers that ``scenario``'s robots name by a bare name (only Python's
     ``controllers=`` can give them), in order of first use."""
     names: list[str] = []
     for robot in scenario.robots_resolved():
         spec = robot.control.controller
         named = robot.control.mode == "custom" and spec and controller_kind(spec) == "name"
-        if named and spec not in names:
+        if named and spec is not None and spec not in names:
             names.append(spec)
     return names
 
@@ -309,7 +316,7 @@ def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, 
     ``.py`` file made absolute against ``base_dir`` (the scenario file's folder); ``raw``
     itself is not changed (the parts that change are copied)."""
 
-    def fixed_key(section: Any, block: str, key: str) -> Any:
+    def fixed_key(section: dict[str, Any], block: str, key: str) -> dict[str, Any]:
         inner = section.get(block)
         if not isinstance(inner, dict) or not isinstance(inner.get(key), str):
             return section
@@ -318,7 +325,7 @@ def absolute_controller_paths(raw: dict[str, Any], base_dir: Path) -> dict[str, 
             return section
         return {**section, block: {**inner, key: spec}}
 
-    def fixed(section: Any) -> Any:
+    def fixed(section: object) -> object:
         if not isinstance(section, dict):
             return section
         return fixed_key(fixed_key(section, "control", "controller"), "task", "success")

@@ -38,7 +38,6 @@ def blocked_paths(placed: Sequence[Placed], origins: Sequence[tuple[str, bool]],
     chosen = [k for k, p in enumerate(placed) if _judged(p)]
     if not chosen:
         return []
-    from robotarena.world import obstacle_from_dict
     from robotarena.world.planning_geometry import (
         TOLERANCE,
         obstacle_core,
@@ -62,13 +61,13 @@ def blocked_paths(placed: Sequence[Placed], origins: Sequence[tuple[str, bool]],
     outside = ((np.minimum(a[:, 0], b[:, 0]) < lo) | (np.maximum(a[:, 0], b[:, 0]) > width - lo)
                | (np.minimum(a[:, 1], b[:, 1]) < lo) | (np.maximum(a[:, 1], b[:, 1]) > height - lo))
     crossed: dict[int, tuple[int, str]] = {}  # robot -> (first blocked segment, what)
-    for m, config in enumerate(arena.obstacles):
-        hull, radius = obstacle_core(obstacle_from_dict(config.model_dump()))
+    for m, obstacle in enumerate(arena.shapes()):
+        hull, radius = obstacle_core(obstacle)
         hits = segment_core_distance(a, b, hull) < radius + r - TOLERANCE
         for s in np.flatnonzero(hits).tolist():
             first = crossed.get(owner[s])
             if first is None or index[s] < first[0]:
-                crossed[owner[s]] = (index[s], f"arena.obstacles[{m}] ({config.type})")
+                crossed[owner[s]] = (index[s], f"arena.obstacles[{m}] ({obstacle.kind})")
     for s in np.flatnonzero(outside).tolist():
         if owner[s] not in crossed or index[s] < crossed[owner[s]][0]:
             crossed[owner[s]] = (index[s], "a wall")

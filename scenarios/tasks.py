@@ -14,13 +14,17 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robotarena.scenarios.components import ArenaConfig, GroupEntry, RobotEntry
 from robotarena.scenarios.resolve import Placed
 from robotarena.scenarios.robot_errors import robots_text
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+
 
 Entries = Sequence[RobotEntry | GroupEntry]
 
@@ -158,14 +162,13 @@ def _plan(out: list[Placed], to_plan: list[tuple[int, tuple[float, float]]],
           entries: Entries, arena: ArenaConfig) -> list[Problem]:
     """Plan the shortest paths of the robots ``to_plan`` (index, goal) in one call, in
     place in ``out``; the problem of a goal that cannot be reached."""
-    from robotarena.world import obstacle_from_dict
     from robotarena.world.planning import PlanningError, plan_shortest
 
     rows = [i for i, _ in to_plan]
     starts = np.array([out[i].robot.start[:2] for i in rows], dtype=np.float64).reshape(-1, 2)
     goals = np.array([g for _, g in to_plan], dtype=np.float64).reshape(-1, 2)
     margin = np.array([out[i].robot.radius + out[i].robot.task.clearance for i in rows])
-    obstacles = [obstacle_from_dict(o.model_dump()) for o in arena.obstacles]
+    obstacles = arena.shapes()
     size = (float(arena.size[0]), float(arena.size[1]))
     try:
         paths = plan_shortest(size, obstacles, starts, goals, margin)
@@ -195,7 +198,7 @@ def _goal_where(p: Placed, entries: Entries) -> str:
     return task_field(entries, p.source, "goal")
 
 
-def is_goal_task(robot: Any) -> bool:
+def is_goal_task(robot: ResolvedRobot) -> bool:
     """True for a robot whose path was made from its task's goal."""
     task = getattr(robot, "task", None)
     return task is not None and task.kind == "goal"

@@ -21,8 +21,9 @@ from functools import cached_property
 import numpy as np
 import pymunk
 import pymunk.batch as batch
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
+from robotarena.control._arrays import FloatArray, IntArray
 from robotarena.robots.cart2d import (
     SCALAR_MAX,
     CartState,
@@ -39,10 +40,7 @@ from robotarena.world.contacts import (
     group_pairs,
     pair_key,
 )
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment, border_walls
-
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
+from robotarena.world.obstacles import Obstacle, border_walls
 
 WALL = -1
 """Contact partner code of the border walls; obstacle i has code ``-2 - i``."""
@@ -156,18 +154,10 @@ class Arena:
 
     def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
         body = self._static_body(-2 - index)
-        shape: pymunk.Shape
-        if isinstance(obstacle, Circle):
-            body.position = obstacle.center
-            shape = pymunk.Circle(body, obstacle.radius)
-        elif isinstance(obstacle, Box | Polygon):
-            shape = pymunk.Poly(body, obstacle.vertices())
-        elif isinstance(obstacle, Segment):
-            shape = pymunk.Segment(body, obstacle.a, obstacle.b, obstacle.radius)
-        else:  # pragma: no cover - the union is closed
-            raise TypeError(f"unknown obstacle {obstacle!r}")
-        shape.friction = 0.3
-        self.space.add(body, shape)
+        shapes = obstacle.engine_shapes(body)
+        for shape in shapes:
+            shape.friction = 0.3
+        self.space.add(body, *shapes)
 
     # -- state -------------------------------------------------------------------------
     @property
@@ -369,5 +359,3 @@ class AnalyticWorld:
         """Nothing ever touches in the analytic world."""
         return NO_EVENTS
 
-
-World = Arena | AnalyticWorld

@@ -34,7 +34,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
-from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment  # noqa: E402
+from robotarena.world.obstacles import Obstacle  # noqa: E402
 from robotarena.world.render_labels import Box as LabelBox  # noqa: E402
 from robotarena.world.render_labels import arrange_names  # noqa: E402
 from robotarena.world.render_legend import Legend  # noqa: E402
@@ -53,6 +53,7 @@ from robotarena.world.render_marks import (  # noqa: E402
     trail_shades,
     waypoint_ring,
 )
+from robotarena.world.render_pen import SurfacePen  # noqa: E402
 from robotarena.world.render_scene import (  # noqa: E402
     FloatArray,
     FrameSource,
@@ -191,19 +192,7 @@ class Renderer:
         return pygame.Rect(left, top, right - left, bottom - top)
 
     def _draw_obstacle(self, surface: pygame.Surface, obstacle: Obstacle, color: RGB) -> None:
-        scale = self.transform.scale
-        if isinstance(obstacle, Circle):
-            r = max(1, round(obstacle.radius * scale))
-            pygame.draw.circle(surface, color, self._px(obstacle.center), r)
-        elif isinstance(obstacle, Box | Polygon):
-            pygame.draw.polygon(surface, color, [self._px(p) for p in obstacle.vertices()])
-        elif isinstance(obstacle, Segment):
-            half = obstacle.radius * scale
-            a, b = self._px(obstacle.a), self._px(obstacle.b)
-            pygame.draw.line(surface, color, a, b, max(1, round(2 * half)))
-            if half >= 1:
-                pygame.draw.circle(surface, color, a, round(half))
-                pygame.draw.circle(surface, color, b, round(half))
+        obstacle.trace(SurfacePen(self._px, self.transform.scale, surface, color))
 
     def _draw_static(self) -> pygame.Surface:
         layer = self._new_surface()

@@ -29,7 +29,6 @@ from robotarena.control.neighbours import nearest_neighbours, position_tree
 from robotarena.control.orca import feasible, orca_lines
 from robotarena.scenarios.bench.suite import RADIUS
 from robotarena.scenarios.loader import load_scenario
-from robotarena.world.obstacles import obstacle_from_dict
 from robotarena.world.planning import plan_shortest
 from robotarena.world.planning_geometry import obstacle_core, point_core_distance
 
@@ -61,7 +60,7 @@ def warehouse_task(n: int, seed: int = 0) -> tuple[tuple[float, float], list[Any
     its free space for its robots' radius plus :data:`CLEARANCE` (m)."""
     scenario = load_scenario("warehouse")
     size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
-    obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+    obstacles = list(scenario.arena.shapes())
     margin = float(scenario.robots_resolved()[0].radius) + CLEARANCE
     cores = [obstacle_core(o) for o in obstacles]
     rng = np.random.default_rng(seed)

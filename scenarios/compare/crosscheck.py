@@ -32,34 +32,27 @@ from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from functools import partial
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import NDArray
 
-from robotarena.control import SCALAR_MAX, normalize_angle
+from robotarena.control import normalize_angle
+from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.compare.track import Poses, Track
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.pool import run_tasks
 from robotarena.scenarios.run.simulation import Simulation, build_world
 from robotarena.scenarios.run.versions import versions as run_versions
 
-FloatArray = NDArray[np.float64]
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
 DEFAULT_DTS = (2e-3, 1e-3, 5e-4, 2.5e-4)
 COMPARISONS = ("closed_loop", "open_loop", "analytic_vs_continuous", "engine_vs_continuous")
 MAX_SAMPLES = 2_000_000
 """Largest steps x robots per dt: compare keeps every step of four runs in memory."""
-
-
-@dataclass
-class Poses:
-    """Poses at every step: arrays of shape (K+1, N), row 0 the start (m, m, rad)."""
-
-    x: FloatArray
-    y: FloatArray
-    theta: FloatArray
 
 
 @dataclass
@@ -128,55 +121,14 @@ def check_dts(dts: Sequence[float], specs: Sequence[RobotSpec], duration: float)
                 "every step in memory); use a shorter --duration, a coarser --dt or fewer robots")
 
 
-def _poses(rows: FloatArray) -> Poses:
-    return Poses(rows[:, :, 0].copy(), rows[:, :, 1].copy(), rows[:, :, 2].copy())
-
-
-class _Track:
-    """A world's poses after each step, (K+1, N): for a few robots kept as floats in one
-    list (one array made at the end: cheaper than three row copies a step), otherwise as
-    rows of an array of ``steps + 1`` poses."""
-
-    def __init__(self, world: Any, steps: int) -> None:
-        self.world, self.n = world, world.n
-        self.floats = self.n <= SCALAR_MAX
-        self._values: list[float] = []
-        self._rows = np.empty((0 if self.floats else steps + 1, self.n, 3))
-        self._k = 0
-        self.add()
-
-    def add(self) -> None:
-        """Keep the world's pose now."""
-        world = self.world
-        if self.floats:
-            x, y, theta, _, _ = world.floats()
-            values = self._values
-            values += x
-            values += y
-            values += theta
-            return
-        rows = self._rows[self._k]
-        rows[:, 0] = world.x
-        rows[:, 1] = world.y
-        rows[:, 2] = world.theta
-        self._k += 1
-
-    def poses(self) -> Poses:
-        """The poses kept, (K+1, N) each."""
-        if not self.floats:
-            return _poses(self._rows[:self._k])
-        rows = np.array(self._values).reshape(-1, 3, self.n)
-        return Poses(rows[:, 0].copy(), rows[:, 1].copy(), rows[:, 2].copy())
-
-
-def run_analytic(scenario: Any, dt: float, total: int
+def run_analytic(scenario: Scenario, dt: float, total: int
                  ) -> tuple[Poses, FloatArray, FloatArray]:
     """Closed loop on Cart2D for at most ``total`` steps, stopping when all robots are done.
 
     Returns the poses (K+1, N) and the applied force (N) and torque (N m), (K, N).
     """
     sim = Simulation(scenario, "analytic", dt)
-    track = _Track(sim.world, total)
+    track = Track(sim.world, total)
     forces: list[FloatArray] = []
     torques: list[FloatArray] = []
     while sim.steps < total:
@@ -192,21 +144,21 @@ def run_analytic(scenario: Any, dt: float, total: int
     return track.poses(), force, torque
 
 
-def run_engine_closed(scenario: Any, dt: float, steps: int) -> Poses:
+def run_engine_closed(scenario: Scenario, dt: float, steps: int) -> Poses:
     """Closed loop on the engine for exactly ``steps`` steps."""
     sim = Simulation(scenario, "engine", dt)
-    track = _Track(sim.world, steps)
+    track = Track(sim.world, steps)
     while sim.steps < steps:
         sim.advance()
         track.add()
     return track.poses()
 
 
-def replay_engine(scenario: Any, specs: list[RobotSpec], starts: FloatArray, dt: float,
+def replay_engine(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray, dt: float,
                   force: FloatArray, torque: FloatArray) -> Poses:
     """The force/torque sequence (K, N) replayed open loop on a fresh engine world."""
     world = build_world(scenario, specs, starts, "engine")
-    track = _Track(world, force.shape[0])
+    track = Track(world, force.shape[0])
     for k in range(force.shape[0]):
         world.step(dt, force[k], torque[k], contacts=False)  # the replay never reads them
         track.add()
@@ -274,13 +226,13 @@ class ModelRuns:
     torque: FloatArray
 
 
-def _specs_starts(scenario: Any) -> tuple[list[RobotSpec], FloatArray]:
+def _specs_starts(scenario: Scenario) -> tuple[list[RobotSpec], FloatArray]:
     robots = scenario.robots_resolved()
     starts = np.array([r.start for r in robots], dtype=np.float64).reshape(-1, 3)
     return [r.spec() for r in robots], starts
 
 
-def run_models(scenario: Any, dt: float) -> ModelRuns:
+def run_models(scenario: Scenario, dt: float) -> ModelRuns:
     """The analytic and engine closed loops and the engine replay at one ``dt`` (s)."""
     total = max(1, round(scenario.duration / dt))
     specs, starts = _specs_starts(scenario)
@@ -291,7 +243,7 @@ def run_models(scenario: Any, dt: float) -> ModelRuns:
     return ModelRuns(dt, steps, analytic, engine, replay, force, torque)
 
 
-def finish_dt(scenario: Any, runs: ModelRuns) -> DtRun:
+def finish_dt(scenario: Scenario, runs: ModelRuns) -> DtRun:
     """The continuous-time model under ``runs``' inputs (step 4) and every error."""
     specs, starts = _specs_starts(scenario)
     cont = continuous_poses(specs, starts, runs.dt, runs.force, runs.torque)
@@ -307,7 +259,7 @@ def finish_dt(scenario: Any, runs: ModelRuns) -> DtRun:
                  runs.force, runs.torque, pos_err, head_err)
 
 
-def run_dt(scenario: Any, dt: float) -> DtRun:
+def run_dt(scenario: Scenario, dt: float) -> DtRun:
     """The four runs and their errors at one ``dt`` (s)."""
     return finish_dt(scenario, run_models(scenario, dt))
 
@@ -321,7 +273,7 @@ def _import_continuous() -> None:
     import robotarena.scenarios.compare.continuous  # noqa: F401
 
 
-def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
+def run_dts(scenario: Scenario, dts: Sequence[float], on_dt: Callable[[DtRun], None] | None = None,
             workers: int = 1, while_busy: Callable[[], object] | None = None
             ) -> list[DtRun]:
     """:func:`run_dt` at every ``dt`` (s), in the order given.
@@ -366,7 +318,7 @@ def run_dts(scenario: Any, dts: Sequence[float], on_dt: Callable[[DtRun], None] 
     return [finished[dt] for dt in values]
 
 
-def compare_scenario(scenario: Any, dts: Sequence[float],
+def compare_scenario(scenario: Scenario, dts: Sequence[float],
                      on_dt: Callable[[DtRun], None] | None = None,
                      workers: int = 1, while_busy: Callable[[], object] | None = None
                      ) -> CompareResult:

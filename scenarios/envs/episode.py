@@ -18,15 +18,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import Path2D
+from robotarena.control._arrays import BoolArray, FloatArray
 from robotarena.scenarios.envs.observation import ObservationLayout, layout_for, observe
 from robotarena.scenarios.envs.prepare import AGENT_CONTROLLER, Prepared
 from robotarena.scenarios.envs.recording import EpisodeRecorder
 from robotarena.scenarios.envs.reward import RewardFunction, RewardInputs, rewards_of
 from robotarena.scenarios.envs.slot import ActionSlot
 from robotarena.scenarios.run.simulation import Simulation
-
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
 
 
 @dataclass

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
+from robotarena.control._arrays import FloatArray
 
 DEFAULT_NEIGHBOURS = 4
 NEIGHBOUR_WIDTH = 5

@@ -28,14 +28,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.envs.sampling import sample_starts_goals
 from robotarena.scenarios.loader import load_scenario, scenario_from_dict
 from robotarena.scenarios.schema import Scenario
-from robotarena.world import obstacle_from_dict
-
-FloatArray = NDArray[np.float64]
 
 AGENT_CONTROLLER = "robotarena-agent"
 """The controller name the agents' entries carry while an environment drives them."""
@@ -162,7 +159,7 @@ class Prepared:
                                  "path); give it a goal task or a path, or use "
                                  "randomize=True")
         self.low, self.high = self._bounds(robots)
-        self.obstacles = [obstacle_from_dict(o.model_dump()) for o in self.base.arena.obstacles]
+        self.obstacles = list(self.base.arena.shapes())
         self.size = (float(self.base.arena.size[0]), float(self.base.arena.size[1]))
         self._data = self._rewritten(self.base.resolved_dict())
         self.fixed = None if self.randomize else self._validated(self._data)

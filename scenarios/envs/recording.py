@@ -33,8 +33,9 @@ from robotarena.scenarios.run.runner import (
     robot_statuses,
     run_status,
 )
-from robotarena.scenarios.run.simulation import ContactChange, Simulation
+from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.safeio import write_file
+from robotarena.world.contacts import ContactEvents
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 
 
@@ -78,7 +79,7 @@ class EpisodeRecorder:
         self.wall0 = time.perf_counter()
         _record(self.rec, sim)
 
-    def after_step(self, change: ContactChange) -> None:
+    def after_step(self, change: ContactEvents) -> None:
         """Events and the trajectory row of a record tick, after one physics step."""
         sim = self.sim
         if change.begin_a.size or change.end_a.size or sim.path_events:

@@ -21,8 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
+from robotarena.control._arrays import BoolArray, FloatArray
 
 PROGRESS = 1.0
 CONTACT = 0.25

@@ -16,9 +16,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
-
-FloatArray = NDArray[np.float64]
 
 BATCH = 64
 """Candidate points drawn at once."""

@@ -19,11 +19,9 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
+from robotarena.control._arrays import FloatArray
 from robotarena.control.contract import ArenaInfo, Observation, RobotSpecs, SpeedTargets, Wrench
-
-FloatArray = NDArray[np.float64]
 
 REPLAY_CONTROLLER = "robotarena.scenarios.envs.slot:ActionReplay"
 

@@ -13,6 +13,7 @@ robots"``, ``"still driving at the end"``, ...) that the report's summary counts
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,7 +48,7 @@ def _control(rec: RunRecording, entry: dict[str, Any], key: str, default: float)
     return default
 
 
-def _xy(point: Any) -> str:
+def _xy(point: Sequence[float]) -> str:
     return f"({float(point[0]):.3g}, {float(point[1]):.3g})"
 
 

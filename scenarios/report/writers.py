@@ -145,6 +145,7 @@ class Mp4Writer:
         self.count = 0
         self._file = AtomicFile(path, "video")
         self._file.close_fd()  # ffmpeg writes it by name
+        # Any: imageio's writers are untyped
         self._writer: Any = imageio.get_writer(
             str(self._file.path), format="FFMPEG", mode="I", fps=fps, codec="libx264",
             pixelformat="yuv420p", macro_block_size=1, quality=None,

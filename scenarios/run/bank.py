@@ -19,12 +19,13 @@ controller groups (one when every robot uses the built-in modes).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D, PIDSat, fclamp
+from robotarena.control._arrays import FloatArray, Numeric
 from robotarena.control.contract import ArenaInfo, RobotSpecs
 from robotarena.scenarios.run.completion import (
     Completion,
@@ -43,7 +44,11 @@ from robotarena.scenarios.run.outputs import (
     where,
 )
 
-FloatArray = NDArray[np.float64]
+if TYPE_CHECKING:
+    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.world.models import World
+
+
 Wrenches = tuple[FloatArray, FloatArray, NDArray[np.bool_] | None]
 """Force (N), torque (N m) and which robots they drive (None: all of them)."""
 
@@ -89,7 +94,7 @@ class ControlBank:
         trust: whether those functions may be imported (see robotarena.scenarios.trust).
     """
 
-    def __init__(self, robots: Sequence[Any], specs: RobotSpecs, world: Any,
+    def __init__(self, robots: Sequence[ResolvedRobot], specs: RobotSpecs, world: World,
                  groups: Sequence[ControllerGroup], arena: ArenaInfo, seed: int,
                  sources: Mapping[str, str] | None = None, trust: bool | None = None) -> None:
         self.n = n = len(robots)
@@ -199,6 +204,7 @@ class ControlBank:
         done: NDArray[np.bool_] | None = None
         single = self._single
         if single is not None and single.trusted:
+            # Any: what a trusted (built-in) controller returns, read without checks
             out: Any = self._compute(single)
             v_t, w_t = out.v, out.w
             if out.target_x is not None:
@@ -242,7 +248,7 @@ class ControlBank:
             torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
         return force, torque
 
-    def _settle(self, done: NDArray[np.bool_] | None, xt: Any, yt: Any) -> bool:
+    def _settle(self, done: NDArray[np.bool_] | None, xt: Numeric, yt: Numeric) -> bool:
         """Complete the robots that are done now (goals, success functions, ``done``)."""
         if self.completion is None:  # plain path tasks: only a controller's done
             assert done is not None

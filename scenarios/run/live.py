@@ -22,7 +22,7 @@ import numpy as np
 
 from robotarena.control import Path2D
 from robotarena.scenarios.run.contact_points import contact_point
-from robotarena.world import World, obstacle_from_dict, partner_name
+from robotarena.world import World, partner_name
 from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.obstacles import Obstacle
 from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
@@ -52,7 +52,7 @@ class Running(Protocol):
 
 def live_obstacles(sim: Running) -> tuple[Obstacle, ...]:
     """The arena's obstacles of ``sim``'s scenario."""
-    return tuple(obstacle_from_dict(o.model_dump()) for o in sim.scenario.arena.obstacles)
+    return sim.scenario.arena.shapes()
 
 
 def live_scene(sim: Running) -> RenderScene:

@@ -14,12 +14,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import Path2D
+from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 from robotarena.control.contract import (
     ArenaInfo,
     ContactsSeen,
@@ -27,38 +28,55 @@ from robotarena.control.contract import (
     RobotSpecs,
     obstacle_code,
 )
-from robotarena.control.neighbours import NeighbourTracker
-from robotarena.world import Box, Circle, Obstacle, Polygon, Segment
+from robotarena.world import Obstacle
 
-FloatArray = NDArray[np.float64]
-IntArray = NDArray[np.int64]
-BoolArray = NDArray[np.bool_]
+if TYPE_CHECKING:
+    from robotarena.scenarios.run.sensor import Sensor
+    from robotarena.world.models import World
+
+
+
+
+class _Surfaces:
+    """A :class:`~robotarena.world.obstacles.Pen` that keeps what :class:`ArenaInfo` holds:
+    disks (x, y, r) and edges (ax, ay, bx, by, r: a capsule, or a polygon side with r 0),
+    each with the partner ``code`` of the obstacle being traced."""
+
+    def __init__(self) -> None:
+        self.code = 0
+        self.circles: list[tuple[float, float, float]] = []
+        self.circle_code: list[int] = []
+        self.edges: list[tuple[float, float, float, float, float]] = []
+        self.edge_code: list[int] = []
+
+    def disc(self, center: tuple[float, float], radius: float) -> None:
+        """Keep a disk."""
+        self.circles.append((*center, radius))
+        self.circle_code.append(self.code)
+
+    def capsule(self, a: tuple[float, float], b: tuple[float, float], radius: float) -> None:
+        """Keep a capsule as one edge."""
+        self.edges.append((*a, *b, radius))
+        self.edge_code.append(self.code)
+
+    def polygon(self, points: list[tuple[float, float]]) -> None:
+        """Keep each side as an edge of no thickness."""
+        for a, b in zip(points, points[1:] + points[:1], strict=True):
+            self.edges.append((*a, *b, 0.0))
+            self.edge_code.append(self.code)
 
 
 def arena_info(size: tuple[float, float], obstacles: Sequence[Obstacle]) -> ArenaInfo:
     """The arena as a controller sees it (:class:`ArenaInfo`): size and obstacle surfaces."""
-    circles: list[tuple[float, float, float]] = []
-    circle_code: list[int] = []
-    edges: list[tuple[float, float, float, float, float]] = []
-    edge_code: list[int] = []
+    surfaces = _Surfaces()
     for i, obstacle in enumerate(obstacles):
-        code = obstacle_code(i)
-        if isinstance(obstacle, Circle):
-            circles.append((*obstacle.center, obstacle.radius))
-            circle_code.append(code)
-        elif isinstance(obstacle, Segment):
-            edges.append((*obstacle.a, *obstacle.b, obstacle.radius))
-            edge_code.append(code)
-        elif isinstance(obstacle, Box | Polygon):
-            pts = obstacle.vertices()
-            for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
-                edges.append((*a, *b, 0.0))
-                edge_code.append(code)
+        surfaces.code = obstacle_code(i)
+        obstacle.trace(surfaces)
     return ArenaInfo((float(size[0]), float(size[1])),
-                     np.array(circles, dtype=np.float64).reshape(-1, 3),
-                     np.array(edges, dtype=np.float64).reshape(-1, 5),
-                     np.array(circle_code, dtype=np.int64),
-                     np.array(edge_code, dtype=np.int64))
+                     np.array(surfaces.circles, dtype=np.float64).reshape(-1, 3),
+                     np.array(surfaces.edges, dtype=np.float64).reshape(-1, 5),
+                     np.array(surfaces.circle_code, dtype=np.int64),
+                     np.array(surfaces.edge_code, dtype=np.int64))
 
 
 def all_specs(specs: Sequence[Any]) -> RobotSpecs:
@@ -70,7 +88,7 @@ def all_specs(specs: Sequence[Any]) -> RobotSpecs:
                       col("angular_friction"), col("grip"), col("max_force"), col("max_torque"))
 
 
-def remaining_lengths(paths: Sequence[Sequence[tuple[float, float]]]) -> FloatArray:
+def remaining_lengths(paths: Sequence[Sequence[tuple[float, ...]]]) -> FloatArray:
     """(N, L): the path length (m) from waypoint j to the last one, per robot (0 past it)."""
     longest = max((len(p) for p in paths), default=0)
     out = np.zeros((len(paths), max(1, longest)))
@@ -124,7 +142,7 @@ def group_view(rows: Sequence[int], n: int, names: Sequence[str], specs: RobotSp
 class ObservationBuilder:
     """Observations of every controller group, from the world and the path follower."""
 
-    def __init__(self, world: Any, path: Path2D, paths: Sequence[Sequence[tuple[float, float]]],
+    def __init__(self, world: World, path: Path2D, paths: Sequence[Sequence[tuple[float, ...]]],
                  goals: FloatArray) -> None:
         self.world = world
         self.path = path
@@ -141,10 +159,10 @@ class ObservationBuilder:
         self._target: FloatArray = np.zeros((self.n, 2))
         self._done: BoolArray = np.zeros(self.n, dtype=bool)
         self._stalled: BoolArray = self._done
-        self._trackers: dict[int, NeighbourTracker] = {}
         self._velocity: tuple[FloatArray, FloatArray] | None = None
-        self.sensing: Any = None
-        """The run's :class:`~robotarena.scenarios.run.sensing.Sensing`, or None."""
+        self.sensors: dict[str, Sensor] = {}
+        """The run's sensors by the Observation field each fills
+        (:attr:`~robotarena.scenarios.run.sensing.Sensing.by_field`)."""
         self.refresh_status()
 
     def refresh_status(self) -> None:
@@ -189,16 +207,9 @@ class ObservationBuilder:
             self._velocity = (v * c - lat * s, v * s + lat * c)
         return self._velocity
 
-    def neighbours(self, group: GroupView, theta: FloatArray) -> Any:
-        """The neighbours of ``group``'s robots (headings ``theta``, rad) for this period,
-        from the group's own :class:`NeighbourTracker` (it keeps candidates between
-        periods)."""
-        tracker = self._trackers.get(id(group))
-        if tracker is None:
-            tracker = self._trackers[id(group)] = NeighbourTracker()
-        vx, vy = self.velocity()
-        return tracker.query(self._state[0], self._state[1], group.rows, theta, vx, vy,
-                             group.k, group.max_range)
+    def positions(self) -> tuple[FloatArray, FloatArray]:
+        """Every robot's (x, y) at the start of this period, m."""
+        return self._state[0], self._state[1]
 
     def contacts(self, group: GroupView) -> ContactsSeen:
         """The last step's contacts of ``group``'s robots, both sides of robot pairs."""
@@ -241,15 +252,5 @@ class _Parts:
             return to_waypoint if name == "distance_to_waypoint" else to_goal
         if name == "contacts":
             return builder.contacts(group)
-        if name == "neighbours":
-            if not group.senses_neighbours:
-                return None
-            return builder.neighbours(group, obs.theta)
-        sensing = builder.sensing
-        if sensing is None:
-            return None
-        if name == "lidar":
-            return sensing.lidar(group.rows)
-        if name == "odometry":
-            return sensing.odometry(group.rows)
-        return None
+        sensor = builder.sensors.get(name)
+        return None if sensor is None else sensor.observe(group, obs, builder)

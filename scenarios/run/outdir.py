@@ -36,10 +36,14 @@ import socket
 import stat
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.safeio import TEMP_PATTERN, write_file
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
+
 
 MARKER = ".robotarena"
 """The marker file robotarena writes in every output directory it creates."""
@@ -228,7 +232,7 @@ def _not_a_directory(mode: int) -> str:
     return "not a directory"
 
 
-def source_files(scenario: Any) -> list[Path]:
+def source_files(scenario: Scenario) -> list[Path]:
     """The file a loaded scenario came from (none for a mapping): ``--out`` never holds it."""
     source = getattr(scenario, "source", None)
     if source is None:

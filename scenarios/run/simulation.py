@@ -8,25 +8,25 @@ middle of it):
    every controller group, speed loops; :mod:`robotarena.scenarios.run.bank`) maps the
    state to force and torque (held constant in between: the control rate may be
    below the physics rate);
-2. the world (engine :class:`~robotarena.world.Arena` or analytic
-   :class:`~robotarena.world.AnalyticWorld`) steps by ``dt``;
+2. the world (any :class:`~robotarena.world.models.World`: the engine arena, the analytic
+   Cart2D or another registered model) steps by ``dt``;
 3. metrics and contact begin/end pairs are updated from the new state;
 4. the state is checked for divergence (non-finite, or outside the arena).
 
-Recording and output files are the runner's business (scenarios.runner).
+Recording and output files are the runner's business (:mod:`robotarena.scenarios.run.runner`).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control import SCALAR_MAX, Path2D
+from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.gcpause import gc_paused
 from robotarena.scenarios.robot_errors import check_all_stable
@@ -37,36 +37,25 @@ from robotarena.scenarios.run.live import live_state
 from robotarena.scenarios.run.metrics import Metrics, MetricsTally
 from robotarena.scenarios.run.observe import all_specs, arena_info
 from robotarena.scenarios.run.sensing import Sensing
-from robotarena.world import AnalyticWorld, Arena, World, obstacle_from_dict
+from robotarena.world import World
+from robotarena.world.contacts import ContactEvents
+from robotarena.world.models import build_world as build_model_world
 from robotarena.world.render_scene import FrameState
 
-FloatArray = NDArray[np.float64]
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
-MODELS = ("engine", "analytic")
+
 SMALL_FLEET = SCALAR_MAX
 """Up to this many robots the divergence screen and the metrics read the world's floats."""
 
 
-@dataclass
-class ContactChange:
-    """Pairs that started or stopped touching in the last step (robot index, partner code)."""
-
-    begin_a: NDArray[np.int64]
-    begin_b: NDArray[np.int64]
-    begin_impulse: FloatArray
-    end_a: NDArray[np.int64]
-    end_b: NDArray[np.int64]
-
-
-def build_world(scenario: Any, specs: list[RobotSpec], starts: FloatArray, model: str) -> World:
-    """The engine arena or the analytic world for a validated scenario."""
+def build_world(scenario: Scenario, specs: list[RobotSpec], starts: FloatArray,
+                model: str) -> World:
+    """The world of ``model`` (see :data:`robotarena.world.models.MODELS`) for a validated
+    scenario; ValueError naming the models for an unknown one."""
     size = (float(scenario.arena.size[0]), float(scenario.arena.size[1]))
-    if model == "engine":
-        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
-        return Arena(size, obstacles, specs, starts)
-    if model == "analytic":
-        return AnalyticWorld(size, specs, starts)
-    raise ValueError(f"model {model!r} is not one of {', '.join(MODELS)}")
+    return build_model_world(model, size, scenario.arena.shapes(), specs, starts)
 
 
 class Simulation:
@@ -74,7 +63,8 @@ class Simulation:
 
     Args:
         scenario: a validated :class:`robotarena.scenarios.schema.Scenario`.
-        model: ``engine`` (pymunk, collisions) or ``analytic`` (Cart2D).
+        model: a name in :data:`robotarena.world.models.MODELS`: ``engine`` (pymunk,
+            collisions) or ``analytic`` (Cart2D).
         dt: physics step override, s (default: the scenario's).
         controllers: controllers by name, for robots whose ``control.controller`` is a
             name: an object with ``reset`` and ``compute`` (see
@@ -88,7 +78,7 @@ class Simulation:
     """
 
     @gc_paused()  # 10,000 robots: tens of thousands of engine objects at once
-    def __init__(self, scenario: Any, model: str = "engine", dt: float | None = None,
+    def __init__(self, scenario: Scenario, model: str = "engine", dt: float | None = None,
                  controllers: Mapping[str, object] | None = None,
                  trust: bool | None = None) -> None:
         self.scenario = scenario
@@ -109,7 +99,7 @@ class Simulation:
         trust = getattr(scenario, "trust", None) if trust is None else trust
         sources = getattr(scenario, "controller_sources", None)
         groups = controller_groups(self.robots, specs, controllers, sources, trust)
-        obstacles = [obstacle_from_dict(o.model_dump()) for o in scenario.arena.obstacles]
+        obstacles = scenario.arena.shapes()
         self.bank = ControlBank(self.robots, specs, self.world, groups,
                                 arena_info(self.world.size, obstacles), int(scenario.seed),
                                 sources, trust)
@@ -117,10 +107,10 @@ class Simulation:
         """Robots whose task is free: at the end of the run ``ended``, not ``timed_out``."""
         sensing = Sensing(self.robots, self.world, self.radius, obstacles, int(scenario.seed))
         self.sensing = sensing if sensing.any else None
-        """The lidars and odometry (None when no robot carries any)."""
+        """The sensors that take readings (None when no robot carries a lidar or odometry)."""
         if self.sensing is not None:
             self.sensing.update(0.0)  # the first readings, before anything is recorded
-        self.bank.observations.sensing = self.sensing
+        self.bank.observations.sensors = sensing.by_field
         self._contacts_observed = not all(group.trusted for group in self.bank.groups)
         """Whether a controller may read the step's contacts (only the user's do)."""
         self.size = self.world.size
@@ -136,8 +126,6 @@ class Simulation:
         self._tally = MetricsTally(self._metrics, self.world.x, self.world.y)
         self._no_flags = np.zeros(self.n, dtype=bool)
         self._no_flags.flags.writeable = False
-        none = np.zeros(0, dtype=np.int64)
-        self._no_change = ContactChange(none, none, np.zeros(0), none, none)
         self.reached = self._no_flags
         self.newly_completed = self._no_flags
         self.newly_stalled = self._no_flags
@@ -176,7 +164,7 @@ class Simulation:
         ``newly_completed``, ``newly_stalled``)."""
         return self._path_events
 
-    def step(self) -> ContactChange:
+    def step(self) -> ContactEvents:
         """Advance one physics step; return the contacts that began or ended."""
         self.control_phase()
         self.world.step(self.dt, self.force, self.torque)
@@ -217,7 +205,7 @@ class Simulation:
         else:
             self.reached = self.newly_completed = self.newly_stalled = self._no_flags
 
-    def finish_step(self) -> ContactChange:
+    def finish_step(self) -> ContactEvents:
         """Step 3, after the world stepped: the clock, metrics and contact changes."""
         self.advance_clock()
         self.update_metrics()
@@ -238,18 +226,15 @@ class Simulation:
             return
         self._tally.add(world.x, world.y, self.bank.target_x, self.bank.target_y, world.v)
 
-    def contact_phase(self) -> ContactChange:
-        """The contacts that began or ended in the last world step; counts collisions."""
+    def contact_phase(self) -> ContactEvents:
+        """The contacts that began or ended in the last world step (robot index, partner
+        code; see :class:`~robotarena.world.contacts.ContactEvents`); counts collisions."""
         events = self.world.contact_changes()
-        if events.empty:
-            return self._no_change
-        change = ContactChange(events.begin_a, events.begin_b, events.begin_impulse,
-                               events.end_a, events.end_b)
-        if change.begin_a.size:
-            np.add.at(self._metrics.collisions, change.begin_a, 1)
-            robot_b = change.begin_b[change.begin_b >= 0]
+        if events.begin_a.size:
+            np.add.at(self._metrics.collisions, events.begin_a, 1)
+            robot_b = events.begin_b[events.begin_b >= 0]
             np.add.at(self._metrics.collisions, robot_b, 1)
-        return change
+        return events
 
     def divergence(self) -> str | None:
         """A message naming the first diverged robot, or None while the state is sound.
