@@ -139,8 +139,9 @@ def test_a_coarser_culling_grid_finds_the_same_hits(monkeypatch: pytest.MonkeyPa
     def scans() -> list[np.ndarray]:
         sim = Simulation(load_scenario("warehouse_lidar", ["defaults.sensors.lidar.range=0.6"]))
         assert sim.sensing is not None
-        shapes.append((sim.sensing.models[0].lidar.scene._primitives.nx,
-                       sim.sensing.models[0].lidar.scene._primitives.ny))
+        lidar = next(s for s in sim.sensing.sensors if s.field == "lidar")
+        grid = lidar.models[0].lidar.scene._primitives
+        shapes.append((grid.nx, grid.ny))
         out = []
         for _ in range(40):
             for _ in range(25):
