@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -92,7 +93,7 @@ def parse_pairs(text: str | None) -> list[tuple[int, int]] | None:
 
 
 def _bench_envs(pairs: list[tuple[int, int]] | None, seconds: float, repeats: int,
-                say: Any) -> list[dict[str, Any]]:
+                say: Callable[[str], None]) -> list[dict[str, Any]]:
     """``--envs``: print the environments' tables; their rows as plain data."""
     from robotarena.scenarios.bench.envs import (
         PAIRS,
@@ -106,6 +107,66 @@ def _bench_envs(pairs: list[tuple[int, int]] | None, seconds: float, repeats: in
     rows, layouts = run_env_bench(pairs or PAIRS, seconds=seconds, repeats=repeats, log=say)
     typer.echo(format_envs(rows, layouts, repeats))
     return [r.as_json() for r in rows] + [r.as_json() for r in layouts]
+
+
+def _check_options(seconds: float, repeats: int, json_out: Path | None) -> Path | None:
+    """UserError for a bad ``--seconds``, ``--repeats`` or ``--json`` (checked before the
+    benchmarks, not after); the ``--json`` path made absolute, or None."""
+    if not seconds > 0:
+        raise UserError(f"--seconds must be > 0, got {seconds!r}")
+    if repeats < 1:
+        raise UserError(f"--repeats must be >= 1, got {repeats!r}")
+    if json_out is not None and json_out.parent != Path() and not json_out.parent.is_dir():
+        raise UserError(f"--json {json_out}: directory {json_out.parent} does not exist")
+    if json_out is not None:
+        json_out = output_path(json_out)
+        check_json_out(json_out)  # before the benchmarks, not after
+    return json_out
+
+
+def _bench_counts(counts: list[int], seconds: float, repeats: int, render: bool,
+                  stages: bool, lidar: bool, controllers: bool,
+                  say: Callable[[str], None]) -> list[dict[str, Any]]:
+    """The robot-count benchmarks (the stack, lidar, controllers): print their tables;
+    one row per count as plain data."""
+    from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
+    from robotarena.scenarios.bench.stages import format_stages
+    from robotarena.scenarios.bench.suite import format_table, run_bench
+
+    rows = run_bench(counts, seconds, repeats, render, log=say, stages=stages)
+    scans = run_lidar_bench(counts, seconds, repeats, log=say) if lidar else []
+    laws = []
+    if controllers:
+        from robotarena.scenarios.bench.controllers import run_controller_bench
+
+        laws = run_controller_bench(counts, seconds, repeats, log=say)
+    typer.echo(format_table(rows, seconds, repeats))
+    if stages:
+        typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
+    if scans:
+        typer.echo(format_lidar(scans, repeats))
+    if laws:
+        from robotarena.scenarios.bench.controllers import format_controllers
+
+        typer.echo(format_controllers(laws, repeats))
+    found = [r.as_json() for r in rows]
+    for entry, scan in zip(found, scans, strict=False):
+        entry["lidar"] = scan.as_json()
+    for entry, law in zip(found, laws, strict=False):
+        entry["controllers"] = law.as_json()
+    return found
+
+
+def _bench_tasks(counts: list[int], seconds: float, repeats: int, planner: bool, orca: bool,
+                 say: Callable[[str], None]) -> list[dict[str, Any]]:
+    """``--planner`` / ``--orca``: print their table; its rows as plain data."""
+    from robotarena.scenarios.bench.tasks import DEFAULT_ROBOTS as TASK_ROBOTS
+    from robotarena.scenarios.bench.tasks import format_tasks, run_task_bench
+
+    plans, orcas = run_task_bench(counts or list(TASK_ROBOTS), seconds, repeats,
+                                 planner, orca, log=say)
+    typer.echo(format_tasks(plans, orcas, repeats))
+    return [r.as_json() for r in plans] + [r.as_json() for r in orcas]
 
 
 def register(app: typer.Typer) -> None:
@@ -149,58 +210,23 @@ def register(app: typer.Typer) -> None:
         lidar scan of every robot (ms); with --controllers, the built-in against a trivial
         custom controller and the neighbour query (us); with --commands, whole commands as
         a user runs them (s); with --planner and --orca, the planner and ORCA (ms)."""
-        from robotarena.scenarios.bench.lidar import format_lidar, run_lidar_bench
-        from robotarena.scenarios.bench.stages import format_stages
-        from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS, format_table, run_bench
+        from robotarena.scenarios.bench.suite import DEFAULT_ROBOTS
 
         if robots is None:
             counts = [] if commands or planner or orca or envs else list(DEFAULT_ROBOTS)
         else:
             counts = parse_robots(robots)
-        if not seconds > 0:
-            raise UserError(f"--seconds must be > 0, got {seconds!r}")
-        if repeats < 1:
-            raise UserError(f"--repeats must be >= 1, got {repeats!r}")
-        if json_out is not None and json_out.parent != Path() and not json_out.parent.is_dir():
-            raise UserError(f"--json {json_out}: directory {json_out.parent} does not exist")
-        if json_out is not None:
-            json_out = output_path(json_out)
-            check_json_out(json_out)  # before the benchmarks, not after
+        json_out = _check_options(seconds, repeats, json_out)
+
         def say(text: str) -> None:
             typer.echo(text, err=True)
 
         entries: list[dict[str, Any]] = []
         if counts:
-            rows = run_bench(counts, seconds, repeats, render, log=say, stages=stages)
-            scans = run_lidar_bench(counts, seconds, repeats, log=say) if lidar else []
-            laws = []
-            if controllers:
-                from robotarena.scenarios.bench.controllers import run_controller_bench
-
-                laws = run_controller_bench(counts, seconds, repeats, log=say)
-            typer.echo(format_table(rows, seconds, repeats))
-            if stages:
-                typer.echo(format_stages([(r.n, r.stages_us) for r in rows if r.stages_us]))
-            if scans:
-                typer.echo(format_lidar(scans, repeats))
-            if laws:
-                from robotarena.scenarios.bench.controllers import format_controllers
-
-                typer.echo(format_controllers(laws, repeats))
-            found = [r.as_json() for r in rows]
-            for entry, scan in zip(found, scans, strict=False):
-                entry["lidar"] = scan.as_json()
-            for entry, law in zip(found, laws, strict=False):
-                entry["controllers"] = law.as_json()
-            entries += found
+            entries += _bench_counts(counts, seconds, repeats, render, stages, lidar,
+                                     controllers, say)
         if planner or orca:
-            from robotarena.scenarios.bench.tasks import DEFAULT_ROBOTS as TASK_ROBOTS
-            from robotarena.scenarios.bench.tasks import format_tasks, run_task_bench
-
-            plans, orcas = run_task_bench(counts or list(TASK_ROBOTS), seconds, repeats,
-                                         planner, orca, log=say)
-            typer.echo(format_tasks(plans, orcas, repeats))
-            entries += [r.as_json() for r in plans] + [r.as_json() for r in orcas]
+            entries += _bench_tasks(counts, seconds, repeats, planner, orca, say)
         if envs:
             entries += _bench_envs(parse_pairs(env_pairs), seconds, repeats, say)
         if commands:

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.sweep.driver import SweepResult
 
 MAX_LISTED = 10
 """Failed or diverged runs named on stderr after a sweep (the table has them all)."""
@@ -19,6 +22,35 @@ GRID_HELP = (
     "arena.size=[2,2],[3,3]. Repeat --grid for more fields; the runs are the cartesian "
     "product."
 )
+
+
+def _report(result: SweepResult) -> None:
+    """Print a finished sweep's counts, files and bad runs; raise the exit status (130
+    interrupted, 3 a run failed or diverged, 1 unfinished or a table not written)."""
+    counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"
+    reused = f"; {result.skipped} already finished, reused" if result.skipped else ""
+    typer.echo(f"sweep: {len(result.rows)}/{result.total} runs recorded ({counts}){reused}"
+               f" -> {result.out}")
+    for path in result.files:
+        typer.echo(f"  {path}")
+    bad = [row for row in result.rows if row["status"] in ("failed", "diverged")]
+    for row in bad[:MAX_LISTED]:
+        typer.echo(f"{row['status']}: {row['run_id']}: {row['message']}", err=True)
+    if len(bad) > MAX_LISTED:
+        typer.echo(f"... and {len(bad) - MAX_LISTED} more failed or diverged runs "
+                   "(see results.csv)", err=True)
+    unfinished = result.total - len(result.rows) + result.counts.get("interrupted", 0)
+    if unfinished:
+        typer.echo(f"{'interrupted: ' if result.interrupted else ''}{unfinished} run(s) "
+                   "not finished; run the same command again to finish the sweep", err=True)
+    if result.problem:
+        typer.echo(f"error: {result.problem}", err=True)
+    if result.interrupted:
+        raise typer.Exit(130)
+    if bad:
+        raise typer.Exit(3)
+    if unfinished or result.problem:
+        raise typer.Exit(1)
 
 
 def register(app: typer.Typer) -> None:
@@ -81,27 +113,4 @@ def register(app: typer.Typer) -> None:
             trust=trust_flag(trust))
         with blame_duration(duration):
             result = run_sweep(config)
-        counts = ", ".join(f"{n} {s}" for s, n in sorted(result.counts.items())) or "none"
-        reused = f"; {result.skipped} already finished, reused" if result.skipped else ""
-        typer.echo(f"sweep: {len(result.rows)}/{result.total} runs recorded ({counts}){reused}"
-                   f" -> {result.out}")
-        for path in result.files:
-            typer.echo(f"  {path}")
-        bad = [row for row in result.rows if row["status"] in ("failed", "diverged")]
-        for row in bad[:MAX_LISTED]:
-            typer.echo(f"{row['status']}: {row['run_id']}: {row['message']}", err=True)
-        if len(bad) > MAX_LISTED:
-            typer.echo(f"... and {len(bad) - MAX_LISTED} more failed or diverged runs "
-                       "(see results.csv)", err=True)
-        unfinished = result.total - len(result.rows) + result.counts.get("interrupted", 0)
-        if unfinished:
-            typer.echo(f"{'interrupted: ' if result.interrupted else ''}{unfinished} run(s) "
-                       "not finished; run the same command again to finish the sweep", err=True)
-        if result.problem:
-            typer.echo(f"error: {result.problem}", err=True)
-        if result.interrupted:
-            raise typer.Exit(130)
-        if bad:
-            raise typer.Exit(3)
-        if unfinished or result.problem:
-            raise typer.Exit(1)
+        _report(result)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import os
 import shutil
-import sys
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -34,7 +33,7 @@ from robotarena.scenarios.run.outdir import (
     update_marker,
 )
 from robotarena.scenarios.run.outputs import ControllerError
-from robotarena.scenarios.run.progress import draw_progress
+from robotarena.scenarios.run.progress import Progress
 from robotarena.scenarios.run.signals import StopFlag, StopRun, stop_on_signals
 from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.run.versions import versions
@@ -70,29 +69,6 @@ class RunResult:
     message: str = ""
     stale: list[Path] = field(default_factory=list)
     """``.partial`` folders beside ``run_dir`` left by runs whose process is gone."""
-
-
-class Progress:
-    """A one-line progress report on stderr: simulated time and real-time factor."""
-
-    def __init__(self, duration: float, enabled: bool) -> None:
-        self.duration = duration
-        self.enabled = enabled and sys.stderr.isatty()
-        self.start = time.perf_counter()
-        self.last = self.start
-
-    def update(self, t: float, done: int, n: int, force: bool = False) -> None:
-        """Redraw at most a few times a second (or when ``force``)."""
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        if not force and now - self.last < 0.25:
-            return
-        self.last = now
-        wall = max(now - self.start, 1e-9)
-        frac = t / self.duration if self.duration > 0 else 1.0
-        draw_progress(frac, f"t = {t:8.3f} / {self.duration:.3f} s  "
-                      f"real-time x{t / wall:7.2f}  done {done}/{n}", end=force)
 
 
 @dataclass
@@ -284,6 +260,73 @@ def require_model(model: str) -> None:
         raise UserError(f"--model {model!r} is not one of {', '.join(MODELS)}")
 
 
+def _set_up(scenario: Scenario, out: Path, model: str, force: bool,
+            controllers: Mapping[str, object] | None,
+            trust: bool | None) -> tuple[Simulation, Path, _Recorders]:
+    """The simulation, the temporary run directory and its open recorders; a UserError
+    (nothing left on disk) if any of them cannot be made."""
+    require_model(model)
+    try:
+        sim = Simulation(scenario, model, controllers=controllers, trust=trust)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    except MemoryError as exc:
+        raise UserError(f"not enough memory to set up {scenario.name} ({exc or 'MemoryError'})"
+                        "; fewer robots, rays or obstacles would fit") from None
+    tmp = prepare_out_dir(out, force, "run", source_files(scenario))
+    try:
+        with gc_paused():
+            write_file(tmp / "scenario.yaml", scenario.to_yaml(), "run file")
+        rec = _Recorders(TrajectoryRecorder(tmp / "trajectory.parquet", sim.names),
+                         EventRecorder(tmp / "events.csv", sim.dt))
+        if scenario.record.sensors:
+            rec.sensors, rec.sensing_rows = _open_sensors(tmp, sim)
+    except (OSError, UserError) as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        why = exc.strerror or exc if isinstance(exc, OSError) else exc
+        raise UserError(f"cannot write the run directory {out}: {why}") from None
+    return sim, tmp, rec
+
+
+def _loop(sim: Simulation, rec: _Recorders, flag: StopFlag, bar: Progress,
+          on_step: Callable[[Simulation], None] | None) -> tuple[str, str]:
+    """Step ``sim`` to the duration (or all done, or a stop), recording as it goes; why it
+    stopped early (``diverged``, ``interrupted`` or "") and the message."""
+    scenario = sim.scenario
+    ticks_per_step = float(scenario.record.rate) * sim.dt
+    total_steps = round(scenario.duration / sim.dt)
+    until_done = getattr(scenario, "end", "all_done") == "all_done"
+    stopped, message = "", ""
+    recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
+    _record(rec, sim)
+    recorded_step = 0
+    while sim.steps < total_steps:
+        change = sim.step()
+        if change.begin_a.size or change.end_a.size or sim.path_events:
+            _events(rec.events, sim, change)
+        problem = sim.divergence()
+        if problem is not None:
+            stopped, message = "diverged", problem
+            rec.events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
+            break
+        tick = record_tick(sim.steps, ticks_per_step)
+        if tick > recorded_tick:
+            _record(rec, sim)
+            recorded_step, recorded_tick = sim.steps, tick
+        if on_step is not None:
+            on_step(sim)
+        if flag:
+            stopped, message = "interrupted", f"stopped by {flag.reason}"
+            break
+        if sim.all_done and until_done:
+            break
+        if bar.enabled:
+            bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
+    if recorded_step != sim.steps:
+        _record(rec, sim)  # the final state, whatever ended the run
+    return stopped, message
+
+
 def run_scenario(scenario: Scenario, out: Path | str, *, model: str = "engine",
                  force: bool = False, progress: bool = False,
                  on_step: Callable[[Simulation], None] | None = None,
@@ -306,66 +349,16 @@ def run_scenario(scenario: Scenario, out: Path | str, *, model: str = "engine",
     produce a complete directory with the data recorded so far.
     """
     out = output_path(out)
-    require_model(model)
-    try:
-        sim = Simulation(scenario, model, controllers=controllers, trust=trust)
-    except ValueError as exc:
-        raise UserError(str(exc)) from None
-    except MemoryError as exc:
-        raise UserError(f"not enough memory to set up {scenario.name} ({exc or 'MemoryError'})"
-                        "; fewer robots, rays or obstacles would fit") from None
-    tmp = prepare_out_dir(out, force, "run", source_files(scenario))
-    try:
-        with gc_paused():
-            write_file(tmp / "scenario.yaml", scenario.to_yaml(), "run file")
-        rec = _Recorders(TrajectoryRecorder(tmp / "trajectory.parquet", sim.names),
-                         EventRecorder(tmp / "events.csv", sim.dt))
-        if scenario.record.sensors:
-            rec.sensors, rec.sensing_rows = _open_sensors(tmp, sim)
-    except (OSError, UserError) as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        why = exc.strerror or exc if isinstance(exc, OSError) else exc
-        raise UserError(f"cannot write the run directory {out}: {why}") from None
-    ticks_per_step = float(scenario.record.rate) * sim.dt
-    total_steps = round(scenario.duration / sim.dt)
-    until_done = getattr(scenario, "end", "all_done") == "all_done"
+    sim, tmp, rec = _set_up(scenario, out, model, force, controllers, trust)
     flag = StopFlag()
     bar = Progress(scenario.duration, progress)
-    stopped, message = "", ""
     wall0 = time.perf_counter()
-    recorded_step = -1
-    recorded_tick = 0  # record ticks fall at the first step at or after each k / rate
     # until the directory is in place a second Ctrl-C waits; the set-up's objects stay
     # out of the collector's walks while the loop runs
     with stop_on_signals(flag), gc_frozen():
         try:
             flag.abortable = True  # a second signal ends even a compute() that never returns
-            _record(rec, sim)
-            recorded_step = 0
-            while sim.steps < total_steps:
-                change = sim.step()
-                if change.begin_a.size or change.end_a.size or sim.path_events:
-                    _events(rec.events, sim, change)
-                problem = sim.divergence()
-                if problem is not None:
-                    stopped, message = "diverged", problem
-                    rec.events.add(sim.t, "diverged", sim.names[sim.diverged_index], "", 0.0)
-                    break
-                tick = record_tick(sim.steps, ticks_per_step)
-                if tick > recorded_tick:
-                    _record(rec, sim)
-                    recorded_step, recorded_tick = sim.steps, tick
-                if on_step is not None:
-                    on_step(sim)
-                if flag:
-                    stopped, message = "interrupted", f"stopped by {flag.reason}"
-                    break
-                if sim.all_done and until_done:
-                    break
-                if bar.enabled:
-                    bar.update(sim.t, int((sim.status != Path2D.ACTIVE).sum()), sim.n)
-            if recorded_step != sim.steps:
-                _record(rec, sim)  # the final state, whatever ended the run
+            stopped, message = _loop(sim, rec, flag, bar, on_step)
         except KeyboardInterrupt as exc:
             flag.abortable = False
             stopped, message = "interrupted", f"stopped by {flag.reason or 'SIGINT'}"
