@@ -168,6 +168,7 @@ def _assign(data: dict[str, Any], parts: Sequence[PathPart], value: Any, text: s
             own: set[int]) -> None:
     """Set ``parts`` of ``data`` to ``value``; every list or mapping on the way whose id is
     not in ``own`` (the containers ``data`` owns) is copied first and its copy owned."""
+    # Any: the walk goes down YAML data of any type
     node: Any = data
     for i, part in enumerate(parts[:-1]):
         nxt = parts[i + 1]

@@ -17,7 +17,6 @@ import sys
 import types
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 from robotarena.scenarios.components import controller_kind
 from robotarena.scenarios.limits import MAX_FILE_BYTES
@@ -70,7 +69,7 @@ def trust_gate(spec: str, trust: bool | None, what: str = "controller",
         raise ControllerSetupError(field, problem)
 
 
-def own_object_check(spec: str, found: Any, trust: bool | None, field: str) -> None:
+def own_object_check(spec: str, found: object, trust: bool | None, field: str) -> None:
     """ControllerSetupError when ``robotarena.module:Name`` names an object defined outside
     robotarena (another package's, imported there) and the scenario is not trusted."""
     kind, target, _ = split_spec(spec)

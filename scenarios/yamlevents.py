@@ -167,7 +167,7 @@ class _Builder:
                 pass
             tag = self.loader.resolve(yaml.ScalarNode, value, (True, False))
             if tag == _MERGE:
-                result: Any = value  # '<<' outside a key position is just text
+                result: object = value  # '<<' outside a key position is just text
             else:
                 result = self.construct(tag, event)
             self.plain[value] = result
@@ -202,18 +202,19 @@ class _Builder:
         plain = self.plain
         max_nodes = self.max_nodes
         frames: list[tuple[Any, ...]] = []  # the enclosing containers' saved state
-        # Any below: YAML values (and the open collection) of any type, and the events that
-        # began them (a scalar, mapping or sequence event: read by what each kind has)
-        cur: Any = None  # the open list or dict (None at the top)
-        is_map = False
-        key: Any = _NO_KEY  # a mapping's pending key, _NO_KEY or _MERGE_KEY
+        # Any: the open list or dict (None at the top), used as either by is_map
+        cur: Any = None
+        # Any: a mapping's pending key (of any type the document holds), _NO_KEY or _MERGE_KEY
+        key: Any = _NO_KEY
+        # Any: the event that began the pending key (None until the first one)
         key_event: Any = None
         merges: list[dict[Any, Any]] | None = None
-        start_nodes = 0
+        # Any: the open collection's start event (None at the top), read for its anchor
         start_event: Any = None
-        nodes = 0
-        value: Any = None
-        where: Any = None  # the event that began the value just read
+        is_map, start_nodes, nodes = False, 0, 0
+        value: object = None
+        # Any: the event that began the value just read (None until the first one)
+        where: Any = None
         while True:
             event = get()
             kind = type(event)
@@ -271,8 +272,8 @@ class _Builder:
                     cur[key] = value
                 key = _NO_KEY
 
-    # Any: a YAML key or value, of any type the document holds
-    def odd_key(self, key: Any, event: Event, merges: list[dict[Any, Any]] | None) -> Any:
+    # Any: the key as the mapping will hold it, of any type the document holds
+    def odd_key(self, key: object, event: Event, merges: list[dict[Any, Any]] | None) -> Any:
         """A mapping key that is not plain text: the merge key '<<', or checked hashable."""
         if (
             isinstance(event, ScalarEvent) and key == "<<" and event.implicit[0]
@@ -290,6 +291,7 @@ class _Builder:
                             f"{kind}", event) from None
         return key
 
+    # Any: the merged value, of any type the document holds until checked below
     def add_merge(self, merges: list[dict[Any, Any]] | None, value: Any,
                   event: Event) -> list[dict[Any, Any]]:
         sources = value if isinstance(value, list) else [value]
@@ -313,8 +315,7 @@ class _Builder:
                 raise self.fail(f"anchor &{anchor} is defined twice", event)
             self.open_anchors.add(anchor)
 
-    # Any: a YAML value, of any type the document holds
-    def define(self, anchor: str, value: Any, size: int, event: Event) -> None:
+    def define(self, anchor: str, value: object, size: int, event: Event) -> None:
         if anchor in self.anchors:
             raise self.fail(f"anchor &{anchor} is defined twice", event)
         self.anchors[anchor] = (value, size)

@@ -289,7 +289,8 @@ class Renderer:
     def rgb(self) -> np.ndarray:
         """The last drawn frame as a new (height, width, 3) uint8 array, rows top to bottom."""
         w, h = self.size
-        buffer: Any = self.surface.get_buffer()  # BufferProxy: buffer protocol, untyped in stubs
+        # Any: pygame's BufferProxy (the buffer protocol), untyped in its stubs
+        buffer: Any = self.surface.get_buffer()
         rows = np.frombuffer(buffer, dtype=np.uint8)
         rows = rows.reshape(h, self.surface.get_pitch())  # rows may be padded to 4 bytes
         return rows[:, : 3 * w].reshape(h, w, 3).copy()

@@ -7,12 +7,15 @@ import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import StoppedError, UserError
+
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
 
 def default_compare_dir(name: str) -> Path:
@@ -25,7 +28,7 @@ def _import_plots() -> None:
     import robotarena.scenarios.compare.report  # noqa: F401
 
 
-def _compare_into(tmp: Path, target: Path, loaded: Any, dts: list[float],
+def _compare_into(tmp: Path, target: Path, loaded: Scenario, dts: list[float],
                   progress: Callable[[Any], None], workers: int) -> tuple[Any, list[Path]]:
     """Run the comparison and write its files into ``tmp`` (the temporary folder of
     ``target``); SIGTERM and SIGHUP stop it like Ctrl-C, with ``tmp`` removed and a

@@ -9,7 +9,7 @@ them: the same data types ``render`` builds from a run directory, drawn by the s
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -17,19 +17,22 @@ from numpy.typing import NDArray
 from robotarena.scenarios.run.live import live_scene, live_style
 from robotarena.scenarios.run.simulation import Simulation
 
+if TYPE_CHECKING:
+    from robotarena.world.render import Renderer
+
 
 class LiveFrames:
     """Draws the frames of one episode's scenario (a Renderer built per scenario)."""
 
     def __init__(self) -> None:
-        self._renderer: Any = None
-        self._scenario: Any = None
+        self._renderer: Renderer | None = None
+        self._scenario: object = None  # compared by identity only
 
     def frame(self, sim: Simulation) -> NDArray[np.uint8]:
         """An RGB array (height, width, 3) of ``sim`` now, inside the scenario's render size."""
         from robotarena.world.render import Renderer
 
-        if self._scenario is not sim.scenario:
+        if self._scenario is not sim.scenario or self._renderer is None:
             self._renderer = Renderer(live_scene(sim), live_style(sim))
             self._scenario = sim.scenario
         self._renderer.draw(sim)

@@ -10,8 +10,15 @@ from typing import Any
 from robotarena.scenarios.envs.episode import World
 from robotarena.scenarios.envs.prepare import Prepared
 from robotarena.scenarios.envs.reward import RewardFunction, load_reward
+from robotarena.scenarios.schema import Scenario
 
 RENDER_MODES = ("rgb_array",)
+
+ScenarioSource = str | Path | Mapping[str, Any] | Scenario
+"""What an environment takes as its scenario: a built-in name, a YAML path, a mapping or
+a loaded Scenario."""
+Agents = Sequence[str | int] | str | int | None
+"""The robots an environment drives: names or indices (None: every robot)."""
 
 
 @dataclass
@@ -44,8 +51,7 @@ class EnvOptions:
             raise ValueError(f"render_mode {self.render_mode!r} is not one of None, "
                              f"{', '.join(RENDER_MODES)}")
 
-    def prepared(self, scenario: Any, agents: Sequence[str | int] | str | int | None
-                 ) -> Prepared:
+    def prepared(self, scenario: ScenarioSource, agents: Agents) -> Prepared:
         """The scenario with ``agents`` made agents."""
         return Prepared(scenario, agents, action_dt=self.action_dt, action=self.action,
                         randomize=self.randomize, tolerance=self.tolerance,

@@ -17,7 +17,7 @@ import numpy as np
 
 from robotarena.scenarios.envs.episode import check_action
 from robotarena.scenarios.envs.frames import LiveFrames
-from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
+from robotarena.scenarios.envs.options import RENDER_MODES, Agents, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, need, observation_box
 
 _audio = os.environ.get("SDL_AUDIODRIVER")
@@ -41,9 +41,11 @@ class ArenaParallelEnv(ParallelEnv):
     metadata = {"render_modes": list(RENDER_MODES), "name": "robotarena_parallel_v0",
                 "render_fps": 10}
 
-    def __init__(self, scenario: Any = "crossing", agents: Any = None, action_dt: float = 0.1,
-                 action: str = "speed", randomize: bool = False,
-                 render_mode: str | None = None, **options: Any) -> None:
+    def __init__(self, scenario: ScenarioSource = "crossing", agents: Agents = None,
+                 action_dt: float = 0.1, action: str = "speed", randomize: bool = False,
+                 render_mode: str | None = None,
+                 # Any: passed on to EnvOptions, each field its own type
+                 **options: Any) -> None:
         self.options = EnvOptions(action_dt=action_dt, action=action, randomize=randomize,
                                   render_mode=render_mode, **options)
         self.prepared = self.options.prepared(scenario, agents)

@@ -32,7 +32,7 @@ import numpy as np
 from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.envs.sampling import sample_starts_goals
 from robotarena.scenarios.loader import load_scenario, scenario_from_dict
-from robotarena.scenarios.schema import Scenario
+from robotarena.scenarios.schema import ResolvedRobot, Scenario
 
 AGENT_CONTROLLER = "robotarena-agent"
 """The controller name the agents' entries carry while an environment drives them."""
@@ -90,7 +90,7 @@ def pick_agents(names: Sequence[str], agents: Sequence[str | int] | None) -> lis
     return sorted(picked)
 
 
-def task_goal(robot: Any) -> tuple[tuple[float, float] | None, float]:
+def task_goal(robot: ResolvedRobot) -> tuple[tuple[float, float] | None, float]:
     """A resolved robot's goal (m; None when it has none) and goal tolerance (m): its goal
     task's, else its path's last waypoint with the default tolerance."""
     task = getattr(robot, "task", None)
@@ -104,7 +104,8 @@ def task_goal(robot: Any) -> tuple[tuple[float, float] | None, float]:
     return None, DEFAULT_TOLERANCE
 
 
-def set_goal(entry: dict[str, Any], task: dict[str, Any], goal: Any) -> None:
+def set_goal(entry: dict[str, Any], task: dict[str, Any], goal: Sequence[float] | FloatArray
+             ) -> None:
     """Make a robot entry's task the goal ``goal`` (x, y) m, reached straight (its path
     that one point)."""
     point = [float(goal[0]), float(goal[1])]

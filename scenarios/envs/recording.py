@@ -15,7 +15,7 @@ import copy
 import shutil
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.envs.slot import REPLAY_CONTROLLER, replay_params
 from robotarena.scenarios.errors import UserError
@@ -38,9 +38,12 @@ from robotarena.scenarios.safeio import write_file
 from robotarena.world.contacts import ContactEvents
 from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
 
+if TYPE_CHECKING:
+    from robotarena.scenarios.schema import Scenario
 
-def replay_scenario(scenario: Any, agents: list[int], kind: str, every: int,
-                    actions: list[Any]) -> Any:
+
+def replay_scenario(scenario: Scenario, agents: list[int], kind: str, every: int,
+                    actions: list[Any]) -> Scenario:
     """``scenario`` with its agents on :class:`ActionReplay` playing ``actions``."""
     data = copy.deepcopy(scenario.resolved_dict())
     names = [data["robots"][i]["name"] for i in agents]

@@ -20,7 +20,7 @@ import numpy as np
 
 from robotarena.scenarios.envs.episode import check_action
 from robotarena.scenarios.envs.frames import LiveFrames
-from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
+from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
 
 try:
@@ -36,9 +36,11 @@ class ArenaEnv(gymnasium.Env):
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 10}
 
-    def __init__(self, scenario: Any = "crossing", agent: str | int | None = None,
+    def __init__(self, scenario: ScenarioSource = "crossing", agent: str | int | None = None,
                  action_dt: float = 0.1, action: str = "speed", randomize: bool = False,
-                 render_mode: str | None = None, **options: Any) -> None:
+                 render_mode: str | None = None,
+                 # Any: passed on to EnvOptions, each field its own type
+                 **options: Any) -> None:
         self.options = EnvOptions(action_dt=action_dt, action=action, randomize=randomize,
                                   render_mode=render_mode, **options)
         self.prepared = self.options.prepared(scenario, 0 if agent is None else agent)
@@ -58,7 +60,7 @@ class ArenaEnv(gymnasium.Env):
         obs = self.world.reset(self.np_random)
         return obs[0], self._info()
 
-    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+    def step(self, action: object) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Hold ``action`` for ``action_dt`` s; ``(obs, reward, terminated, truncated,
         info)``."""
         checked = check_action(action, self.prepared.low[0], self.prepared.high[0],

@@ -28,7 +28,7 @@ import numpy as np
 
 from robotarena.scenarios.envs.episode import World, check_action
 from robotarena.scenarios.envs.frames import LiveFrames
-from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions
+from robotarena.scenarios.envs.options import RENDER_MODES, Agents, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
 
 try:
@@ -46,9 +46,11 @@ class ArenaVectorEnv(VectorEnv):
 
     metadata = {"render_modes": list(RENDER_MODES), "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, scenario: Any = "crossing", num_envs: int = 1, agents: Any = None,
-                 action_dt: float = 0.1, action: str = "speed", randomize: bool = False,
-                 render_mode: str | None = None, **options: Any) -> None:
+    def __init__(self, scenario: ScenarioSource = "crossing", num_envs: int = 1,
+                 agents: Agents = None, action_dt: float = 0.1, action: str = "speed",
+                 randomize: bool = False, render_mode: str | None = None,
+                 # Any: passed on to EnvOptions, each field its own type
+                 **options: Any) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or not (
                 1 <= num_envs <= MAX_ENVS):
             raise ValueError(f"num_envs must be an integer from 1 to {MAX_ENVS}, "
@@ -101,7 +103,7 @@ class ArenaVectorEnv(VectorEnv):
         self._autoreset[:] = False
         return self._shaped(self._obs.copy()), self._infos()
 
-    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+    def step(self, actions: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                          dict[str, Any]]:
         """One action step of every world (see the module docstring for shapes)."""
         checked = check_action(actions, np.asarray(self._low), np.asarray(self._high),
@@ -152,7 +154,7 @@ class ArenaVectorEnv(VectorEnv):
         return tuple(f.frame(w.sim) for f, w in zip(self._frames, self.worlds, strict=True)
                      if w.sim is not None)
 
-    def close_extras(self, **kwargs: Any) -> None:
+    def close_extras(self, **kwargs: object) -> None:
         """Finish the episodes still being recorded."""
         for world in self.worlds:
             world.close_recording("interrupted", "the environment was closed mid-episode")

@@ -93,7 +93,8 @@ def draw_group(ax: Axes, t: np.ndarray, values: np.ndarray, group: Group,
         Patch(color=group.color, alpha=BAND_ALPHA, label=f"{LOW:g}-{HIGH:g} % of the group")]
     for j, (color, dash) in zip(s.worst, WORST_STYLES, strict=False):
         ax.plot(ticks, values[::step, j], color=color, linestyle=dash, linewidth=0.9)
-        style: Any = dash  # matplotlib types line styles as a Literal
+        # Any: matplotlib types line styles as a Literal, a dash tuple is one too
+        style: Any = dash
         handles.append(Line2D([], [], color=color, linestyle=style, linewidth=0.9,
                               label=f"{names[j]} (farthest from median)"))
     return handles

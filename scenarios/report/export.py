@@ -27,7 +27,8 @@ import os
 import stat
 import struct
 from pathlib import Path
-from typing import Any
+from types import ModuleType
+from typing import IO, TYPE_CHECKING, Protocol
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -36,6 +37,9 @@ from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.outdir import lstat_or_none
 from robotarena.scenarios.run.recording import RunRecording
 from robotarena.scenarios.safeio import AtomicFile, output_dir
+
+if TYPE_CHECKING:  # the mcap extra
+    from mcap.writer import Writer
 
 EXPORT_FORMATS = ("mcap",)
 """Formats of ``robotarena export``."""
@@ -57,7 +61,7 @@ def check_export_format(fmt: str) -> str:
     return fmt
 
 
-def _libraries() -> tuple[Any, Any]:
+def _libraries() -> tuple[ModuleType, ModuleType]:
     """The ``mcap`` writer and ``foxglove-sdk``'s messages, or a UserError naming the extra."""
     try:
         import foxglove.messages  # noqa: F401
@@ -130,15 +134,30 @@ def export_run(run_dir: Path | str, fmt: str = "mcap", out: Path | str | None = 
     return target
 
 
+class _Schema(Protocol):
+    name: str
+    encoding: str
+    data: bytes
+
+
+class _Message(Protocol):
+    """A foxglove-sdk message: its schema and its protobuf encoding."""
+
+    @classmethod
+    def get_schema(cls) -> _Schema: ...
+
+    def encode(self) -> bytes: ...
+
+
 class _Channels:
     """The MCAP writer with one channel per topic, its schema registered once."""
 
-    def __init__(self, writer: Any) -> None:
+    def __init__(self, writer: Writer) -> None:
         self.writer = writer
         self._schemas: dict[str, int] = {}
         self._topics: dict[str, int] = {}
 
-    def log(self, topic: str, message: Any, t_ns: int) -> None:
+    def log(self, topic: str, message: _Message, t_ns: int) -> None:
         channel = self._topics.get(topic)
         if channel is None:
             schema = type(message).get_schema()
@@ -152,7 +171,8 @@ class _Channels:
                                 publish_time=t_ns)
 
 
-def _write(stream: Any, rec: RunRecording, writer_module: Any, scene: Any) -> None:
+def _write(stream: IO[bytes], rec: RunRecording, writer_module: ModuleType,
+           scene: ModuleType) -> None:
     from robotarena.scenarios.run.versions import versions
 
     writer = writer_module.Writer(stream)
@@ -174,7 +194,7 @@ def _write(stream: Any, rec: RunRecording, writer_module: Any, scene: Any) -> No
     writer.finish()
 
 
-def _write_scans(channels: _Channels, path: Path, scene: Any) -> None:
+def _write_scans(channels: _Channels, path: Path, scene: ModuleType) -> None:
     """Each recorded lidar scan of ``sensors.parquet`` on ``/lidar/<robot>``, and the
     odometry poses of each tick on ``/odometry`` (frames ``<robot>/odometry`` in world)."""
     columns = ("t", "robot", "scan_x", "scan_y", "scan_theta", "angle_min", "angle_step",

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.run.events import Event
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
 from robotarena.world.render_scene import RenderScene
@@ -152,7 +153,8 @@ def robots_update(scene: RenderScene) -> Any:
     return fm.SceneUpdate(entities=entities)
 
 
-def transforms(t: float, names: tuple[str, ...], x: Any, y: Any, theta: Any) -> Any:
+def transforms(t: float, names: tuple[str, ...], x: FloatArray, y: FloatArray,
+               theta: FloatArray) -> Any:
     """``FrameTransforms`` placing each robot's frame in ``world`` at time ``t`` (s); robots
     with a non-finite pose at that tick are left out."""
     fm = _messages()

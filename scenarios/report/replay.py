@@ -95,6 +95,7 @@ def encode_poses(rec: RunRecording, kept: np.ndarray, q: float) -> str:
     return base64.b64encode(np.ascontiguousarray(packed).tobytes()).decode("ascii")
 
 
+# Any: an obstacle of any kind, read by the attributes it has
 def _obstacle(obstacle: Any) -> dict[str, Any]:
     """An obstacle as the page draws it: a polygon, a circle or a thick segment (m)."""
     if hasattr(obstacle, "vertices"):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -28,25 +28,32 @@ from robotarena.world.obstacles import Obstacle
 from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
 from robotarena.world.render_style import RenderStyle
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
+
+    from robotarena.scenarios.run.bank import ControlBank
+    from robotarena.scenarios.run.sensing import Sensing
+    from robotarena.scenarios.schema import Scenario
+
 TIME_TOLERANCE = 1e-9  # s: a requested time this close to the simulation's is "now"
 
 
 class Running(Protocol):
     """What a frame reads of a running simulation (a Simulation has all of it)."""
 
-    scenario: Any
+    scenario: Scenario
     names: list[str]
     robots: list[Any]
     world: World
-    bank: Any
-    sensing: Any
+    bank: ControlBank
+    sensing: Sensing | None
     radius: FloatArray
     dt: float
     steps: int
     t: float
 
     @property
-    def status(self) -> Any:
+    def status(self) -> NDArray[np.int8]:
         """Path status per robot (Path2D codes)."""
 
 
@@ -79,7 +86,7 @@ def check_now(sim: Running, t: float | None) -> None:
                          f"t = {sim.t:.6g} s; step it to the time wanted, or give t=None")
 
 
-def _join(parts: list[Any], kind: Any) -> Any:
+def _join(parts: list[NDArray[Any]], kind: type[np.generic]) -> NDArray[Any]:
     return np.concatenate(parts) if parts else np.zeros(0, kind)
 
 
@@ -109,7 +116,7 @@ def _sensed(sim: Running) -> dict[str, Any]:
             "odo_theta": odo[:, 2]}
 
 
-def contact_flash_points(sim: Running, a: Any, b: Any, x: FloatArray, y: FloatArray,
+def contact_flash_points(sim: Running, a: ArrayLike, b: ArrayLike, x: FloatArray, y: FloatArray,
                          obstacles: tuple[Obstacle, ...]) -> tuple[FloatArray, FloatArray]:
     """Where each pair (robot ``a[k]``, partner code ``b[k]``) touches, from the positions
     ``x``, ``y`` (m): the point the recording's contact flashes use."""

@@ -44,6 +44,7 @@ class ControllerGroup:
     """One controller and the robots it drives; ``trusted`` outputs are not checked."""
 
     label: str
+    # Any: a user's controller, duck-typed (compute; reset and done when it has them)
     controller: Any
     view: GroupView
     trusted: bool = False

@@ -19,7 +19,7 @@ import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.pool import submit_and_wait
@@ -31,6 +31,9 @@ from robotarena.scenarios.sweep.worker import (
     execute_run,
     init_local_worker,
 )
+
+if TYPE_CHECKING:  # the cluster extra (absent: the Client is Any to mypy)
+    from distributed import Client
 
 OnOutcome = Callable[[RunOutcome], None]
 
@@ -223,8 +226,7 @@ def connect_scheduler(address: str, timeout: float) -> Any:
                         f"that this machine can reach it") from None
 
 
-# Any: dask's Client, an optional extra (not importable for typing here)
-def _discard_half_made(exc: BaseException, client_type: Any) -> None:
+def _discard_half_made(exc: BaseException, client_type: type[Client]) -> None:
     """Stop the event loop of the Client whose constructor raised ``exc`` and mark it closed.
 
     The constructor's frames in the traceback are the only reference to it. Marked
@@ -232,7 +234,8 @@ def _discard_half_made(exc: BaseException, client_type: Any) -> None:
     """
     tb = exc.__traceback__
     while tb is not None:
-        client: Any = tb.tb_frame.f_locals.get("self")  # a frame local: any type
+        # Any: a frame local, of any type until the isinstance below
+        client: Any = tb.tb_frame.f_locals.get("self")
         tb = tb.tb_next
         # a constructor that failed early has no status yet
         if isinstance(client, client_type) and getattr(client, "status", None) != "closed":
@@ -241,8 +244,7 @@ def _discard_half_made(exc: BaseException, client_type: Any) -> None:
             client.status = "closed"
 
 
-# Any: dask's Client (optional extra)
-def worker_count(client: Any) -> int:
+def worker_count(client: Client) -> int:
     """How many workers the cluster has right now."""
     try:
         return len(client.scheduler_info().get("workers", {}))
@@ -250,8 +252,7 @@ def worker_count(client: Any) -> int:
         return 0
 
 
-# Any: dask's Client (optional extra)
-def run_dask(client: Any, tasks: Sequence[RunTask], on_outcome: OnOutcome) -> bool:
+def run_dask(client: Client, tasks: Sequence[RunTask], on_outcome: OnOutcome) -> bool:
     """Submit every task to the Dask cluster of ``client`` and report them as they finish.
 
     On Ctrl-C the runs not yet finished are cancelled; a run already executing on a
