@@ -21,9 +21,8 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from robotarena.scenarios.components import controller_kind
-from robotarena.scenarios.trust import is_own_module
-from robotarena.scenarios.usercode import (
+from robotarena.scenarios.guard.trust import is_own_module
+from robotarena.scenarios.guard.usercode import (
     USER_MODULE_PREFIX,
     ControllerSetupError,
     load_module,
@@ -33,11 +32,12 @@ from robotarena.scenarios.usercode import (
     split_spec,
     trust_gate,
 )
+from robotarena.scenarios.parts.components import controller_kind
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.components import GroupEntry, RobotDefaults, RobotEntry
-    from robotarena.scenarios.control_config import ControlConfig
-    from robotarena.scenarios.resolve import Placed
+    from robotarena.scenarios.parts.components import GroupEntry, RobotDefaults, RobotEntry
+    from robotarena.scenarios.parts.control_config import ControlConfig
+    from robotarena.scenarios.parts.resolve import Placed
     from robotarena.scenarios.schema import Scenario
 
 __all__ = ["USER_MODULE_PREFIX", "ControllerSetupError", "read_source", "split_spec",
@@ -68,7 +68,7 @@ def _defined(module: types.ModuleType, test: Callable[[Any], bool]) -> str:
 def load_class(spec: str, sources: Mapping[str, str] | None = None,
                trust: bool | None = None) -> Any:
     """The controller class that ``spec`` (``module:Class`` or ``file.py:Class``) names,
-    imported only if ``trust`` allows (:mod:`robotarena.scenarios.trust`) and checked to be
+    imported only if ``trust`` allows (:mod:`robotarena.scenarios.guard.trust`) and checked to be
     a class with ``reset`` and ``compute`` before anything calls it."""
     kind, target, cls_name = split_spec(spec)
     if kind == "name":
@@ -180,7 +180,7 @@ def check_interface(obj: object, label: str) -> None:
 def build_spec(spec: str, params: Mapping[str, Any],
                sources: Mapping[str, str] | None = None, trust: bool | None = None) -> object:
     """A controller instance for ``spec`` (``module:Class`` or ``file.py:Class``) and
-    ``params``; ``trust`` as for :func:`robotarena.scenarios.trust.granted`."""
+    ``params``; ``trust`` as for :func:`robotarena.scenarios.guard.trust.granted`."""
     return build(load_class(spec, sources, trust), params, spec)
 
 

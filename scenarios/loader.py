@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.gcpause import gc_paused
+from robotarena.scenarios.guard.readfile import NotRegularFileError, TooLargeError, read_regular
 from robotarena.scenarios.limits import MAX_FILE_BYTES
-from robotarena.scenarios.readfile import NotRegularFileError, TooLargeError, read_regular
-from robotarena.scenarios.yamlio import YamlError, parse_yaml
+from robotarena.scenarios.text.reader import YamlError, parse_yaml
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
@@ -39,7 +39,7 @@ def builtin_path(name: str) -> Path:
     """Path of the built-in scenario ``name``; ScenarioError for an unknown name."""
     path = BUILTIN_DIR / f"{name}.yaml"
     if name not in builtin_names():
-        from robotarena.scenarios.diagnostics import did_you_mean
+        from robotarena.scenarios.checking.diagnostics import did_you_mean
 
         names = builtin_names()
         raise ScenarioError(
@@ -65,7 +65,7 @@ def resolve_source(source: str | Path) -> Path:
         return path  # reading it reports what it is
     if path.suffix in (".yaml", ".yml") or "/" in text or "\\" in text:
         return path  # reading it reports "no such file"
-    from robotarena.scenarios.diagnostics import did_you_mean
+    from robotarena.scenarios.checking.diagnostics import did_you_mean
 
     names = builtin_names()
     raise ScenarioError(
@@ -156,12 +156,12 @@ def scenario_from_dict(
     """
     from pydantic import ValidationError
 
+    from robotarena.scenarios.checking.diagnostics import error_items
     from robotarena.scenarios.controllers import (
         absolute_controller_paths,
         check_controllers,
         check_success,
     )
-    from robotarena.scenarios.diagnostics import error_items
     from robotarena.scenarios.overrides import normalized_key
     from robotarena.scenarios.schema import Scenario
 

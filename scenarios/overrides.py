@@ -16,8 +16,7 @@ from typing import Any
 
 import yaml
 
-from robotarena.scenarios.components import entry_kind
-from robotarena.scenarios.diagnostics import (
+from robotarena.scenarios.checking.diagnostics import (
     PathPart,
     descend,
     did_you_mean,
@@ -29,8 +28,9 @@ from robotarena.scenarios.diagnostics import (
     union_members,
 )
 from robotarena.scenarios.errors import ScenarioError
+from robotarena.scenarios.parts.components import entry_kind
 from robotarena.scenarios.schema import Scenario
-from robotarena.scenarios.yamlio import parse_yaml
+from robotarena.scenarios.text.reader import parse_yaml
 
 _KEY_TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 

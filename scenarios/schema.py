@@ -19,8 +19,8 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, PrivateAttr, Strict, model_validator
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.budget import check_budget
-from robotarena.scenarios.checks import (
+from robotarena.scenarios.checking.budget import check_budget
+from robotarena.scenarios.checking.checks import (
     CrossCheckError,
     Problem,
     check_robots,
@@ -28,7 +28,7 @@ from robotarena.scenarios.checks import (
     check_timing,
     robot_count_problem,
 )
-from robotarena.scenarios.components import (
+from robotarena.scenarios.parts.components import (
     AngularSpeedConfig,
     ArenaConfig,
     BoxObstacle,
@@ -52,8 +52,8 @@ from robotarena.scenarios.components import (
     SpeedProfileConfig,
     StrictModel,
 )
-from robotarena.scenarios.fields import described
-from robotarena.scenarios.resolve import (
+from robotarena.scenarios.parts.fields import described
+from robotarena.scenarios.parts.resolve import (
     GroupExpansionError,
     Placed,
     ResolvedRobot,
@@ -61,7 +61,7 @@ from robotarena.scenarios.resolve import (
 )
 from robotarena.scenarios.tasks import Problem as TaskProblem
 from robotarena.scenarios.tasks import apply_tasks, idle_problem
-from robotarena.scenarios.yamldump import dump_scenario
+from robotarena.scenarios.text.writer import dump_scenario
 
 __all__ = [
     "AngularSpeedConfig",

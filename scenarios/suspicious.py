@@ -8,12 +8,12 @@ k-d tree, no loop over pairs):
   than the sum of their radii: both cannot stand there, so one stalls or is pushed (free
   robots have no final goal);
 - a path segment that passes through an obstacle or a wall grown by the robot's radius
-  (:mod:`~robotarena.scenarios.crossings`): the robot will be blocked there;
+  (:mod:`~robotarena.scenarios.checking.crossings`): the robot will be blocked there;
 - a path longer than the robot can drive in ``duration`` at its mode's ``v_max``: it times
   out (custom controllers set their own speeds and are not judged);
 - ``record.rate`` above the control rate: the recorded commands repeat between updates.
 
-Each warning is a :class:`~robotarena.scenarios.checks.Problem` (field path + message);
+Each warning is a :class:`~robotarena.scenarios.checking.checks.Problem` (field path + message);
 a warning that holds for many robots is said once with their list.
 """
 
@@ -21,11 +21,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from robotarena.scenarios.checks import MAX_REPORTED, Problem
-from robotarena.scenarios.crossings import blocked_paths
-from robotarena.scenarios.geometry import overlapping_pairs
-from robotarena.scenarios.resolve import Placed
-from robotarena.scenarios.robot_errors import robots_text
+from robotarena.scenarios.checking.checks import MAX_REPORTED, Problem
+from robotarena.scenarios.checking.crossings import blocked_paths
+from robotarena.scenarios.checking.geometry import overlapping_pairs
+from robotarena.scenarios.checking.robot_errors import robots_text
+from robotarena.scenarios.parts.resolve import Placed
 from robotarena.scenarios.schema import Scenario
 
 RATE_TOLERANCE = 1e-9

@@ -1,6 +1,6 @@
 """Each robot's task made concrete at load time: goals given, paths planned, misuse named.
 
-After the groups are expanded and the defaults merged (:mod:`~robotarena.scenarios.resolve`),
+After the groups are expanded and the defaults merged (:mod:`~robotarena.scenarios.parts.resolve`),
 :func:`apply_tasks` checks every robot's ``task`` against its path and, for ``kind: goal``,
 makes the path: the shortest path among the obstacles and walls inflated by the robot's
 radius plus ``clearance`` (``plan: shortest``, :func:`robotarena.world.planning.plan_shortest`,
@@ -18,12 +18,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robotarena.scenarios.components import ArenaConfig, GroupEntry, RobotEntry
-from robotarena.scenarios.resolve import Placed
-from robotarena.scenarios.robot_errors import robots_text
+from robotarena.scenarios.checking.robot_errors import robots_text
+from robotarena.scenarios.parts.components import ArenaConfig, GroupEntry, RobotEntry
+from robotarena.scenarios.parts.resolve import Placed
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
 
 
 Entries = Sequence[RobotEntry | GroupEntry]

@@ -1,5 +1,5 @@
 """The engine as the lidar's oracle: pymunk's own ``Space.segment_query_first`` along every ray
-of a :class:`~robotarena.world.lidar.Lidar`, in the real engine :class:`Arena`."""
+of a :class:`~robotarena.world.lidar.sensor.Lidar`, in the real engine :class:`Arena`."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pymunk
 
 from robotarena.robots.spec import RobotSpec
 from robotarena.world.arena import Arena
-from robotarena.world.lidar import Lidar
+from robotarena.world.lidar.sensor import Lidar
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
 
 

@@ -13,7 +13,7 @@ import pytest
 from cli_support import run_cli
 
 from robotarena.scenarios import Simulation, limits, load_scenario
-from robotarena.scenarios.budget import check_budget
+from robotarena.scenarios.checking.budget import check_budget
 
 
 @pytest.mark.parametrize(("sets", "expected"), [
@@ -94,7 +94,7 @@ def test_a_memory_error_while_closing_ends_the_run_failed_with_its_summary(
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from robotarena.world import recorder
+    from robotarena.world.record import recorder
 
     def no_memory(*_args: Any, **_kwargs: Any) -> Any:
         if error == "memory":
@@ -134,7 +134,7 @@ def test_a_memory_error_in_a_step_ends_the_run_failed_with_the_data_so_far(
 
 
 def test_a_coarser_culling_grid_finds_the_same_hits(monkeypatch: pytest.MonkeyPatch) -> None:
-    from robotarena.world import lidar_scene
+    from robotarena.world.lidar import scene as lidar_scene
 
     def scans() -> list[np.ndarray]:
         sim = Simulation(load_scenario("warehouse_lidar", ["defaults.sensors.lidar.range=0.6"]))

@@ -10,7 +10,7 @@ import sys
 import pytest
 
 HEAVY = ("numpy", "pymunk", "pyarrow", "pygame", "scipy", "matplotlib", "PIL", "imageio",
-         "robotarena.scenarios.components", "robotarena.scenarios.schema",
+         "robotarena.scenarios.parts.components", "robotarena.scenarios.schema",
          "robotarena.world.arena", "robotarena.robots.engine")
 """Modules a command loads only when it needs them."""
 
@@ -42,7 +42,7 @@ def test_help_and_list_import_none_of_the_heavy_modules(args: list[str]) -> None
 
 def test_validate_imports_the_format_but_not_the_engine_or_the_outputs() -> None:
     assert loaded_by(["validate", "crossing"]) == [
-        "numpy", "robotarena.scenarios.components", "robotarena.scenarios.schema"]
+        "numpy", "robotarena.scenarios.parts.components", "robotarena.scenarios.schema"]
 
 
 def test_every_help_text_survives_the_help_renderer() -> None:

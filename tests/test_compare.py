@@ -336,7 +336,7 @@ def test_ctrl_c_while_the_parent_imports_kills_the_workers() -> None:
     is left."""
     import multiprocessing
 
-    from robotarena.scenarios.run.pool import run_tasks
+    from robotarena.scenarios.compare.pool import run_tasks
 
     def interrupted() -> None:
         raise KeyboardInterrupt
@@ -385,7 +385,7 @@ def test_a_worker_dying_idle_breaks_run_tasks_loudly() -> None:
     BrokenProcessPool rather than return with tasks never run."""
     from concurrent.futures.process import BrokenProcessPool
 
-    from robotarena.scenarios.run.pool import run_tasks
+    from robotarena.scenarios.compare.pool import run_tasks
 
     seen: list[int] = []
 

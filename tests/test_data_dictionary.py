@@ -11,12 +11,12 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-import robotarena.world.data_dictionary as dictionary
+import robotarena.world.record.data_dictionary as dictionary
 from robotarena.scenarios.compare.table import COMPARISON_MEANINGS
 from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
 from robotarena.scenarios.sweep.results import RESULT_FIELDS, to_table
-from robotarena.world.data_dictionary import (
+from robotarena.world.record.data_dictionary import (
     EVENT_FIELDS,
     EVENT_KINDS,
     SENSOR_FIELDS,
@@ -27,7 +27,7 @@ from robotarena.world.data_dictionary import (
     format_time,
     time_decimals,
 )
-from robotarena.world.recorder import EVENT_COLUMNS, TRAJECTORY_COLUMNS
+from robotarena.world.record.recorder import EVENT_COLUMNS, TRAJECTORY_COLUMNS
 
 DATA_MD = Path(__file__).resolve().parents[1] / "docs" / "DATA.md"
 

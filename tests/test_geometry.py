@@ -7,9 +7,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robotarena.scenarios import geometry
+from robotarena.scenarios.checking import geometry
+from robotarena.scenarios.checking.geometry import TOUCH_TOLERANCE, overlapping_pairs
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.geometry import TOUCH_TOLERANCE, overlapping_pairs
 from robotarena.scenarios.loader import load_scenario
 
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from robotarena.world.lidar import Lidar
+from robotarena.world.lidar.sensor import Lidar
 from robotarena.world.obstacles import Box, Circle
 
 SIZE = (10.0, 10.0)

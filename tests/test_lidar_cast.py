@@ -11,7 +11,7 @@ import pytest
 from lidar_support import arena, engine_ranges, random_obstacles
 
 from robotarena.world.arena import Arena
-from robotarena.world.lidar import Lidar
+from robotarena.world.lidar.sensor import Lidar
 from robotarena.world.obstacles import Box, Circle, Polygon, Segment
 
 TOLERANCE = 1e-9  # m

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from robotarena.world.lidar_rays import RayHits, Rays, ray_angles
+from robotarena.world.lidar.rays import RayHits, Rays, ray_angles
 
 
 def test_ray_angles() -> None:

@@ -7,7 +7,7 @@ import numpy as np
 import pymunk
 from lidar_support import arena, random_obstacles
 
-from robotarena.world.lidar_scene import StaticScene
+from robotarena.world.lidar.scene import StaticScene
 from robotarena.world.obstacles import Box, Polygon
 
 SIZE = (9.0, 7.0)

@@ -11,7 +11,7 @@ import pytest
 from cli_support import run_cli
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.checks import robot_count_problem
+from robotarena.scenarios.checking.checks import robot_count_problem
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.loader import load_scenario
 

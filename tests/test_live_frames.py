@@ -11,8 +11,8 @@ import pytest
 import robotarena.scenarios as ra
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.run.live import LiveTrack
-from robotarena.world.render import Renderer
-from robotarena.world.render_scene import FrameState
+from robotarena.world.render.renderer import Renderer
+from robotarena.world.render.scene import FrameState
 
 
 def recorded_and_live(name: str, overrides: list[str], tmp_path: Path

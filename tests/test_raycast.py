@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pymunk
 
-from robotarena.world import raycast
+from robotarena.world.lidar import raycast
 
 RAYS = 400
 

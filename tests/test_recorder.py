@@ -19,8 +19,8 @@ from fault_support import ROBOTARENA, forever, start, wait_for
 
 from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
-from robotarena.world import recorder as recorder_module
-from robotarena.world.recorder import TRAJECTORY_COLUMNS, EventRecorder, TrajectoryRecorder
+from robotarena.world.record import recorder as recorder_module
+from robotarena.world.record.recorder import TRAJECTORY_COLUMNS, EventRecorder, TrajectoryRecorder
 
 NAMES = ["a", "b", "c"]
 

@@ -13,7 +13,7 @@ from cli_support import run_cli
 from render_support import moving_pair
 
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.safeio import TEMP_PREFIX, atomic_target, write_file
+from robotarena.scenarios.guard.safeio import TEMP_PREFIX, atomic_target, write_file
 
 VICTIM = b"the user's own bytes\n"
 

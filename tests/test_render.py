@@ -9,19 +9,19 @@ import os
 import numpy as np
 import pytest
 
-import robotarena.world.render as render_module
-import robotarena.world.render_scene as scene_module
-import robotarena.world.render_style as style_module
+import robotarena.world.render.renderer as render_module
+import robotarena.world.render.scene as scene_module
+import robotarena.world.render.style as style_module
 from robotarena.world.obstacles import Box, Circle, Polygon, Segment
-from robotarena.world.render import Renderer, init_pygame_headless, scale_bar_length
-from robotarena.world.render_scene import (
+from robotarena.world.render.renderer import Renderer, init_pygame_headless, scale_bar_length
+from robotarena.world.render.scene import (
     FrameState,
     RenderScene,
     RobotLook,
     WorldToPixel,
     fit_arena,
 )
-from robotarena.world.render_style import RenderStyle, blend, parse_color
+from robotarena.world.render.style import RenderStyle, blend, parse_color
 
 YELLOW = (255, 221, 0)  # light robot colour: its heading line is black
 WHITE = (255, 255, 255)

@@ -10,10 +10,10 @@ import pytest
 from PIL import Image
 from render_support import make_run_dir
 
-from robotarena.world.render import MIN_ROBOT_RADIUS_PX, Renderer
-from robotarena.world.render_labels import overlaps
-from robotarena.world.render_scene import FrameState, RenderScene, RobotLook, scale_bar_length
-from robotarena.world.render_style import RenderStyle, parse_color
+from robotarena.world.render.labels import overlaps
+from robotarena.world.render.renderer import MIN_ROBOT_RADIUS_PX, Renderer
+from robotarena.world.render.scene import FrameState, RenderScene, RobotLook, scale_bar_length
+from robotarena.world.render.style import RenderStyle, parse_color
 
 BORDER = parse_color("#222222")
 TEXT = parse_color("#111111")

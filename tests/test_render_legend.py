@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from robotarena.world.render import Renderer
-from robotarena.world.render_legend import SAMPLE_COLOR, Legend, legend_items
-from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
-from robotarena.world.render_style import RenderStyle, parse_color
+from robotarena.world.render.legend import SAMPLE_COLOR, Legend, legend_items
+from robotarena.world.render.renderer import Renderer
+from robotarena.world.render.scene import FrameState, RenderScene, RobotLook
+from robotarena.world.render.style import RenderStyle, parse_color
 
 SIZE = (400, 400)
 
@@ -51,7 +51,7 @@ def test_legend_lists_only_the_marks_that_are_drawn() -> None:
 def test_legend_wraps_on_narrow_images() -> None:
     import pygame
 
-    from robotarena.world.render import init_pygame_headless
+    from robotarena.world.render.renderer import init_pygame_headless
 
     init_pygame_headless()
     font = pygame.font.Font(None, 22)

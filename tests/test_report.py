@@ -188,7 +188,7 @@ def test_report_out_replaces_only_its_own_pages_never_the_runs_files(
         capsys: pytest.CaptureFixture[str]) -> None:
     from cli_support import run_cli
 
-    from robotarena.scenarios import safeio
+    from robotarena.scenarios.guard import safeio
     from robotarena.scenarios.report import html
 
     run_dir = report[0].parent

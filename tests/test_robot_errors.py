@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-import robotarena.scenarios.robot_errors as robot_errors
+import robotarena.scenarios.checking.robot_errors as robot_errors
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.checking.robot_errors import check_all_stable, stability_groups
 from robotarena.scenarios.compare.crosscheck import check_dts
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.robot_errors import check_all_stable, stability_groups
 
 UNSTABLE = "makes the friction update unstable"
 

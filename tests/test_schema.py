@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 from robotarena.scenarios.errors import ScenarioError
-from robotarena.scenarios.groups import grid_shape, member_names
 from robotarena.scenarios.loader import (
     builtin_names,
     builtin_path,
     load_scenario,
     scenario_from_dict,
 )
+from robotarena.scenarios.parts.groups import grid_shape, member_names
 from robotarena.scenarios.schema import Scenario
 
 Writer = Callable[..., Path]
@@ -446,8 +446,8 @@ def test_a_control_block_given_in_full_still_merges_what_it_leaves_open() -> Non
     through (every field given, at every level, and no mapping to merge key by key), as in
     a resolved file; a block whose fields are all given but whose params or a sub-block are
     partial still takes the rest from the defaults."""
-    from robotarena.scenarios.control_config import ControlConfig
-    from robotarena.scenarios.resolve import overlay
+    from robotarena.scenarios.parts.control_config import ControlConfig
+    from robotarena.scenarios.parts.resolve import overlay
 
     defaults = ControlConfig.model_validate(
         {"params": {"gain": 1, "k": 2}, "linear_speed": {"kp": 3.0, "ki": 4.0}})

@@ -12,7 +12,7 @@ from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.run.runner import run_scenario
 from robotarena.scenarios.run.simulation import Simulation
 from robotarena.world import obstacle_from_dict
-from robotarena.world.lidar import Lidar
+from robotarena.world.lidar.sensor import Lidar
 
 
 def run_probe(raw: dict[str, object], tmp_path: Path, probe: Probe | None = None) -> Probe:

@@ -16,8 +16,8 @@ from robotarena.scenarios.loader import load_scenario
 from robotarena.scenarios.report.frames import render_frame
 from robotarena.scenarios.run.recording import RunRecording
 from robotarena.scenarios.run.runner import run_scenario
-from robotarena.world.data_dictionary import SENSOR_FIELDS
-from robotarena.world.render import Renderer
+from robotarena.world.record.data_dictionary import SENSOR_FIELDS
+from robotarena.world.render.renderer import Renderer
 
 
 @pytest.fixture(scope="module")

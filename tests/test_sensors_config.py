@@ -13,7 +13,8 @@ import pytest
 from cli_support import run_cli
 from sensing_support import scenario
 
-from robotarena.scenarios import checks, limits
+from robotarena.scenarios import limits
+from robotarena.scenarios.checking import checks
 from robotarena.scenarios.loader import load_scenario
 
 
@@ -102,7 +103,7 @@ def test_more_lidar_rays_than_a_scan_may_hold_exit_2(
 
 
 def test_every_sensor_field_says_what_it_is_with_its_unit() -> None:
-    from robotarena.scenarios.components import (
+    from robotarena.scenarios.parts.components import (
         LidarConfig,
         OdometryConfig,
         RecordConfig,

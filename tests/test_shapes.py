@@ -8,7 +8,7 @@ import pytest
 
 from robotarena.scenarios.errors import ScenarioError
 from robotarena.scenarios.loader import load_scenario
-from robotarena.scenarios.shapes import convex_polygon_problem
+from robotarena.scenarios.parts.shapes import convex_polygon_problem
 
 
 def _star(points: int, step: int) -> list[tuple[float, float]]:

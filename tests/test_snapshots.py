@@ -10,8 +10,8 @@ from render_support import make_run_dir, moving_pair
 
 from robotarena.scenarios.report.snapshots import MAX_STALL_FRAMES, report_frames, report_moments
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.world.render_legend import SAMPLE_COLOR
-from robotarena.world.render_style import parse_color
+from robotarena.world.render.legend import SAMPLE_COLOR
+from robotarena.world.render.style import parse_color
 
 
 def lap(path: Path, events: list[tuple[float, str, str, str, float]]) -> RunRecording:

@@ -13,7 +13,7 @@ from robotarena.scenarios.report.styles import (
     robot_styles,
     styling,
 )
-from robotarena.world.render_style import DEFAULT_PALETTE
+from robotarena.world.render.style import DEFAULT_PALETTE
 
 WAREHOUSE_COLORS = ["#e41a1c"] * 4 + ["#377eb8"] * 4 + ["#4daf4a"] * 4
 WAREHOUSE_NAMES = [f"bot{i:02d}" for i in range(1, 13)]

@@ -19,7 +19,7 @@ from robotarena.scenarios.report.frames import render_benchmark, render_run
 from robotarena.scenarios.report.options import parse_size
 from robotarena.scenarios.report.writers import Mp4Writer, encode_png
 from robotarena.scenarios.run.recording import RunRecording, frame_count
-from robotarena.world.render_scene import default_margin, fit_arena
+from robotarena.world.render.scene import default_margin, fit_arena
 
 
 def run(run_dir: Path, **kwargs: object) -> list[Path]:
@@ -305,7 +305,7 @@ def test_too_many_frames_are_refused_before_any_is_drawn(tmp_path: Path) -> None
 def test_ctrl_c_while_rendering_leaves_no_partial_video_and_says_so(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from robotarena.scenarios.errors import StoppedError
-    from robotarena.world.render import Renderer
+    from robotarena.world.render.renderer import Renderer
 
     pair = moving_pair(tmp_path / "run")
     real_draw = Renderer.draw

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robotarena.scenarios.loader import builtin_names, load_scenario
-from robotarena.scenarios.yamldump import dump_scenario, dump_yaml
+from robotarena.scenarios.text.writer import dump_scenario, dump_yaml
 
 
 @pytest.mark.parametrize("name", builtin_names())
@@ -89,7 +89,7 @@ def test_groups_with_different_control_keep_their_own_blocks() -> None:
 
 
 def _written(text: str) -> dict[str, Any]:
-    from robotarena.scenarios.yamlio import parse_yaml
+    from robotarena.scenarios.text.reader import parse_yaml
 
     data = parse_yaml(text)
     assert isinstance(data, dict)

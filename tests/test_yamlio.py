@@ -9,9 +9,9 @@ from typing import Any
 import pytest
 import yaml
 
-from robotarena.scenarios import yamlio
 from robotarena.scenarios.loader import builtin_names, builtin_path
-from robotarena.scenarios.yamlio import YamlError, parse_yaml
+from robotarena.scenarios.text import reader as yamlio
+from robotarena.scenarios.text.reader import YamlError, parse_yaml
 
 PARSERS = ["pure", *(["libyaml"] if yamlio._CParser is not None else [])]
 

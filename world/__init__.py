@@ -1,7 +1,7 @@
 """The arena: pymunk space, walls, obstacles, contacts, stepping, recording, rendering.
 
 The names below load on first use (PEP 562), so importing one module of the package (the
-scenario format reads ``world.render_style`` for its defaults) does not import the engine.
+scenario format reads ``world.render.style`` for its defaults) does not import the engine.
 """
 
 from __future__ import annotations

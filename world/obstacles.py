@@ -14,7 +14,7 @@ instead of branching on its kind:
   planners; see :data:`~robotarena.world.obstacle_math.ARC_STEP` for its error).
 
 A new kind is one subclass here (it registers itself for :func:`obstacle_from_dict`) plus
-its scenario model in ``scenarios/arena_config.py``. All coordinates in m in the world frame
+its scenario model in ``scenarios/parts/arena_config.py``. All coordinates in m in the world frame
 (origin at the arena's lower-left corner, x right, y up); angles in rad counter-clockwise.
 """
 

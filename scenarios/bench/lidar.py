@@ -23,7 +23,7 @@ import numpy as np
 from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.loader import load_scenario
 from robotarena.world import Box, Obstacle
-from robotarena.world.lidar import Lidar
+from robotarena.world.lidar.sensor import Lidar
 
 ROBOTS_PER_TILE = 100
 RANGE = 5.0

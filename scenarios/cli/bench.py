@@ -14,7 +14,7 @@ import typer
 
 from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.safeio import check_file_target, output_path, write_file
+from robotarena.scenarios.guard.safeio import check_file_target, output_path, write_file
 
 
 def parse_robots(text: str) -> list[int]:

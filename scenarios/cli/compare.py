@@ -34,8 +34,8 @@ def _compare_into(tmp: Path, target: Path, loaded: Scenario, dts: list[float],
     ``target``); SIGTERM and SIGHUP stop it like Ctrl-C, with ``tmp`` removed and a
     :class:`StoppedError` saying so. Returns the result and the files written."""
     from robotarena.scenarios.compare.crosscheck import compare_scenario
+    from robotarena.scenarios.guard.safeio import write_file
     from robotarena.scenarios.run.signals import interrupt_on_signals
-    from robotarena.scenarios.safeio import write_file
 
     try:
         with interrupt_on_signals():
@@ -89,7 +89,9 @@ def register(app: typer.Typer) -> None:
         error_vs_time.png, convergence.png and report.html.
         """
         from robotarena.scenarios.compare.crosscheck import DtRun, parse_dts
+        from robotarena.scenarios.compare.pool import available_cores
         from robotarena.scenarios.compare.table import format_table, written_listing
+        from robotarena.scenarios.guard.safeio import output_path
         from robotarena.scenarios.loader import load_scenario
         from robotarena.scenarios.run.outdir import (
             check_target,
@@ -97,9 +99,7 @@ def register(app: typer.Typer) -> None:
             prepare_out_dir,
             source_files,
         )
-        from robotarena.scenarios.run.pool import available_cores
         from robotarena.scenarios.run.signals import StopFlag, stop_on_signals
-        from robotarena.scenarios.safeio import output_path
 
         dts = parse_dts(dt)
         if workers is not None and workers < 1:

@@ -13,7 +13,7 @@ import typer
 
 from robotarena.scenarios.cli.options import TRUST_HELP, out_path, trust_flag
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.safeio import check_file_target, write_file
+from robotarena.scenarios.guard.safeio import check_file_target, write_file
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario

@@ -39,10 +39,10 @@ import numpy as np
 from robotarena.control import normalize_angle
 from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.checking.robot_errors import check_all_stable
+from robotarena.scenarios.compare.pool import run_tasks
 from robotarena.scenarios.compare.track import Poses, Track
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.robot_errors import check_all_stable
-from robotarena.scenarios.run.pool import run_tasks
 from robotarena.scenarios.run.simulation import Simulation, build_world
 from robotarena.scenarios.run.versions import versions as run_versions
 

@@ -28,7 +28,7 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.ticker import LogLocator, NullLocator  # noqa: E402
 
 from robotarena.scenarios.compare.crosscheck import COMPARISONS, CompareResult, DtRun  # noqa: E402
-from robotarena.scenarios.safeio import atomic_target
+from robotarena.scenarios.guard.safeio import atomic_target
 
 ERROR_FLOOR = 1e-18
 """In error_vs_time.png, errors below this (m), exact zeros included, are drawn at it."""
@@ -206,7 +206,7 @@ def write_plots(result: CompareResult, out_dir: Path, workers: int = 1) -> list[
     names = list(PLOTS)
     if workers <= 1:
         return [_draw(result, out_dir, name) for name in names]
-    from robotarena.scenarios.run.pool import run_tasks
+    from robotarena.scenarios.compare.pool import run_tasks
 
     def done(name: str, fut: Future[Path]) -> None:
         fut.result()  # a failed figure raises here

@@ -4,7 +4,7 @@ The static scene (arena, obstacles, robots' looks and planned paths), the style 
 moment (poses, targets, stalled robots, the pairs touching now, lidar hits) come from the
 Simulation through :mod:`robotarena.scenarios.run.live`, as ``render_frame(sim)`` has
 them: the same data types ``render`` builds from a run directory, drawn by the same
-:class:`~robotarena.world.render.Renderer`.
+:class:`~robotarena.world.render.renderer.Renderer`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from robotarena.scenarios.run.live import live_scene, live_style
 from robotarena.scenarios.run.simulation import Simulation
 
 if TYPE_CHECKING:
-    from robotarena.world.render import Renderer
+    from robotarena.world.render.renderer import Renderer
 
 
 class LiveFrames:
@@ -30,7 +30,7 @@ class LiveFrames:
 
     def frame(self, sim: Simulation) -> NDArray[np.uint8]:
         """An RGB array (height, width, 3) of ``sim`` now, inside the scenario's render size."""
-        from robotarena.world.render import Renderer
+        from robotarena.world.render.renderer import Renderer
 
         if self._scenario is not sim.scenario or self._renderer is None:
             self._renderer = Renderer(live_scene(sim), live_style(sim))

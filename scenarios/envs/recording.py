@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 from robotarena.scenarios.envs.slot import REPLAY_CONTROLLER, replay_params
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.guard.safeio import write_file
 from robotarena.scenarios.loader import scenario_from_dict
 from robotarena.scenarios.run.digests import file_digests, text_sha256
 from robotarena.scenarios.run.jsontext import dumps_indented
@@ -34,9 +35,8 @@ from robotarena.scenarios.run.runner import (
     run_status,
 )
 from robotarena.scenarios.run.simulation import Simulation
-from robotarena.scenarios.safeio import write_file
 from robotarena.world.contacts import ContactEvents
-from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
+from robotarena.world.record.recorder import EventRecorder, TrajectoryRecorder
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario

@@ -34,9 +34,9 @@ import numpy as np
 import pyarrow.parquet as pq
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.guard.safeio import AtomicFile, output_dir
 from robotarena.scenarios.run.outdir import lstat_or_none
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.scenarios.safeio import AtomicFile, output_dir
 
 if TYPE_CHECKING:  # the mcap extra
     from mcap.writer import Writer

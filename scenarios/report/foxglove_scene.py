@@ -18,8 +18,8 @@ import numpy as np
 from robotarena.control._arrays import FloatArray
 from robotarena.scenarios.run.events import Event
 from robotarena.world.obstacles import Box, Circle, Obstacle, Polygon, Segment
-from robotarena.world.render_scene import RenderScene
-from robotarena.world.render_style import parse_color
+from robotarena.world.render.scene import RenderScene
+from robotarena.world.render.style import parse_color
 
 WORLD = "world"
 ROBOT_HEIGHT = 0.1  # m: robots and obstacles are drawn as prisms this tall

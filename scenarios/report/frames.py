@@ -23,6 +23,7 @@ import numpy as np
 import typer
 
 from robotarena.scenarios.errors import StoppedError, UserError
+from robotarena.scenarios.guard.safeio import followed, output_dir
 from robotarena.scenarios.limits import frame_size_problem
 from robotarena.scenarios.report.options import (
     MAX_FPS,
@@ -43,10 +44,9 @@ from robotarena.scenarios.run.live import LiveTrack, live_scene, live_style
 from robotarena.scenarios.run.outdir import FRAMES_DIR, lstat_or_none, output_kind, write_marker
 from robotarena.scenarios.run.recording import RunRecording, frame_count
 from robotarena.scenarios.run.simulation import Simulation
-from robotarena.scenarios.safeio import followed, output_dir
-from robotarena.world.render import Renderer
-from robotarena.world.render_scene import FrameState, RenderScene, RobotLook
-from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle
+from robotarena.world.render.renderer import Renderer
+from robotarena.world.render.scene import FrameState, RenderScene, RobotLook
+from robotarena.world.render.style import DEFAULT_PALETTE, RenderStyle
 
 
 def writable_dir(path: Path) -> Path:

@@ -15,8 +15,8 @@ from html import escape
 from pathlib import Path
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.guard.safeio import check_file_target, output_dir, write_file
 from robotarena.scenarios.run.outdir import lstat_or_none
-from robotarena.scenarios.safeio import check_file_target, output_dir, write_file
 
 GENERATOR_META = '<meta name="generator" content="robotarena">'
 """What :func:`page` puts in every page's head: how a later write knows the page is its own."""

@@ -12,7 +12,7 @@ import re
 
 from robotarena.scenarios import limits
 from robotarena.scenarios.errors import UserError
-from robotarena.world.render_style import FIT_MODES, LABEL_MODES  # no pygame: only names
+from robotarena.world.render.style import FIT_MODES, LABEL_MODES  # no pygame: only names
 
 FORMATS = ("mp4", "gif", "png")
 """Output formats of a rendered run: a video (mp4, gif) or frames (png)."""

@@ -20,6 +20,7 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
+from robotarena.scenarios.guard.safeio import followed
 from robotarena.scenarios.report.html import image, page, swatch, table, write_page
 from robotarena.scenarios.report.replay import REPLAY_CSS, replay_html
 from robotarena.scenarios.report.robot_table import robots_table
@@ -29,7 +30,6 @@ from robotarena.scenarios.report.styles import Styling
 from robotarena.scenarios.report.summary import summary_html
 from robotarena.scenarios.run.outdir import data_names
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.scenarios.safeio import followed
 
 REPORT_CSS = """
 th[data-type] { cursor: pointer; user-select: none; }

@@ -22,7 +22,7 @@ import numpy as np
 
 from robotarena.scenarios.report.writers import encode_png
 from robotarena.scenarios.run.recording import RunRecording
-from robotarena.world.render import Renderer
+from robotarena.world.render.renderer import Renderer
 
 MAX_STALL_FRAMES = 4
 NAMES_SHOWN = 4  # robots a caption names

@@ -25,7 +25,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from robotarena.world.render_style import RGB, blend, parse_color, to_hex
+from robotarena.world.render.style import RGB, blend, parse_color, to_hex
 
 PER_ROBOT_MAX = 12
 """Up to this many robots, plots draw a line per robot and the legend names each robot."""

@@ -2,7 +2,7 @@
 
 Every writer takes (height, width, 3) uint8 RGB frames through ``write`` and
 finishes with ``close``; ``paths`` lists the files it has written. Files are written under
-a temporary name and renamed into place (:mod:`robotarena.scenarios.safeio`): a symbolic
+a temporary name and renamed into place (:mod:`robotarena.scenarios.guard.safeio`): a symbolic
 link where a frame, a video or the frames folder goes is refused, never followed; a video
 cut short (``abort``) leaves no file.
 """
@@ -18,7 +18,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.scenarios.safeio import (
+from robotarena.scenarios.guard.safeio import (
     AtomicFile,
     check_file_target,
     lstat_output,

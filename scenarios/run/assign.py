@@ -14,7 +14,6 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from robotarena.control.contract import RobotSpecs
-from robotarena.scenarios.components import controller_kind
 from robotarena.scenarios.controllers import (
     ControllerSetupError,
     build,
@@ -22,12 +21,13 @@ from robotarena.scenarios.controllers import (
     canonical_params,
     check_interface,
 )
+from robotarena.scenarios.parts.components import controller_kind
 from robotarena.scenarios.run.fleet import Fleet
 from robotarena.scenarios.run.observe import group_view
 from robotarena.scenarios.run.outputs import ControllerGroup
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
 
 
 BUILTIN = ("", "")
@@ -77,7 +77,7 @@ def controller_groups(robots: Sequence[Any], specs: RobotSpecs,
                       trust: bool | None = None) -> list[ControllerGroup]:
     """The controller groups of ``robots`` (resolved, scenario order), each with its
     instance (code outside robotarena imported only with ``trust``: see
-    :mod:`robotarena.scenarios.trust`). ControllerSetupError (a ValueError) names the
+    :mod:`robotarena.scenarios.guard.trust`). ControllerSetupError (a ValueError) names the
     robot and field when a controller cannot be built or a name in ``controllers`` is not
     used."""
     given = dict(controllers or {})

@@ -45,7 +45,7 @@ from robotarena.scenarios.run.outputs import (
 )
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
     from robotarena.world.models import World
 
 
@@ -91,7 +91,7 @@ class ControlBank:
         arena: what controllers know of the arena.
         seed: the scenario seed; group i's ``rng`` is ``default_rng([seed, i])``.
         sources: the text of the files that success functions name (path -> text).
-        trust: whether those functions may be imported (see robotarena.scenarios.trust).
+        trust: whether those functions may be imported (see robotarena.scenarios.guard.trust).
     """
 
     def __init__(self, robots: Sequence[ResolvedRobot], specs: RobotSpecs, world: World,

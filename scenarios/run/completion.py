@@ -31,7 +31,7 @@ from robotarena.scenarios.controllers import ControllerSetupError, load_function
 from robotarena.scenarios.run.observe import GroupView, ObservationBuilder, group_view
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
 
 
 

@@ -1,7 +1,7 @@
 """``events.csv`` read back, and contact events seen from either robot's side.
 
 ``events.csv`` has one row per event (columns and kinds:
-:mod:`robotarena.world.data_dictionary`, ``docs/DATA.md``). A contact between two robots is
+:mod:`robotarena.world.record.data_dictionary`, ``docs/DATA.md``). A contact between two robots is
 one physical event, so it is one row: ``robot`` is the robot later in the scenario's
 order, ``other`` the earlier one. Counting rows therefore counts contacts, while every
 robot's own view (``robot == name``, as in ``summary.json``'s per-robot ``collisions``)
@@ -20,8 +20,8 @@ from pathlib import Path
 from typing import Any
 
 from robotarena.scenarios.errors import UserError
-from robotarena.world.data_dictionary import EVENT_KINDS
-from robotarena.world.recorder import EVENT_COLUMNS
+from robotarena.world.record.data_dictionary import EVENT_KINDS
+from robotarena.world.record.recorder import EVENT_COLUMNS
 
 CONTACT_KINDS = frozenset({"contact_begin", "contact_end"})
 OBSTACLE_RE = re.compile(r"obstacle\[\d+\]")
@@ -51,7 +51,7 @@ def load_events(path: Path, robots: Collection[str] | None = None) -> list[Event
 
     A UserError names the file (and line) when it is not UTF-8 text, its last line is cut
     (a file ends with a line end), a row does not read, its ``t`` is not finite, its kind is
-    not one of :data:`~robotarena.world.data_dictionary.EVENT_KINDS`, or, given the run's
+    not one of :data:`~robotarena.world.record.data_dictionary.EVENT_KINDS`, or, given the run's
     ``robots``, an event names a robot (or partner) that is none of them, ``wall`` or
     ``obstacle[i]``.
     """

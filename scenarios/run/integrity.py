@@ -9,7 +9,7 @@ that was not in it nor a frame from times out of order:
 - each robot's ``t`` is finite and strictly increasing down the file (s);
 - ``x``, ``y`` and ``theta`` are finite (m, rad), except at the last tick of a run whose
   status is ``diverged`` (the state that made it stop);
-- each event's kind is one of :data:`robotarena.world.data_dictionary.EVENT_KINDS` and its
+- each event's kind is one of :data:`robotarena.world.record.data_dictionary.EVENT_KINDS` and its
   ``t`` finite (checked as ``events.csv`` is read, with the line).
 
 Each problem is a :class:`~robotarena.scenarios.errors.UserError` naming the file.

@@ -1,6 +1,6 @@
 """The lidars of a run: robots whose lidars share ``rays`` and ``fov`` scan together.
 
-One :class:`~robotarena.world.lidar.Lidar` per such model, one static scene for all; each
+One :class:`~robotarena.world.lidar.sensor.Lidar` per such model, one static scene for all; each
 lidar scans at its own rate (:class:`~robotarena.scenarios.run.sensor.Schedule`), and the
 first tick (t = 0) scans every lidar, so neither a controller nor the record ever sees a
 missing scan. Noise from ``default_rng([seed, 12, 0])``. Ranges in m, angles in rad, robot
@@ -26,8 +26,8 @@ from robotarena.scenarios.run.sensor import (
     SensorSetup,
     SensorView,
 )
-from robotarena.world.lidar import Lidar
-from robotarena.world.lidar_scene import StaticScene
+from robotarena.world.lidar.scene import StaticScene
+from robotarena.world.lidar.sensor import Lidar
 
 
 @dataclass

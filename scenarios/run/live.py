@@ -23,10 +23,10 @@ import numpy as np
 from robotarena.control import Path2D
 from robotarena.scenarios.run.contact_points import contact_point
 from robotarena.world import World, partner_name
-from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.obstacles import Obstacle
-from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
-from robotarena.world.render_style import RenderStyle
+from robotarena.world.record.data_dictionary import format_time, time_decimals
+from robotarena.world.render.scene import FloatArray, FrameState, RenderScene, RobotLook
+from robotarena.world.render.style import RenderStyle
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray

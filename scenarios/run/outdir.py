@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.safeio import TEMP_PATTERN, write_file
+from robotarena.scenarios.guard.safeio import TEMP_PATTERN, write_file
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario
@@ -58,7 +58,7 @@ RUN_FILES = frozenset({"scenario.yaml", "summary.json", "events.csv", "animation
 
 PARQUET_NAMES = frozenset({"trajectory.parquet", "sensors.parquet"})
 """A run's Parquet outputs: one file, or while (or if) the run is cut short a folder of
-``part-NNNNNN.parquet`` files (see :mod:`robotarena.world.recorder`)."""
+``part-NNNNNN.parquet`` files (see :mod:`robotarena.world.record.recorder`)."""
 
 COMPARE_FILES = frozenset({"compare.json", "paths.png", "error_vs_time.png",
                            "convergence.png", "report.html"})

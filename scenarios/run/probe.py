@@ -13,12 +13,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robotarena.scenarios.components import controller_kind
 from robotarena.scenarios.controllers import (
     ControllerSetupError,
     build_spec,
     canonical_params,
 )
+from robotarena.scenarios.parts.components import controller_kind
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario

@@ -41,10 +41,10 @@ from robotarena.scenarios.run.integrity import (
 )
 from robotarena.scenarios.run.outdir import read_marker
 from robotarena.scenarios.run.sensor_recording import SensorTrack
-from robotarena.scenarios.yamlio import parse_yaml
+from robotarena.scenarios.text.reader import parse_yaml
 from robotarena.world.obstacles import Obstacle, obstacle_from_dict
-from robotarena.world.render_scene import FloatArray, FrameState, RenderScene, RobotLook
-from robotarena.world.render_style import DEFAULT_PALETTE, RenderStyle, parse_color
+from robotarena.world.render.scene import FloatArray, FrameState, RenderScene, RobotLook
+from robotarena.world.render.style import DEFAULT_PALETTE, RenderStyle, parse_color
 
 RUN_FILES = ("scenario.yaml", "summary.json", "trajectory.parquet", "events.csv")
 POSE_COLUMNS = ("t", "robot", "x", "y", "theta")

@@ -23,6 +23,7 @@ import numpy as np
 from robotarena.control import Path2D
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.gcpause import gc_frozen, gc_paused
+from robotarena.scenarios.guard.safeio import output_path, write_file
 from robotarena.scenarios.run.digests import file_digests, text_sha256
 from robotarena.scenarios.run.jsontext import dumps_indented
 from robotarena.scenarios.run.outdir import (
@@ -37,12 +38,11 @@ from robotarena.scenarios.run.progress import Progress
 from robotarena.scenarios.run.signals import StopFlag, StopRun, stop_on_signals
 from robotarena.scenarios.run.simulation import Simulation
 from robotarena.scenarios.run.versions import versions
-from robotarena.scenarios.safeio import output_path, write_file
 from robotarena.world import partner_name
-from robotarena.world.data_dictionary import format_time, time_decimals
 from robotarena.world.models import MODELS
-from robotarena.world.recorder import EventRecorder, TrajectoryRecorder
-from robotarena.world.sensor_recorder import SensorRecorder
+from robotarena.world.record.data_dictionary import format_time, time_decimals
+from robotarena.world.record.recorder import EventRecorder, TrajectoryRecorder
+from robotarena.world.record.sensor_recorder import SensorRecorder
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray

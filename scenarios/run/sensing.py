@@ -34,7 +34,7 @@ from robotarena.scenarios.run.sensor import (
 from robotarena.world.obstacles import Obstacle
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
     from robotarena.world.models import World
 
 SENSOR_KINDS: tuple[SensorKind, ...] = (LidarSensor.configure, OdometrySensor.configure,

@@ -2,7 +2,7 @@
 
 A sensor kind is one module with a class that has ``configure(setup) -> instance | None``
 (None when no robot carries it) and the :class:`Sensor` methods, plus its config model in
-:class:`~robotarena.scenarios.control_config.SensorsConfig`; it is listed once in
+:class:`~robotarena.scenarios.parts.control_config.SensorsConfig`; it is listed once in
 :data:`robotarena.scenarios.run.sensing.SENSOR_KINDS`. :class:`~robotarena.scenarios.run.
 sensing.Sensing` updates every sensor at each control tick (each keeps its own rate),
 hands each Observation field to the sensor of that name, and asks the recorded ones for
@@ -22,7 +22,7 @@ from robotarena.control._arrays import BoolArray, FloatArray, IntArray
 
 if TYPE_CHECKING:
     from robotarena.control.contract import Observation
-    from robotarena.scenarios.resolve import ResolvedRobot
+    from robotarena.scenarios.parts.resolve import ResolvedRobot
     from robotarena.world.models import World
     from robotarena.world.obstacles import Obstacle
 

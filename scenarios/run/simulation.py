@@ -28,8 +28,8 @@ from numpy.typing import NDArray
 from robotarena.control import SCALAR_MAX, Path2D
 from robotarena.control._arrays import FloatArray
 from robotarena.robots.spec import RobotSpec
+from robotarena.scenarios.checking.robot_errors import check_all_stable
 from robotarena.scenarios.gcpause import gc_paused
-from robotarena.scenarios.robot_errors import check_all_stable
 from robotarena.scenarios.run.assign import controller_groups
 from robotarena.scenarios.run.bank import ControlBank
 from robotarena.scenarios.run.completion import task_kind
@@ -40,7 +40,7 @@ from robotarena.scenarios.run.sensing import Sensing
 from robotarena.world import World
 from robotarena.world.contacts import ContactEvents
 from robotarena.world.models import build_world as build_model_world
-from robotarena.world.render_scene import FrameState
+from robotarena.world.render.scene import FrameState
 
 if TYPE_CHECKING:
     from robotarena.scenarios.schema import Scenario

@@ -32,7 +32,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from robotarena.scenarios.compare.pool import available_cores
 from robotarena.scenarios.errors import ScenarioError, UserError
+from robotarena.scenarios.guard.safeio import (
+    check_file_target,
+    lstat_output,
+    output_dir,
+    output_path,
+    write_file,
+)
+from robotarena.scenarios.guard.trust import TrustSettingError, granted
 from robotarena.scenarios.loader import base_dir_of, read_raw
 from robotarena.scenarios.run.outdir import (
     MARKER,
@@ -41,15 +50,7 @@ from robotarena.scenarios.run.outdir import (
     stale_partials,
     write_marker,
 )
-from robotarena.scenarios.run.pool import available_cores
 from robotarena.scenarios.run.signals import StopFlag, interrupt_on_signals, stop_on_signals
-from robotarena.scenarios.safeio import (
-    check_file_target,
-    lstat_output,
-    output_dir,
-    output_path,
-    write_file,
-)
 from robotarena.scenarios.sweep.executors import (
     SweepProgress,
     connect_scheduler,
@@ -68,7 +69,6 @@ from robotarena.scenarios.sweep.worker import (
     check_finished,
     finished_outcome,
 )
-from robotarena.scenarios.trust import TrustSettingError, granted
 
 MANIFEST = "sweep.json"
 

@@ -21,8 +21,8 @@ from concurrent.futures import Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any
 
+from robotarena.scenarios.compare.pool import submit_and_wait
 from robotarena.scenarios.errors import UserError
-from robotarena.scenarios.run.pool import submit_and_wait
 from robotarena.scenarios.run.progress import draw_progress
 from robotarena.scenarios.sweep.worker import (
     RunOutcome,

@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from robotarena.scenarios.diagnostics import format_path
+from robotarena.scenarios.checking.diagnostics import format_path
 from robotarena.scenarios.errors import ScenarioError, UserError
 from robotarena.scenarios.limits import MAX_SWEEP_RUNS
 from robotarena.scenarios.loader import scenario_from_dict

@@ -19,8 +19,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from robotarena.scenarios.guard.safeio import write_file
 from robotarena.scenarios.report.html import CSS as REPORT_CSS
-from robotarena.scenarios.safeio import write_file
 from robotarena.scenarios.sweep.results import PLOTTED_METRICS
 
 STATUS_COLORS = {"completed": "#2ca02c", "timed_out": "#ff7f0e", "stalled": "#9467bd",

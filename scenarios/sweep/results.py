@@ -30,10 +30,10 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from robotarena.scenarios.safeio import atomic_target
+from robotarena.scenarios.guard.safeio import atomic_target
 from robotarena.scenarios.sweep.grid import RunSpec
 from robotarena.scenarios.sweep.worker import RunOutcome
-from robotarena.world.data_dictionary import FieldDoc, field_metadata, schema_metadata
+from robotarena.world.record.data_dictionary import FieldDoc, field_metadata, schema_metadata
 
 METRIC_COLUMNS: tuple[tuple[str, Any], ...] = (
     ("robots", pa.int64()),

@@ -1,12 +1,12 @@
 """Streaming recorder of the sensors: ``sensors.parquet``, one row per robot that carries a
 lidar or odometry per record tick.
 
-Columns (see :data:`robotarena.world.data_dictionary.SENSOR_FIELDS` and ``docs/DATA.md``):
+Columns (see :data:`robotarena.world.record.data_dictionary.SENSOR_FIELDS` and ``docs/DATA.md``):
 ``t``, ``robot``, the odometry pose ``odo_x``, ``odo_y``, ``odo_theta`` (NaN without
 odometry), the pose the latest scan was taken from ``scan_x``, ``scan_y``, ``scan_theta``,
 the ray directions ``angle_min``, ``angle_step``, the lidar's ``range_max`` and the latest
 scan ``ranges`` (a list column, null without a lidar). Written in parts and merged at the
-end exactly like ``trajectory.parquet`` (:class:`robotarena.world.recorder.PartedParquet`):
+end exactly like ``trajectory.parquet`` (:class:`robotarena.world.record.recorder.PartedParquet`):
 a killed run keeps what was flushed.
 """
 
@@ -19,8 +19,13 @@ import numpy as np
 import pyarrow as pa
 
 from robotarena.control._arrays import FloatArray
-from robotarena.world.data_dictionary import SENSOR_FIELDS, field_metadata, schema_metadata
-from robotarena.world.recorder import FLUSH_BYTES, FLUSH_SECONDS, PartedParquet, string_column
+from robotarena.world.record.data_dictionary import SENSOR_FIELDS, field_metadata, schema_metadata
+from robotarena.world.record.recorder import (
+    FLUSH_BYTES,
+    FLUSH_SECONDS,
+    PartedParquet,
+    string_column,
+)
 
 SENSOR_SCHEMA = pa.schema(
     [pa.field(name, kind, metadata=field_metadata(SENSOR_FIELDS[name]))

@@ -16,10 +16,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from robotarena.scenarios.checks import MAX_REPORTED, Problem
-from robotarena.scenarios.components import ArenaConfig
-from robotarena.scenarios.resolve import Placed
-from robotarena.scenarios.robot_errors import robots_text
+from robotarena.scenarios.checking.checks import MAX_REPORTED, Problem
+from robotarena.scenarios.checking.robot_errors import robots_text
+from robotarena.scenarios.parts.components import ArenaConfig
+from robotarena.scenarios.parts.resolve import Placed
 
 
 def _judged(p: Placed) -> bool:

@@ -1,5 +1,5 @@
 """The key of a frame (``render: {legend: true}``): a strip under the arena that names each
-mark, drawn with the very functions that draw the marks (:mod:`robotarena.world.render_marks`).
+mark, drawn with the very functions that draw the marks (:mod:`robotarena.world.render.marks`).
 
 Only the marks the style draws are listed (no trail item with ``trail: 0``). Items flow
 left to right and wrap to more rows when the image is narrow; :attr:`Legend.height` px
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import pygame
 
-from robotarena.world.render_marks import (
+from robotarena.world.render.marks import (
     Pixel,
     flash_ring,
     lidar_dot,
@@ -28,7 +28,7 @@ from robotarena.world.render_marks import (
     trail_shades,
     waypoint_ring,
 )
-from robotarena.world.render_style import RenderStyle, contrast_color, parse_color
+from robotarena.world.render.style import RenderStyle, contrast_color, parse_color
 
 SAMPLE_COLOR = "#4a6fa5"
 """Colour of the sample robot in the key (marks take each robot's own colour in the arena)."""

@@ -5,7 +5,7 @@ A :class:`Lidar` is one sensor model (ray count and field of view) carried by M 
 carrier has its own ``max_range``, ``min_range`` and ``noise_std``. :meth:`Lidar.distances`
 is the exact geometry (the distance along each ray to the first wall, obstacle or other
 robot, equal to pymunk's ``Space.segment_query_first`` along the same segment, see
-:mod:`robotarena.world.lidar_cast`); :meth:`Lidar.scan` is what the sensor reports:
+:mod:`robotarena.world.lidar.cast`); :meth:`Lidar.scan` is what the sensor reports:
 
 - a ray that meets nothing within ``max_range`` reads ``max_range`` exactly (no noise);
 - a hit at distance d reads ``d + noise_std * N(0, 1)`` (one standard normal per ray per
@@ -19,7 +19,7 @@ robot, equal to pymunk's ``Space.segment_query_first`` along the same segment, s
   any noise above it.
 
 Ray k of carrier m points at ``theta[m] + angles[k]`` (rad, counter-clockwise from the
-heading; see :func:`robotarena.world.lidar_rays.ray_angles`). Units: m, rad.
+heading; see :func:`robotarena.world.lidar.rays.ray_angles`). Units: m, rad.
 """
 
 from __future__ import annotations
@@ -30,9 +30,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from robotarena.control._arrays import FloatArray, IntArray
-from robotarena.world.lidar_cast import cast_rays
-from robotarena.world.lidar_rays import TWO_PI, Rays, angle_step, ray_angles
-from robotarena.world.lidar_scene import StaticScene
+from robotarena.world.lidar.cast import cast_rays
+from robotarena.world.lidar.rays import TWO_PI, Rays, angle_step, ray_angles
+from robotarena.world.lidar.scene import StaticScene
 from robotarena.world.obstacles import Obstacle
 
 

@@ -19,8 +19,8 @@ import numpy as np
 import pymunk
 
 from robotarena.control._arrays import FloatArray, IntArray
+from robotarena.world.lidar.raycast import unit_normals
 from robotarena.world.obstacles import Obstacle, border_walls
-from robotarena.world.raycast import unit_normals
 
 DENSE_PAIRS = 20_000
 """Up to this many (point, box) pairs a containment query tests them all, without the grid."""
@@ -40,7 +40,7 @@ class Faces:
     """The edges of the convex polygons, polygon by polygon (polygon p owns the faces
     ``start[p]`` .. ``start[p] + count[p] - 1``): face i runs from ``prev`` to ``v`` with
     outward unit normal ``n``; ``v_dot_n``, ``cross_min`` and ``cross_max`` are the engine's
-    per-edge constants (see :func:`robotarena.world.raycast.face_alpha`)."""
+    per-edge constants (see :func:`robotarena.world.lidar.raycast.face_alpha`)."""
 
     prev_x: FloatArray
     prev_y: FloatArray

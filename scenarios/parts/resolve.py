@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from pydantic import BaseModel
 
-from robotarena.scenarios.components import (
+from robotarena.scenarios.parts.components import (
     PHYSICAL_FIELDS,
     ControlConfig,
     GroupEntry,
@@ -20,7 +20,7 @@ from robotarena.scenarios.components import (
     SensorsConfig,
     TaskConfig,
 )
-from robotarena.scenarios.groups import expand_group, palette_color
+from robotarena.scenarios.parts.groups import expand_group, palette_color
 
 if TYPE_CHECKING:
     from robotarena.robots import RobotSpec

@@ -1,8 +1,8 @@
 """The parts of a scenario file: obstacles, arena, controllers, robots, groups, record, render.
 
-The number types and :class:`StrictModel` live in :mod:`~robotarena.scenarios.fields`, the
-``control`` and ``sensors`` sections in :mod:`~robotarena.scenarios.control_config`, the
-``arena`` and its obstacles in :mod:`~robotarena.scenarios.arena_config`; all are
+The number types and :class:`StrictModel` live in :mod:`~robotarena.scenarios.parts.fields`, the
+``control`` and ``sensors`` sections in :mod:`~robotarena.scenarios.parts.control_config`, the
+``arena`` and its obstacles in :mod:`~robotarena.scenarios.parts.arena_config`; all are
 re-exported here. Every field carries ``described(meaning, unit)``, so the JSON Schema and
 ``docs/SCENARIOS.md`` say what it is.
 
@@ -29,7 +29,7 @@ from pydantic import (
 )
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.arena_config import (
+from robotarena.scenarios.parts.arena_config import (
     ArenaConfig,
     BoxObstacle,
     CircleObstacle,
@@ -37,7 +37,7 @@ from robotarena.scenarios.arena_config import (
     PolygonObstacle,
     SegmentObstacle,
 )
-from robotarena.scenarios.control_config import (
+from robotarena.scenarios.parts.control_config import (
     AngularSpeedConfig,
     ControlConfig,
     LidarConfig,
@@ -51,7 +51,7 @@ from robotarena.scenarios.control_config import (
     SpeedProfileConfig,
     controller_kind,
 )
-from robotarena.scenarios.fields import (
+from robotarena.scenarios.parts.fields import (
     COLOR_PATTERN,
     NAME_PATTERN,
     Color,
@@ -68,8 +68,8 @@ from robotarena.scenarios.fields import (
     StrictModel,
     described,
 )
-from robotarena.scenarios.task_config import StallConfig, TaskConfig
-from robotarena.world.render_style import RenderStyle
+from robotarena.scenarios.parts.task_config import StallConfig, TaskConfig
+from robotarena.world.render.style import RenderStyle
 
 # the imported names are part of this module's interface too (re-exported)
 __all__ = [
@@ -371,7 +371,7 @@ class RenderConfig(StrictModel):
     and where no two names overlap), whether planned ``paths`` and moving ``targets`` are
     drawn, a ``legend`` of the marks, and from ``sensors.parquet`` each robot's ``lidar``
     hits and ``odometry`` pose.
-    Defaults are the renderer's own (:class:`robotarena.world.render_style.RenderStyle`)."""
+    Defaults are the renderer's own (:class:`robotarena.world.render.style.RenderStyle`)."""
 
     fps: Annotated[float, Strict(), Field(ge=limits.MIN_FPS, le=limits.MAX_FPS)] = described(
         "Frames per simulated second", "1/s", _STYLE.fps)

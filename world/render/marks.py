@@ -1,7 +1,7 @@
 """The marks a frame is made of, each drawn by one function: the frames and their legend
 use the same ones, so the key shows exactly what the arena shows.
 
-Pixel frame: x right, y down (see :mod:`robotarena.world.render_scene`); sizes in px.
+Pixel frame: x right, y down (see :mod:`robotarena.world.render.scene`); sizes in px.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 import pygame  # noqa: E402
 
-from robotarena.world.render_style import RGB, blend  # noqa: E402
+from robotarena.world.render.style import RGB, blend  # noqa: E402
 
 Pixel = tuple[float, float]
 

@@ -2,7 +2,7 @@
 
 :func:`cast_rays` answers, for M sensors with R rays each, where each ray first meets a wall,
 an obstacle or another robot, as pymunk's ``Space.segment_query_first`` does along the same
-segment (:mod:`robotarena.world.raycast` has the per-shape arithmetic). The work is numpy over
+segment (:mod:`robotarena.world.lidar.raycast` has the per-shape arithmetic). The work is numpy over
 flat candidate lists, never a Python loop over rays or robots:
 
 1. the static primitives near each sensor come from the scene's grid
@@ -31,9 +31,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from robotarena.control._arrays import FloatArray, IntArray
-from robotarena.world import raycast
-from robotarena.world.lidar_rays import TWO_PI, RayHits, Rays
-from robotarena.world.lidar_scene import StaticScene
+from robotarena.world.lidar import raycast
+from robotarena.world.lidar.rays import TWO_PI, RayHits, Rays
+from robotarena.world.lidar.scene import StaticScene
 
 ARC_MARGIN = 1e-6
 """rad added on each side of a shape's angular extent: far wider than the engine's rounding

@@ -2,7 +2,7 @@
 
 Gains and limits in SI units (m/s, rad/s, N, N m); the controllers are those of the slides
 (:mod:`robotarena.control`) or, with ``mode: custom``, a user's controller class.
-:mod:`robotarena.scenarios.components` re-exports every model here.
+:mod:`robotarena.scenarios.parts.components` re-exports every model here.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field, Strict, ValidationInfo, field_validator
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.fields import (
+from robotarena.scenarios.parts.fields import (
     Flag,
     NonNegative,
     Positive,

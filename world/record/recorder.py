@@ -10,7 +10,7 @@ whole lines only. Closing the recorder rewrites the parts into the single file
 ``trajectory.parquet`` (row groups of about 200,000 rows, as if written in one go); if
 that fails, the directory stays. Every column's unit and meaning travel in the Parquet
 schema (field metadata ``unit`` and ``description``; see
-:mod:`robotarena.world.data_dictionary` and ``docs/DATA.md``).
+:mod:`robotarena.world.record.data_dictionary` and ``docs/DATA.md``).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from numpy.typing import NDArray
 
-from robotarena.world.data_dictionary import (
+from robotarena.world.record.data_dictionary import (
     EVENT_FIELDS,
     EVENT_KINDS,
     TRAJECTORY_FIELDS,

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robotarena.control._arrays import FloatArray, IntArray
-from robotarena.world.raycast import MISS
+from robotarena.world.lidar.raycast import MISS
 
 TWO_PI = 2.0 * math.pi
 FOV_TOLERANCE = 1e-9

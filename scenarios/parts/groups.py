@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robotarena.scenarios.components import (
+from robotarena.scenarios.parts.components import (
     AntipodalGoals,
     CircleLayout,
     GridLayout,
@@ -21,7 +21,7 @@ from robotarena.scenarios.components import (
     RandomGoals,
     Region,
 )
-from robotarena.world.render_style import DEFAULT_PALETTE
+from robotarena.world.render.style import DEFAULT_PALETTE
 
 PALETTE = DEFAULT_PALETTE
 """Colours given in order to robots that set none (robot i gets PALETTE[i % len]); the

@@ -17,9 +17,9 @@ from typing import Any
 
 from pydantic import BaseModel, Tag, ValidationError
 
-from robotarena.scenarios.checks import CrossCheckError
-from robotarena.scenarios.components import COLOR_PATTERN, NAME_PATTERN
+from robotarena.scenarios.checking.checks import CrossCheckError
 from robotarena.scenarios.limits import MAX_NAME_LENGTH
+from robotarena.scenarios.parts.components import COLOR_PATTERN, NAME_PATTERN
 
 PathPart = str | int
 

@@ -6,7 +6,7 @@ directly, without the node tree ``yaml.safe_load`` composes first, in one loop (
 recursion, so nesting depth cannot exhaust the stack). It is strict where hand-written
 files need it (duplicate keys, recursive aliases, tags other than the safe ones), accepts
 merge keys, and stops at a nesting depth and a count of values in which every use of an
-alias counts everything under its anchor. :mod:`robotarena.scenarios.yamlio` is the reader
+alias counts everything under its anchor. :mod:`robotarena.scenarios.text.reader` is the reader
 built on it.
 """
 

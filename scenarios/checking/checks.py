@@ -15,19 +15,19 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robotarena.scenarios.components import ArenaConfig, GroupEntry, RobotEntry
-from robotarena.scenarios.geometry import (
+from robotarena.scenarios.checking.geometry import (
     disks_outside_arena,
     disks_overlap_obstacle,
     overlapping_pairs,
 )
+from robotarena.scenarios.checking.robot_errors import robots_text, stability_groups
 from robotarena.scenarios.limits import MAX_ROBOTS, MAX_SCAN_RAYS, steps_problem
-from robotarena.scenarios.resolve import Placed
-from robotarena.scenarios.robot_errors import robots_text, stability_groups
+from robotarena.scenarios.parts.components import ArenaConfig, GroupEntry, RobotEntry
+from robotarena.scenarios.parts.resolve import Placed
 
 if TYPE_CHECKING:
-    from robotarena.scenarios.components import RenderConfig, RobotDefaults
-    from robotarena.scenarios.control_config import LidarConfig, SensorsConfig
+    from robotarena.scenarios.parts.components import RenderConfig, RobotDefaults
+    from robotarena.scenarios.parts.control_config import LidarConfig, SensorsConfig
 
 
 MAX_REPORTED = 25

@@ -8,9 +8,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from robotarena.scenarios.checks import Problem
+from robotarena.scenarios.checking.checks import Problem
 from robotarena.scenarios.limits import machine_memory_bytes, memory_problem
-from robotarena.scenarios.resolve import Placed
+from robotarena.scenarios.parts.resolve import Placed
 
 
 def check_budget(placed: Sequence[Placed], entries: Sequence[Any],

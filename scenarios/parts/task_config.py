@@ -13,7 +13,7 @@ Any kind may name a ``success`` function (``package.module:function`` or
 ``path/to/file.py:function``, relative to the scenario file): called every control period
 with the Observation of the robots sharing it, it returns one bool per robot; true
 completes that robot. ``stall`` sets the stall rule of path and goal tasks (null: none).
-Units: m, s. :mod:`robotarena.scenarios.components` re-exports these models.
+Units: m, s. :mod:`robotarena.scenarios.parts.components` re-exports these models.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Annotated, Literal
 
 from pydantic import Strict, field_validator
 
-from robotarena.scenarios.fields import NonNegative, Point, Positive, StrictModel, described
+from robotarena.scenarios.parts.fields import NonNegative, Point, Positive, StrictModel, described
 
 TASK_KINDS = ("path", "goal", "free")
 PLANS = ("shortest", "none")

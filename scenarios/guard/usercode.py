@@ -2,9 +2,9 @@
 ``path/to/file.py:Name``, behind the trust gate.
 
 :func:`load_module` is the one loader every user of such code goes through (controller
-classes, success functions): it asks :func:`robotarena.scenarios.trust.trust_problem`
+classes, success functions): it asks :func:`robotarena.scenarios.guard.trust.trust_problem`
 before it reads a file or imports a module, reads files with
-:func:`robotarena.scenarios.readfile.read_regular` (no FIFO or device is opened for
+:func:`robotarena.scenarios.guard.readfile.read_regular` (no FIFO or device is opened for
 reading) and turns whatever the code raises on import (``SystemExit`` too; only Ctrl-C
 passes) into a :class:`ControllerSetupError`.
 """
@@ -18,10 +18,10 @@ import types
 from collections.abc import Mapping
 from pathlib import Path
 
-from robotarena.scenarios.components import controller_kind
+from robotarena.scenarios.guard.readfile import NotRegularFileError, TooLargeError, read_regular
+from robotarena.scenarios.guard.trust import foreign_object_problem, is_own_module, trust_problem
 from robotarena.scenarios.limits import MAX_FILE_BYTES
-from robotarena.scenarios.readfile import NotRegularFileError, TooLargeError, read_regular
-from robotarena.scenarios.trust import foreign_object_problem, is_own_module, trust_problem
+from robotarena.scenarios.parts.components import controller_kind
 
 USER_MODULE_PREFIX = "robotarena_user_controller"
 """Modules loaded from controller files are registered in ``sys.modules`` under
@@ -59,7 +59,7 @@ def raised(exc: BaseException) -> str:
 def trust_gate(spec: str, trust: bool | None, what: str = "controller",
                field: str = "controller") -> None:
     """ControllerSetupError unless the code ``spec`` (``module:Name`` or ``file.py:Name``)
-    names may be imported (:func:`~robotarena.scenarios.trust.trust_problem`); called
+    names may be imported (:func:`~robotarena.scenarios.guard.trust.trust_problem`); called
     before anything of it is read or imported."""
     kind, target, _ = split_spec(spec)
     if kind == "name":

@@ -24,7 +24,7 @@ from typing import Any
 import yaml
 
 from robotarena.scenarios.limits import MAX_YAML_DEPTH, MAX_YAML_NODES
-from robotarena.scenarios.yamlevents import YamlError, build_document, place
+from robotarena.scenarios.text.events import YamlError, build_document, place
 
 __all__ = ["YamlError", "parse_yaml"]
 

@@ -1,7 +1,7 @@
 """The ``arena`` section: the walled rectangle and its static obstacles (m, rad, world frame).
 
 World frame: x right, y up, origin at the arena's lower-left corner, angles CCW from +x.
-:mod:`robotarena.scenarios.components` re-exports every model here.
+:mod:`robotarena.scenarios.parts.components` re-exports every model here.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, PrivateAttr, model_validator
 
 from robotarena.scenarios import limits
-from robotarena.scenarios.fields import (
+from robotarena.scenarios.parts.fields import (
     NonNegative,
     Number,
     Point,
@@ -20,7 +20,7 @@ from robotarena.scenarios.fields import (
     StrictModel,
     described,
 )
-from robotarena.scenarios.shapes import convex_polygon_problem
+from robotarena.scenarios.parts.shapes import convex_polygon_problem
 from robotarena.world import obstacles as world
 
 

@@ -14,11 +14,11 @@ with ``pygame.draw`` (a few calls per robot, no per-pixel Python).
 Text scales with the image, not with the robots: names are :func:`label_size` px
 high whatever the arena's size in m, so they stay readable in a 10 x 8 m arena; with
 ``labels: auto`` a name is drawn only where it overlaps no other name
-(:mod:`robotarena.world.render_labels`). A robot is at least ``MIN_ROBOT_RADIUS_PX`` in
+(:mod:`robotarena.world.render.labels`). A robot is at least ``MIN_ROBOT_RADIUS_PX`` in
 radius however small the scale; the time stamp is drawn last on a cleared box, and names
 keep off it and off the scale bar.
-Every mark is drawn by :mod:`robotarena.world.render_marks`, which the legend
-(:mod:`robotarena.world.render_legend`, ``render: {legend: true}``) uses too.
+Every mark is drawn by :mod:`robotarena.world.render.marks`, which the legend
+(:mod:`robotarena.world.render.legend`, ``render: {legend: true}``) uses too.
 """
 
 from __future__ import annotations
@@ -35,10 +35,10 @@ import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
 from robotarena.world.obstacles import Obstacle  # noqa: E402
-from robotarena.world.render_labels import Box as LabelBox  # noqa: E402
-from robotarena.world.render_labels import arrange_names  # noqa: E402
-from robotarena.world.render_legend import Legend  # noqa: E402
-from robotarena.world.render_marks import (  # noqa: E402
+from robotarena.world.render.labels import Box as LabelBox  # noqa: E402
+from robotarena.world.render.labels import arrange_names  # noqa: E402
+from robotarena.world.render.legend import Legend  # noqa: E402
+from robotarena.world.render.marks import (  # noqa: E402
     PATH_ALPHA,
     TRAIL_BANDS,
     flash_ring,
@@ -53,8 +53,8 @@ from robotarena.world.render_marks import (  # noqa: E402
     trail_shades,
     waypoint_ring,
 )
-from robotarena.world.render_pen import SurfacePen  # noqa: E402
-from robotarena.world.render_scene import (  # noqa: E402
+from robotarena.world.render.pen import SurfacePen  # noqa: E402
+from robotarena.world.render.scene import (  # noqa: E402
     FloatArray,
     FrameSource,
     FrameState,
@@ -65,7 +65,7 @@ from robotarena.world.render_scene import (  # noqa: E402
     fitted_size,
     scale_bar_length,
 )
-from robotarena.world.render_style import (  # noqa: E402
+from robotarena.world.render.style import (  # noqa: E402
     RGB,
     RenderStyle,
     blend,

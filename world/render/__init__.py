@@ -1,0 +1,2 @@
+"""Headless rendering of snapshots: the renderer, its scene, style, marks and legend.
+"""
