@@ -4,8 +4,6 @@ per-robot Python loop, side by side (see :mod:`robotarena.scenarios.bench.suite`
 from __future__ import annotations
 
 import json
-import os
-import stat
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
@@ -47,13 +45,9 @@ OWN_JSON_MAX_BYTES = 64 << 20
 
 def is_own_bench_json(path: Path) -> bool:
     """Whether ``path`` is a regular file that ``bench --json`` wrote (every entry marked)."""
-    try:
-        info = os.lstat(path)
-        if not stat.S_ISREG(info.st_mode) or info.st_size > OWN_JSON_MAX_BYTES:
-            return False
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
+    from robotarena.scenarios.guard.readfile import read_own_json
+
+    data = read_own_json(path, OWN_JSON_MAX_BYTES)
     return (isinstance(data, list) and bool(data)
             and all(isinstance(e, dict) and e.get("robotarena") == BENCH_MARK for e in data))
 

@@ -7,8 +7,10 @@ a regular file (no race between a check and the open) and only then reads it.
 
 from __future__ import annotations
 
+import json
 import os
 import stat
+from pathlib import Path
 
 KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
          (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
@@ -59,3 +61,16 @@ def read_regular(path: str | os.PathLike[str], limit: int) -> bytes:
         return b"".join(chunks)
     finally:
         os.close(fd)
+
+
+def read_own_json(path: Path, limit: int) -> object | None:
+    """The JSON value in ``path`` when it is a regular file (not a link) of at most
+    ``limit`` bytes that parses; None otherwise (how robotarena looks at a file it may have
+    written before deciding to replace it)."""
+    try:
+        info = os.lstat(path)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > limit:
+            return None
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None

@@ -167,6 +167,21 @@ class AtomicFile:
         self.done = True
         return self.target
 
+    @contextlib.contextmanager
+    def writing(self) -> Iterator[AtomicFile]:
+        """A block that writes the temporary file: renamed onto the target when the block
+        ends without an exception, removed otherwise (an OSError raised in the block
+        becomes a UserError naming the target)."""
+        try:
+            yield self
+        except BaseException as exc:
+            self.discard()
+            if isinstance(exc, OSError):
+                raise UserError(f"cannot write the {self.what} {self.target}: "
+                                f"{exc.strerror or exc}") from None
+            raise
+        self.commit()
+
     def discard(self) -> None:
         """Remove the temporary file; the target stays as it was."""
         self.done = True
@@ -183,14 +198,8 @@ def atomic_target(target: Path, what: str = "output") -> Iterator[Path]:
     raised in the block becomes a UserError naming ``target``)."""
     file = AtomicFile(target, what)
     file.close_fd()
-    try:
+    with file.writing():
         yield file.path
-    except BaseException as exc:
-        file.discard()
-        if isinstance(exc, OSError):
-            raise UserError(f"cannot write the {what} {target}: {exc.strerror or exc}") from None
-        raise
-    file.commit()
 
 
 def write_file(target: Path, data: bytes | str, what: str = "output") -> Path:
@@ -198,14 +207,9 @@ def write_file(target: Path, data: bytes | str, what: str = "output") -> Path:
     it."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
     file = AtomicFile(target, what)
-    try:
+    with file.writing():
         view = memoryview(raw)
         while view:
             assert file.fd is not None
             view = view[os.write(file.fd, view):]
-    except BaseException as exc:
-        file.discard()
-        if isinstance(exc, OSError):
-            raise UserError(f"cannot write the {what} {target}: {exc.strerror or exc}") from None
-        raise
-    return file.commit()
+    return file.target

@@ -119,18 +119,11 @@ def export_run(run_dir: Path | str, fmt: str = "mcap", out: Path | str | None = 
     _check_target(target)
     output_dir(target.parent)
     file = AtomicFile(target, "export")  # a temporary name, renamed: never via a link
-    try:
+    with file.writing():
         fd, file.fd = file.fd, None
         assert fd is not None
         with os.fdopen(fd, "wb") as stream:
             _write(stream, recording, writer_module, scene)
-    except BaseException as exc:
-        file.discard()
-        if isinstance(exc, OSError):
-            raise UserError(f"cannot write the export to {target}: "
-                            f"{exc.strerror or exc}") from None
-        raise
-    file.commit()
     return target
 
 

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from robotarena.scenarios.errors import UserError
+from robotarena.scenarios.guard.readfile import read_own_json
 from robotarena.scenarios.guard.safeio import TEMP_PATTERN, write_file
 
 if TYPE_CHECKING:
@@ -124,14 +125,7 @@ def partial_name(out: Path, word: str = "partial") -> str:
 
 def read_marker(directory: Path) -> dict[str, object] | None:
     """The marker of ``directory`` as a mapping, or None if it has none (or a broken one)."""
-    path = directory / MARKER
-    try:
-        info = os.lstat(path)
-        if not stat.S_ISREG(info.st_mode) or info.st_size > MARKER_MAX_BYTES:
-            return None
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
+    data = read_own_json(directory / MARKER, MARKER_MAX_BYTES)
     if not isinstance(data, dict) or not isinstance(data.get("robotarena"), str):
         return None
     return data
