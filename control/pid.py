@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -129,9 +130,27 @@ class PIDSat:
         self._unsat: Numeric = [True] * n if self._on_floats else np.ones(n, dtype=bool)
         self._raw: Numeric = zeros.copy()
 
-    def reset(self) -> None:
-        """Zero the integral and the previous error; clear the saturation flags."""
-        self._allocate(self._n)
+    def reset(self, rows: Sequence[int] | None = None) -> None:
+        """Zero the integral and the previous error and clear the saturation flags: of every
+        robot, or of the robots ``rows`` only (as if just built; the others keep theirs)."""
+        if rows is None:
+            self._allocate(self._n)
+            return
+        picked = [int(i) for i in rows]
+        if self._on_floats:  # lists of floats, owned here
+            state: list[Any] = [self._integral, self._prev_error, self._raw, self._unsat]
+            for i in picked:
+                for values, fresh in zip(state, (0.0, 0.0, 0.0, True), strict=True):
+                    if values is not None:
+                        values[i] = fresh
+            return
+        self._integral = np.array(self._integral, dtype=np.float64)
+        self._prev_error = np.array(self._prev_error, dtype=np.float64)
+        self._raw = np.array(self._raw, dtype=np.float64)
+        self._integral[picked] = self._prev_error[picked] = self._raw[picked] = 0.0
+        if self._unsat is not None:
+            self._unsat = np.array(self._unsat, dtype=bool)
+            self._unsat[picked] = True
 
     @property
     def _unsaturated(self) -> BoolArray:

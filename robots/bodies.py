@@ -51,16 +51,45 @@ def build_cylinders(
     rails: list[pymunk.Body] = []
     joints: list[pymunk.GrooveJoint] = []
     kinematic = pymunk.Body.KINEMATIC
-    groove = (-GROOVE_HALF_LENGTH, 0.0), (GROOVE_HALF_LENGTH, 0.0)
     for spec, body, (_, _, th) in zip(specs, bodies, pose, strict=True):
         rail = pymunk.Body(body_type=kinematic)
         rail.angle = th
-        joint = pymunk.GrooveJoint(rail, body, *groove, (0.0, 0.0))
-        joint.max_bias = 0.0
-        joint.max_force = spec.grip * spec.mass * GRAVITY
-        joint.collide_bodies = False
         rails.append(rail)
-        joints.append(joint)
+        joints.append(grip_joint(spec, rail, body))
     rail_space.add(*rails)
     space.add(*joints)
     return bodies, shapes, rails, joints
+
+
+def grip_joint(spec: RobotSpec, rail: pymunk.Body, body: pymunk.Body) -> pymunk.GrooveJoint:
+    """The grip of a robot: a groove joint along its rail (no position correction), at most
+    ``grip * mass * GRAVITY`` N, with no accumulated impulse yet."""
+    groove = (-GROOVE_HALF_LENGTH, 0.0), (GROOVE_HALF_LENGTH, 0.0)
+    joint = pymunk.GrooveJoint(rail, body, *groove, (0.0, 0.0))
+    joint.max_bias = 0.0
+    joint.max_force = spec.grip * spec.mass * GRAVITY
+    joint.collide_bodies = False
+    return joint
+
+
+def place_at_rest(space: pymunk.Space, specs: Sequence[RobotSpec], bodies: Sequence[pymunk.Body],
+                  rails: Sequence[pymunk.Body], joints: list[pymunk.GrooveJoint],
+                  rows: Sequence[int], poses: Sequence[Sequence[float]]) -> None:
+    """Put the robots ``rows`` at ``poses`` ``(x, y, theta)`` (m, m, rad) at rest, as if just
+    built there: the contact solver's position-correction velocity of the last step (which
+    the engine adds to the next step's motion; measured 3e-5 m on a robot that was pressed
+    against another) is cleared by a position update of 0 s, and the grip joints are
+    replaced in ``joints`` (and ``space``) by fresh ones, without accumulated impulse. The
+    joints' order in the space changes, which changes nothing: each joint is the only one
+    on its robot."""
+    for row, (x, y, th) in zip(rows, poses, strict=True):
+        body, rail = bodies[row], rails[row]
+        pymunk.Body.update_position(body, 0.0)  # clears the bias velocities (then moved)
+        body.position = (x, y)
+        body.angle = th
+        body.velocity = (0.0, 0.0)
+        body.angular_velocity = 0.0
+        rail.angle = th
+        space.remove(joints[row])
+        joints[row] = grip_joint(specs[row], rail, body)
+        space.add(joints[row])

@@ -40,7 +40,7 @@ import pymunk.batch as batch
 from numpy.typing import ArrayLike
 
 from robotarena.control._arrays import FloatArray
-from robotarena.robots.bodies import ROBOT_COLLISION_TYPE, build_cylinders
+from robotarena.robots.bodies import ROBOT_COLLISION_TYPE, build_cylinders, place_at_rest
 from robotarena.robots.cart2d import SCALAR_MAX
 from robotarena.robots.drive import SpeedFactors, drive, heading_speed
 from robotarena.robots.spec import RobotSpec
@@ -216,6 +216,15 @@ class EngineCylinders:
             # plain attributes on the array path: they shadow the _StateRow descriptors
             self.__dict__.update(zip(STATE_ROWS, self._refresh_arrays(
                 values[: self.n * _READ_STRIDE]), strict=True))
+
+    def place(self, rows: Sequence[int], poses: Sequence[Sequence[float]]) -> None:
+        """Put robots ``rows`` at ``poses`` ``(x, y, theta)`` (m, m, rad), at rest, as if
+        just built there (see :func:`~robotarena.robots.bodies.place_at_rest`); the state
+        is read anew."""
+        place_at_rest(self.space, self.specs, self.bodies, self.rails, self.joints, rows, poses)
+        for row, pose in zip(rows, poses, strict=True):
+            self._rail_angle[row] = pose[2]  # in place: the rail buffer views this array
+        self.refresh()
 
     def _refresh_scalar(self, values: Sequence[float]) -> None:
         """The state as floats (9 per robot) from the read values (6 per robot), robot by
