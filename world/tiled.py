@@ -1,0 +1,90 @@
+"""Many copies of one arena side by side in one engine space: the batch of learning worlds.
+
+:class:`TiledArena` is an :class:`~robotarena.world.arena.Arena` whose border walls and
+static obstacles are laid down once per *tile*: tile m is the arena translated by
+``offsets[m]`` (m, world frame), its walls and obstacles on static bodies placed there
+(the shapes keep the arena's own coordinates, so each tile's geometry is the arena's),
+with at least :data:`TILE_GAP` m of empty floor between two tiles' walls. The robots of
+tile m stand inside its walls, so nothing of one tile can touch anything of another; a
+robot's contact partner codes are those of the plain arena (``WALL``, ``-2 - i`` for
+obstacle i of its own tile).
+
+:func:`tile_offsets` lays M tiles on a near-square grid (row-major from the origin).
+:meth:`TiledArena.place` puts robots back at rest at new poses (a world's new episode):
+their grip joints are replaced by fresh ones, so no impulse of the old episode is carried
+into the new one (a fresh space's joints start with none).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import pymunk
+from numpy.typing import ArrayLike
+
+from robotarena.control._arrays import FloatArray, IntArray
+from robotarena.robots.spec import RobotSpec
+from robotarena.world.arena import WALL, Arena
+from robotarena.world.obstacles import WALL_THICKNESS, Obstacle, border_walls
+
+TILE_GAP = 1.0
+"""Empty floor between the outer faces of two neighbouring tiles' walls, m."""
+
+
+def tile_offsets(count: int, size: tuple[float, float]) -> FloatArray:
+    """(count, 2) offsets, m, of ``count`` tiles of an arena of ``size`` (width, height) m on
+    a grid of ceil(sqrt(count)) columns; tile 0 at (0, 0)."""
+    if count < 1:
+        raise ValueError(f"a tiled arena needs at least one tile, got {count}")
+    cols = math.ceil(math.sqrt(count))
+    pitch_x = size[0] + 4 * WALL_THICKNESS + TILE_GAP
+    pitch_y = size[1] + 4 * WALL_THICKNESS + TILE_GAP
+    index = np.arange(count)
+    return np.stack([(index % cols) * pitch_x, (index // cols) * pitch_y], axis=1).astype(
+        np.float64)
+
+
+class TiledArena(Arena):
+    """``len(offsets)`` tiles of one arena (see the module docstring).
+
+    Args:
+        size: one tile's (width, height), m.
+        obstacles: one tile's static obstacles, in its own coordinates.
+        specs: every robot of every tile, tile by tile (tile m's robots one block).
+        starts: (N, 3) start poses in the space's frame (the tile's offset added), m, rad.
+        offsets: (M, 2) tile offsets, m (see :func:`tile_offsets`).
+    """
+
+    def __init__(self, size: tuple[float, float], obstacles: Sequence[Obstacle],
+                 specs: Sequence[RobotSpec], starts: ArrayLike, offsets: ArrayLike) -> None:
+        self.offsets = np.asarray(offsets, dtype=np.float64).reshape(-1, 2)
+        super().__init__(size, obstacles, specs, starts)
+
+    def _placed_body(self, code: int, offset: Sequence[float]) -> pymunk.Body:
+        body = self._static_body(code)
+        body.position = (float(offset[0]), float(offset[1]))
+        return body
+
+    def _add_walls(self) -> None:
+        for offset in self.offsets.tolist():
+            body = self._placed_body(WALL, offset)
+            shapes = [pymunk.Segment(body, wall.a, wall.b, wall.radius)
+                      for wall in border_walls(self.size)]
+            for shape in shapes:
+                shape.friction = 0.3
+            self.space.add(body, *shapes)
+
+    def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
+        for offset in self.offsets.tolist():
+            body = self._placed_body(-2 - index, offset)
+            shapes = obstacle.engine_shapes(body)
+            for shape in shapes:
+                shape.friction = 0.3
+            self.space.add(body, *shapes)
+
+    def place(self, rows: IntArray, poses: FloatArray) -> None:
+        """Put robots ``rows`` at ``poses`` (len(rows), 3: x, y in the space's frame, m;
+        heading, rad), at rest, with fresh grip joints; the state arrays are read anew."""
+        self.robots.place(rows.tolist(), poses.tolist())
