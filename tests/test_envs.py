@@ -59,37 +59,116 @@ def test_registered_ids_make_working_envs() -> None:
     assert obs2.shape == (4 + 5 * 3,)  # goal, v, w and the three other robots
 
 
-def test_vector_worlds_equal_single_envs_bit_for_bit() -> None:
-    """World m of the vector env steps exactly as ArenaParallelEnv seeded with seed + m,
-    through autoresets; byte-identical, as each world is its own Simulation."""
-    m_envs, kw = 3, {"overrides": FAST, "randomize": True}
-    vec = envs.ArenaVectorEnv("crossing", m_envs, **kw)
-    singles = [envs.ArenaParallelEnv("crossing", **kw) for _ in range(m_envs)]
-    obs, _ = vec.reset(seed=11)
+def lockstep(vec: object, singles: list[object], seed: int, steps: int,
+             policy: object = None) -> tuple[float, float, float, int]:
+    """Step the vector env and its single envs (ArenaParallelEnv, seeded seed + m) on the
+    same actions (random uniform in [-1, 1], or ``policy(obs)``) through autoresets; the
+    largest differences of poses (m), rewards and observations, and the resets seen."""
+    obs, _ = vec.reset(seed=seed)  # type: ignore[attr-defined]
+    n = vec.n_agents  # type: ignore[attr-defined]
+    worst = [0.0, 0.0, 0.0]
+
+    def note(k: int, value: float) -> None:
+        worst[k] = max(worst[k], float(value))
+
     for m, single in enumerate(singles):
-        first, _ = single.reset(seed=11 + m)
-        assert np.array_equal(np.stack([first[a] for a in single.possible_agents]), obs[m])
+        first, _ = single.reset(seed=seed + m)  # type: ignore[attr-defined]
+        note(2, np.abs(np.stack(list(first.values())) - obs.reshape(len(singles), n, -1)[m]
+                       ).max())
     rng = np.random.default_rng(3)
     resets = 0
-    for _ in range(45):  # 2 s episodes of 20 steps: two autoresets per world
-        act = rng.uniform(-1.0, 1.0, (m_envs, 4, 2))
-        obs, rewards, term, trunc, info = vec.step(act)
+    for _ in range(steps):
+        shaped = obs.reshape(len(singles), n, -1)
+        act = rng.uniform(-1.0, 1.0, (len(singles), n, 2)) if policy is None else (
+            policy(shaped))  # type: ignore[operator]
+        obs, rewards, _, _, info = vec.step(act if n > 1 else act[:, 0])  # type: ignore[attr-defined]
+        got_obs = obs.reshape(len(singles), n, -1)
+        got_r = rewards.reshape(len(singles), n)
+        got_pose = info["pose"].reshape(len(singles), n, 3)
         for m, single in enumerate(singles):
-            if not single.agents:
-                again, _ = single.reset()
+            names = single.possible_agents  # type: ignore[attr-defined]
+            if not single.agents:  # type: ignore[attr-defined]
+                again, _ = single.reset()  # type: ignore[attr-defined]
                 resets += 1
-                assert np.array_equal(np.stack([again[a] for a in single.possible_agents]),
-                                      obs[m])
+                note(2, np.abs(np.stack([again[a] for a in names]) - got_obs[m]).max())
                 continue
-            live = list(single.agents)
-            o, r, _, _, inf = single.step({a: act[m, k] for k, a in
-                                           enumerate(single.possible_agents) if a in live})
-            for k, a in enumerate(single.possible_agents):
+            live = list(single.agents)  # type: ignore[attr-defined]
+            o, r, _, _, inf = single.step(  # type: ignore[attr-defined]
+                {a: act[m, k] for k, a in enumerate(names) if a in live})
+            for k, a in enumerate(names):
                 if a in o:
-                    assert np.array_equal(o[a], obs[m, k])
-                    assert r[a] == rewards[m, k]
-                    assert np.array_equal(inf[a]["pose"], info["pose"][m, k])
-    assert resets == 2 * m_envs
+                    note(0, np.abs(inf[a]["pose"] - got_pose[m, k]).max())
+                    note(1, abs(r[a] - got_r[m, k]))
+                    note(2, np.abs(o[a] - got_obs[m, k]).max())
+    return worst[0], worst[1], worst[2], resets
+
+
+@pytest.mark.parametrize("batched", [False, True])
+def test_vector_worlds_equal_single_envs_bit_for_bit(batched: bool) -> None:
+    """World m of the vector env steps exactly as ArenaParallelEnv seeded with seed + m,
+    through autoresets, on random actions with contacts: byte-identical with one
+    Simulation per world; on the batch kernel, byte-identical with one world (tile 0
+    lies at the origin, as the single env's arena)."""
+    m_envs = 1 if batched else 3
+    kw = {"overrides": FAST, "randomize": True}
+    vec = envs.ArenaVectorEnv("crossing", m_envs, batched=batched, **kw)
+    assert vec.batched is batched
+    singles = [envs.ArenaParallelEnv("crossing", batched=False, **kw) for _ in range(m_envs)]
+    assert lockstep(vec, singles, 11, 45) == (0.0, 0.0, 0.0, 2 * m_envs)
+
+
+@pytest.mark.parametrize(("scenario", "overrides"), [(NAVIGATION, {}), ("crossing", FAST)])
+def test_batched_worlds_equal_single_envs_within_1e9_m(scenario: object,
+                                                       overrides: dict[str, object]) -> None:
+    """Worlds side by side in one engine space: each within 1e-9 m of its single env
+    (their coordinates carry the tile's offset, which rounds differently) under a
+    goal-seeking policy, through autoresets; observations within float32 rounding."""
+    kw = {"overrides": overrides, "randomize": True}
+    vec = envs.ArenaVectorEnv(scenario, 5, **kw)  # type: ignore[arg-type]
+    assert vec.batched and vec.num_envs == 5
+    singles = [envs.ArenaParallelEnv(scenario, batched=False, **kw)  # type: ignore[arg-type]
+               for _ in range(5)]
+    pose, reward, obs, resets = lockstep(vec, singles, 7, 60, steer)
+    assert resets >= 5
+    assert pose <= 1e-9 and reward <= 1e-9 and obs <= 1e-5
+    assert pose > 0.0  # the offsets do round: the batch is not the Simulation in disguise
+
+
+def test_the_batch_kernel_is_the_simulation_for_one_world() -> None:
+    """ArenaEnv on the batch kernel (the default where it can) and on a Simulation: the
+    same observations, rewards, flags and info, bit for bit, wrench actions too."""
+    for action in ("speed", "wrench"):
+        fast = envs.ArenaEnv(NAVIGATION, randomize=True, action=action)
+        slow = envs.ArenaEnv(NAVIGATION, randomize=True, action=action, batched=False)
+        assert type(fast.world).__name__ == "BatchedWorld"
+        assert type(slow.world).__name__ == "World"
+        rng = np.random.default_rng(5)
+        for seed in range(3):
+            a, info_a = fast.reset(seed=seed)
+            b, info_b = slow.reset(seed=seed)
+            assert np.array_equal(a, b) and info_a.keys() == info_b.keys()
+            done = False
+            while not done:
+                act = rng.uniform(fast.action_space.low, fast.action_space.high)
+                a, ra, ta, ua, info_a = fast.step(act)
+                b, rb, tb, ub, info_b = slow.step(act)
+                assert np.array_equal(a, b) and (ra, ta, ua) == (rb, tb, ub)
+                for key in info_a:
+                    assert np.array_equal(info_a[key], info_b[key]), key
+                done = ta or ua
+
+
+def test_batched_is_refused_with_the_reason() -> None:
+    with pytest.raises(ValueError, match="batched=True.*'north'.*run their own controllers"):
+        envs.ArenaEnv("crossing", batched=True)
+    with pytest.raises(ValueError, match="batched=True.*lidar"):
+        envs.ArenaParallelEnv("warehouse_lidar", batched=True, overrides={"dt": 0.01})
+    with pytest.raises(ValueError, match="batched=True.*record_to"):
+        envs.ArenaVectorEnv(NAVIGATION, 2, batched=True, record_to="never-made")
+    with pytest.raises(ValueError, match="batched must be True, False or None"):
+        envs.ArenaEnv(NAVIGATION, batched="yes")
+    assert not Path("never-made").exists()
+    assert not envs.ArenaVectorEnv("crossing", 2, agents=["west"]).batched
 
 
 def test_recorded_episode_replays_through_run_identically(tmp_path: Path) -> None:
@@ -213,14 +292,15 @@ def distance_reward(inputs: object) -> np.ndarray:
     return -inputs.distance  # type: ignore[attr-defined, no-any-return]
 
 
-def test_wrench_actions_stay_within_limits() -> None:
+@pytest.mark.parametrize("batched", [False, True])
+def test_wrench_actions_stay_within_limits(batched: bool) -> None:
     scenario = {**NAVIGATION, "defaults": {"radius": 0.15, "max_force": 2.0, "max_torque": 0.5}}
-    env = envs.ArenaEnv(scenario, randomize=True, action="wrench")
+    env = envs.ArenaEnv(scenario, randomize=True, action="wrench", batched=batched)
     assert np.allclose(env.action_space.high, [2.0, 0.5])
     env.reset(seed=0)
     env.step(np.array([2.0, 0.5]))
-    sim = env.world.sim
-    assert sim is not None and sim.force[0] == 2.0 and sim.torque[0] == 0.5
+    source = env.world.batch if batched else env.world.sim  # type: ignore[union-attr]
+    assert source is not None and source.force[0] == 2.0 and source.torque[0] == 0.5
 
 
 def test_bad_arguments_are_named() -> None:
@@ -272,7 +352,7 @@ def test_a_goal_task_gives_the_goal_and_its_tolerance() -> None:
     scenario = {**NAVIGATION, "robots": [{"name": "robot", "start": [1.0, 1.0, 0.0],
                                           "task": {"kind": "goal", "goal": [3.0, 1.5],
                                                    "tolerance": 0.3}}]}
-    env = envs.ArenaEnv(scenario)
+    env = envs.ArenaEnv(scenario, batched=False)
     assert env.prepared.tolerances.tolist() == [0.3]
     obs, info = env.reset(seed=0)
     assert info["goal"].tolist() == [3.0, 1.5]

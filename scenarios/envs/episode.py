@@ -66,6 +66,22 @@ def check_action(action: object, low: FloatArray, high: FloatArray, label: str) 
     return np.clip(arr, low, high)
 
 
+def agent_layout(prepared: Prepared, neighbours: int | None) -> ObservationLayout:
+    """The observation layout of ``prepared``'s agents (``neighbours``: k, None for the
+    sensors' or the default); ValueError when the agents carry different lidars."""
+    robots = prepared.base.robots_resolved()
+    sensors = [robots[i].sensors for i in prepared.agents]
+    ks = {s.neighbours.k for s in sensors if s.neighbours is not None}
+    ranges = {s.neighbours.range for s in sensors if s.neighbours is not None}
+    lidars = {(s.lidar.rays, s.lidar.range) if s.lidar else None for s in sensors}
+    if len(lidars) > 1:
+        raise ValueError("the agents must all carry the same lidar (rays, range) or none")
+    lidar = lidars.pop()
+    rays, reach = (0, 0.0) if lidar is None else (int(lidar[0]), float(lidar[1]))
+    return layout_for(len(robots), neighbours, max(ks) if ks else None,
+                      max(ranges) if ranges else None, rays, reach, prepared.size)
+
+
 class World:
     """One world of ``prepared`` (see the module docstring).
 
@@ -82,26 +98,13 @@ class World:
         self.record_to = record_to
         self.episodes = 0
         self.agents = np.array(prepared.agents, dtype=np.int64)
-        self.layout = self._layout(neighbours)
+        self.layout = agent_layout(prepared, neighbours)
         self.sim: Simulation | None = None
         self.recorder: EpisodeRecorder | None = None
         self.slot = ActionSlot(prepared.action, self.agents.size)
         self.goals = prepared.goals
         self.done = np.zeros(self.agents.size, dtype=bool)
         self.over = True
-
-    def _layout(self, neighbours: int | None) -> ObservationLayout:
-        robots = self.prepared.base.robots_resolved()
-        sensors = [robots[i].sensors for i in self.prepared.agents]
-        ks = {s.neighbours.k for s in sensors if s.neighbours is not None}
-        ranges = {s.neighbours.range for s in sensors if s.neighbours is not None}
-        lidars = {(s.lidar.rays, s.lidar.range) if s.lidar else None for s in sensors}
-        if len(lidars) > 1:
-            raise ValueError("the agents must all carry the same lidar (rays, range) or none")
-        lidar = lidars.pop()
-        rays, reach = (0, 0.0) if lidar is None else (int(lidar[0]), float(lidar[1]))
-        return layout_for(len(robots), neighbours, max(ks) if ks else None,
-                          max(ranges) if ranges else None, rays, reach, self.prepared.size)
 
     # ---------------------------------------------------------------- episodes
     def reset(self, rng: np.random.Generator) -> NDArray[np.float32]:
@@ -206,6 +209,13 @@ class World:
         if recorder is None:
             return None
         return recorder.close(stopped, message)
+
+    def state(self) -> FloatArray:
+        """Every robot's (x, y, theta, v, w), (N, 5) float64, world frame."""
+        if self.sim is None:
+            raise RuntimeError("state() before reset()")
+        w = self.sim.world
+        return np.stack([w.x, w.y, w.theta, w.v, w.w], axis=1)
 
     def info(self) -> dict[str, Any]:
         """What the info dicts carry: t (s), goals (A, 2) m, distances (A,) m, poses (A, 3)."""

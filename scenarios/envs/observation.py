@@ -73,34 +73,47 @@ def observe(layout: ObservationLayout, agents: NDArray[np.int64], state: tuple[F
             goals: FloatArray, lidar: FloatArray | None) -> NDArray[np.float32]:
     """The (A, size) observations of the robots ``agents`` from the world's state arrays
     ``(x, y, theta, v, w)`` (N,) each, their goals (A, 2) m and lidar readings (A, R)."""
+    many = tuple(part[None, :] for part in state)
+    return observe_many(layout, agents, many, goals[None], None if lidar is None else
+                        lidar[None])[0]
+
+
+def observe_many(layout: ObservationLayout, agents: NDArray[np.int64],
+                 state: tuple[FloatArray, ...], goals: FloatArray, lidar: FloatArray | None
+                 ) -> NDArray[np.float32]:
+    """:func:`observe` for M worlds at once: state arrays (M, N) (each world's robots in one
+    row), goals (M, A, 2) m, lidar (M, A, R) or None; (M, A, size) float32. A robot's
+    neighbours are robots of its own world only."""
     x, y, theta, v, w = state
-    ax, ay, at = x[agents], y[agents], theta[agents]
-    out = np.zeros((agents.size, layout.size))
-    gx, gy = to_frame(goals[:, 0] - ax, goals[:, 1] - ay, at)
-    out[:, 0], out[:, 1] = gx, gy
-    out[:, 2], out[:, 3] = v[agents], w[agents]
+    worlds, count = x.shape[0], agents.size
+    ax, ay, at = x[:, agents], y[:, agents], theta[:, agents]
+    out = np.zeros((worlds, count, layout.size))
+    gx, gy = to_frame(goals[..., 0] - ax, goals[..., 1] - ay, at)
+    out[..., 0], out[..., 1] = gx, gy
+    out[..., 2], out[..., 3] = v[:, agents], w[:, agents]
     k = layout.neighbours
     if k:
-        dx = x[None, :] - ax[:, None]
-        dy = y[None, :] - ay[:, None]
+        dx = x[:, None, :] - ax[:, :, None]
+        dy = y[:, None, :] - ay[:, :, None]
         dist = np.hypot(dx, dy)
-        dist[np.arange(agents.size), agents] = np.inf  # never its own neighbour
-        order = np.argsort(dist, axis=1, kind="stable")[:, :k]
-        rows = np.arange(agents.size)[:, None]
-        near = dist[rows, order]
+        dist[:, np.arange(count), agents] = np.inf  # never its own neighbour
+        order = np.argsort(dist, axis=2, kind="stable")[:, :, :k]
+        world = np.arange(worlds)[:, None, None]
+        rows = np.arange(count)[None, :, None]
+        near = dist[world, rows, order]
         present = near <= layout.neighbour_range
         vx, vy = v * np.cos(theta), v * np.sin(theta)
-        rvx = vx[order] - (v[agents] * np.cos(at))[:, None]
-        rvy = vy[order] - (v[agents] * np.sin(at))[:, None]
-        px, py = to_frame(dx[rows, order], dy[rows, order], at[:, None])
-        qx, qy = to_frame(rvx, rvy, at[:, None])
-        block = np.stack([present.astype(np.float64), px, py, qx, qy], axis=2)
+        rvx = vx[world, order] - (v[:, agents] * np.cos(at))[:, :, None]
+        rvy = vy[world, order] - (v[:, agents] * np.sin(at))[:, :, None]
+        px, py = to_frame(dx[world, rows, order], dy[world, rows, order], at[:, :, None])
+        qx, qy = to_frame(rvx, rvy, at[:, :, None])
+        block = np.stack([present.astype(np.float64), px, py, qx, qy], axis=3)
         block[~present] = 0.0
-        out[:, 4:4 + NEIGHBOUR_WIDTH * k] = block.reshape(agents.size, -1)
+        out[..., 4:4 + NEIGHBOUR_WIDTH * k] = block.reshape(worlds, count, -1)
     if layout.rays and lidar is not None:
-        out[:, 4 + NEIGHBOUR_WIDTH * k:] = lidar
+        out[..., 4 + NEIGHBOUR_WIDTH * k:] = lidar
     reach = layout.reach
-    np.clip(out[:, :2], -reach, reach, out=out[:, :2])
+    np.clip(out[..., :2], -reach, reach, out=out[..., :2])
     return out.astype(np.float32)
 
 

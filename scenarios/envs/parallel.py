@@ -136,8 +136,4 @@ class ArenaParallelEnv(ParallelEnv):
 
     def state(self) -> np.ndarray:
         """The world's state: every robot's (x, y, theta, v, w), (N, 5) float64."""
-        sim = self.world.sim
-        if sim is None:
-            raise RuntimeError("state() before reset()")
-        w = sim.world
-        return np.stack([w.x, w.y, w.theta, w.v, w.w], axis=1)
+        return self.world.state()

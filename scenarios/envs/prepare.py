@@ -209,19 +209,26 @@ class Prepared:
     def _validated(self, data: dict[str, Any]) -> Scenario:
         return scenario_from_dict(data, f"<{self.base.name} for learning>")
 
-    def episode(self, rng: np.random.Generator) -> tuple[Scenario, FloatArray]:
-        """The next episode's scenario and its agents' goals (A, 2) m: a seed drawn from
-        ``rng`` and, with ``randomize``, starts and goals drawn in the free space."""
+    def draw(self, rng: np.random.Generator) -> tuple[int, FloatArray | None, FloatArray]:
+        """What an episode takes from ``rng``, in this order: its scenario seed, then with
+        ``randomize`` the agents' starts (A, 3: x, y m, heading rad) and goals (A, 2) m
+        drawn in the free space; ``(seed, starts or None, goals)``."""
         seed = int(rng.integers(0, SEED_RANGE))
-        if not self.randomize and self.fixed is not None:
-            return self.fixed.model_copy(update={"seed": seed}), self.goals
+        if not self.randomize:
+            return seed, None, self.goals
+        starts, goals = sample_starts_goals(
+            rng, self.agents, self.radius, self.starts[:, :2], self.size, self.obstacles,
+            CLEARANCE, MIN_GOAL_DISTANCE)
+        return seed, starts, goals
+
+    def episode(self, rng: np.random.Generator) -> tuple[Scenario, FloatArray]:
+        """The next episode's scenario and its agents' goals (A, 2) m, from :meth:`draw`."""
+        seed, starts, goals = self.draw(rng)
+        if starts is None and self.fixed is not None:
+            return self.fixed.model_copy(update={"seed": seed}), goals
         data = copy.deepcopy(self._data)
         data["seed"] = seed
-        goals = self.goals
-        if self.randomize:
-            starts, goals = sample_starts_goals(
-                rng, self.agents, self.radius, self.starts[:, :2], self.size, self.obstacles,
-                CLEARANCE, MIN_GOAL_DISTANCE)
+        if starts is not None:
             for k, i in enumerate(self.agents):
                 entry = data["robots"][i]
                 entry["start"] = [float(v) for v in starts[k]]

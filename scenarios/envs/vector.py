@@ -16,8 +16,13 @@ reward 0 and both flags False. ``reset(seed=s)`` seeds world m with ``s + m``, s
 replays the single env (``ArenaEnv``, or ``ArenaParallelEnv`` with several agents) reset
 with ``seed=s + m`` bit for bit.
 
-Each world is its own Simulation (its own engine space): measured against one space
-holding every world side by side, see docs/LEARNING.md for the numbers and the choice.
+Where the worlds allow it (every robot an agent, no lidar, no success function, no
+``terminate_on_stall``, ``record_to`` or ``render_mode``: see
+:func:`~robotarena.scenarios.envs.options.batch_refusal`), they share one engine space side
+by side and step as one batch (:mod:`.batch`; ``batched`` says which, ``batched=False``
+asks for the other way); otherwise each world is its own Simulation. One world batched
+equals the single env bit for bit; several equal their single envs to within 1e-9 m (see
+docs/LEARNING.md for the numbers and the choice).
 """
 
 from __future__ import annotations
@@ -26,9 +31,11 @@ from typing import Any
 
 import numpy as np
 
+from robotarena.scenarios.envs.batch import Batch
 from robotarena.scenarios.envs.episode import World, check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, Agents, EnvOptions, ScenarioSource
+from robotarena.scenarios.envs.reward import load_reward
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
 
 try:
@@ -42,7 +49,8 @@ MAX_ENVS = 1 << 20
 
 class ArenaVectorEnv(VectorEnv):
     """``num_envs`` worlds of ``scenario``, ``agents`` (names or indices; None: every robot)
-    driven; keyword arguments as :class:`~robotarena.scenarios.envs.options.EnvOptions`."""
+    driven; keyword arguments as :class:`~robotarena.scenarios.envs.options.EnvOptions`
+    (``batched``: one engine space for every world, or one Simulation each)."""
 
     metadata = {"render_modes": list(RENDER_MODES), "autoreset_mode": AutoresetMode.NEXT_STEP}
 
@@ -59,12 +67,16 @@ class ArenaVectorEnv(VectorEnv):
                                   render_mode=render_mode, **options)
         self.prepared = self.options.prepared(scenario, agents)
         self.num_envs = num_envs
-        self.worlds: list[World] = [self.options.world(self.prepared, f"world_{m:04d}")
-                                    for m in range(num_envs)]
+        layout = self.options.layout(self.prepared)
+        self.batched = self.options.use_batch(self.prepared)
+        """Whether the worlds step as one batch in one engine space."""
+        self._layout = layout
+        self._batch: Batch | None = None
+        self.worlds: list[World] = [] if self.batched else [
+            self.options.simulated(self.prepared, f"world_{m:04d}") for m in range(num_envs)]
         self.agents = list(self.prepared.agent_names)
         self.n_agents = len(self.agents)
         self.render_mode = render_mode
-        layout = self.worlds[0].layout
         low, high = self.prepared.low, self.prepared.high
         if self.n_agents == 1:
             self.single_observation_space = observation_box(layout)
@@ -98,9 +110,16 @@ class ArenaVectorEnv(VectorEnv):
                 raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for "
                                  f"{self.num_envs} worlds")
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
+        self._autoreset[:] = False
+        if self.batched:
+            draws = [self.prepared.draw(rng) for rng in self._rngs]
+            self._batch = Batch(self.prepared, self.num_envs, self._layout,
+                                load_reward(self.options.reward),
+                                self.options.terminate_on_collision, draws)
+            self._obs[:] = self._batch.observe()
+            return self._shaped(self._obs.copy()), self._infos()
         for m, world in enumerate(self.worlds):
             self._obs[m] = world.reset(self._rngs[m])
-        self._autoreset[:] = False
         return self._shaped(self._obs.copy()), self._infos()
 
     def step(self, actions: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
@@ -109,6 +128,8 @@ class ArenaVectorEnv(VectorEnv):
         checked = check_action(actions, np.asarray(self._low), np.asarray(self._high),
                                "actions")
         per_agent = checked.reshape(self.num_envs, self.n_agents, 2)
+        if self.batched:
+            return self._step_batch(per_agent)
         rewards = np.zeros((self.num_envs, self.n_agents))
         terminated = np.zeros(self.num_envs, dtype=bool)
         truncated = np.zeros(self.num_envs, dtype=bool)
@@ -125,12 +146,32 @@ class ArenaVectorEnv(VectorEnv):
         return (self._shaped(self._obs.copy()), self._shaped(rewards), terminated, truncated,
                 self._infos())
 
+    def _step_batch(self, per_agent: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                          np.ndarray, dict[str, Any]]:
+        """:meth:`step` of the batch: every world moves, those due restart afterwards."""
+        batch = self._batch
+        if batch is None:
+            raise RuntimeError("step() called before reset()")
+        restarting = self._autoreset
+        result = batch.step(per_agent, ~restarting)
+        worlds = np.flatnonzero(restarting).tolist()
+        batch.restart(worlds, [self.prepared.draw(self._rngs[m]) for m in worlds])
+        self._obs[:] = batch.observe()
+        terminated, truncated = result.over, result.truncated
+        self._autoreset = terminated | truncated
+        return (self._shaped(self._obs.copy()), self._shaped(result.rewards), terminated,
+                truncated, self._infos())
+
     def _infos(self) -> dict[str, Any]:
         """Per world: ``t`` (M,), and per agent ``distance``, ``is_success``, ``collisions``
         (M, A; (M,) with one agent), ``goal`` (M, A, 2), ``pose`` (M, A, 3),
         ``agent_terminated`` (M, A); each with its all-True ``_key`` mask."""
+        if self._batch is not None:
+            infos: dict[str, Any] = {key: value if key == "t" else self._shaped(value)
+                                     for key, value in self._batch.infos().items()}
+            return self._masked(infos)
         parts = [w.info() for w in self.worlds]
-        infos: dict[str, Any] = {
+        infos = {
             "t": np.array([p["t"] for p in parts]),
             "distance": self._shaped(np.stack([p["distance"] for p in parts])),
             "is_success": self._shaped(np.stack([p["is_success"] for p in parts])),
@@ -139,6 +180,9 @@ class ArenaVectorEnv(VectorEnv):
             "pose": self._shaped(np.stack([p["pose"] for p in parts])),
             "agent_terminated": self._shaped(np.stack([w.done for w in self.worlds])),
         }
+        return self._masked(infos)
+
+    def _masked(self, infos: dict[str, Any]) -> dict[str, Any]:
         mask = np.ones(self.num_envs, dtype=bool)
         for key in list(infos):
             infos[f"_{key}"] = mask
