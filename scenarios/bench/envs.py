@@ -10,10 +10,10 @@ to MEMORY_WORLDS worlds are built and reset, divided by their number (MB): measu
 child process, because memory freed by earlier measurements is reused without growing
 this one's.
 
-The ``layout`` rows time the choice behind the vector env: one :class:`Simulation` holding
-every world's robots side by side in one engine space, against one Simulation (one
-space) per world, both on the built-in controller: robot-steps per second of
-``Simulation.step``.
+The ``layout`` rows time the choice behind the vector env: its worlds side by side in one
+engine space, stepped as one batch (``batched``, the default where the scenario allows
+it), against one Simulation (one space) per world (``batched=False``): agent-steps per
+second of the same vector env on the same random actions.
 """
 
 from __future__ import annotations
@@ -26,9 +26,6 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
-
-from robotarena.scenarios.loader import scenario_from_dict
-from robotarena.scenarios.run.simulation import Simulation
 
 PAIRS = ((1, 1), (1, 1024), (4, 1024), (16, 256))
 """(agents per world, worlds) measured by default."""
@@ -69,7 +66,8 @@ class EnvRow:
 
 @dataclass(frozen=True)
 class LayoutRow:
-    """Robot-steps per second of one space holding every world vs one space each."""
+    """Agent-steps per second (medians) of the vector env batched in one engine space vs
+    one Simulation per world."""
 
     agents: int
     worlds: int
@@ -82,19 +80,17 @@ class LayoutRow:
         return {"kind": "envs_layout", **asdict(self)}
 
 
-def env_scenario(agents: int, dt: float, worlds_across: int = 1) -> dict[str, Any]:
+def env_scenario(agents: int, dt: float) -> dict[str, Any]:
     """``agents`` robots on a grid of start places SPACING m apart, goals mirrored across
-    the arena; with ``worlds_across`` > 1, that many copies side by side in one arena."""
+    the arena."""
     cols = math.ceil(math.sqrt(agents))
     side = (cols + 1) * SPACING
     robots = []
-    for m in range(worlds_across):
-        for a in range(agents):
-            x, y = (a % cols + 1) * SPACING, (a // cols + 1) * SPACING
-            robots.append({"name": f"w{m}r{a}", "start": [x + m * side, y, 0.0],
-                           "path": [[side - x + m * side, side - y]]})
+    for a in range(agents):
+        x, y = (a % cols + 1) * SPACING, (a // cols + 1) * SPACING
+        robots.append({"name": f"r{a}", "start": [x, y, 0.0], "path": [[side - x, side - y]]})
     return {"name": "bench_envs", "dt": dt, "duration": 10.0, "seed": 0,
-            "arena": {"size": [side * worlds_across, side]}, "defaults": DEFAULTS,
+            "arena": {"size": [side, side]}, "defaults": DEFAULTS,
             "robots": robots, "record": {"rate": 10}}
 
 
@@ -147,12 +143,13 @@ def _rate(step: Callable[[], object], seconds: float) -> tuple[float, float]:
 
 
 def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int,
-              memory: bool = True) -> EnvRow:
+              memory: bool = True, batched: bool | None = None) -> EnvRow:
     """Env-steps/s and agent-steps/s of one vector env (median of ``repeats``); with
-    ``memory``, the memory per world too (else 0)."""
+    ``memory``, the memory per world too (else 0); ``batched`` as the env takes it."""
     from robotarena.scenarios.envs import ArenaVectorEnv
 
-    env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True)
+    env = ArenaVectorEnv(env_scenario(agents, dt), worlds, action_dt=ACTION_DT, randomize=True,
+                         batched=batched)
     env.reset(seed=0)
     mb = memory_per_world(agents, min(max(worlds, MEMORY_MIN), MEMORY_WORLDS), dt) if (
         memory) else 0.0
@@ -174,19 +171,10 @@ def bench_env(agents: int, worlds: int, dt: float, seconds: float, repeats: int,
 
 def bench_layout(agents: int, worlds: int, dt: float, seconds: float,
                  repeats: int) -> LayoutRow:
-    """Simulation.step of ``worlds`` worlds in one space vs one space each."""
-    one = Simulation(scenario_from_dict(env_scenario(agents, dt, worlds), "<bench>"))
-    each = [Simulation(scenario_from_dict(env_scenario(agents, dt), "<bench>"))
-            for _ in range(worlds)]
-
-    def step_each() -> None:
-        for sim in each:
-            sim.step()
-
-    robots = agents * worlds
-    one_rate = statistics.median(_rate(one.step, seconds)[0] for _ in range(repeats))
-    each_rate = statistics.median(_rate(step_each, seconds)[0] for _ in range(repeats))
-    return LayoutRow(agents, worlds, dt, one_rate * robots, each_rate * robots)
+    """Agent-steps/s of the vector env batched in one space vs one Simulation per world."""
+    one = bench_env(agents, worlds, dt, seconds, repeats, memory=False, batched=True)
+    each = bench_env(agents, worlds, dt, seconds, repeats, memory=False, batched=False)
+    return LayoutRow(agents, worlds, dt, one.agent_steps_per_s, each.agent_steps_per_s)
 
 
 def run_env_bench(pairs: Sequence[tuple[int, int]] = PAIRS, dts: Sequence[float] = DTS,
@@ -221,8 +209,8 @@ def format_envs(rows: Sequence[EnvRow], layouts: Sequence[LayoutRow], repeats: i
                      f"{r.memory_per_world_mb:>9.3f}")
     if layouts:
         lines.append("")
-        lines.append("layout: Simulation.step robot-steps/s, every world in one engine space "
-                     "vs one space per world (built-in controller)")
+        lines.append("layout: agent-steps/s of the vector env, every world in one engine "
+                     "space (batched) vs one Simulation per world (batched=False)")
         lines.append(f"{'agents':>6} {'worlds':>6} {'dt s':>6} {'one space':>12} "
                      f"{'space each':>12} {'ratio':>6}")
         for lr in layouts:

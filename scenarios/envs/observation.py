@@ -85,35 +85,40 @@ def observe_many(layout: ObservationLayout, agents: NDArray[np.int64],
     row), goals (M, A, 2) m, lidar (M, A, R) or None; (M, A, size) float32. A robot's
     neighbours are robots of its own world only."""
     x, y, theta, v, w = state
-    worlds, count = x.shape[0], agents.size
-    ax, ay, at = x[:, agents], y[:, agents], theta[:, agents]
+    (worlds, n), count = x.shape, agents.size
+    ax, ay = x[:, agents], y[:, agents]
+    cos_all, sin_all = np.cos(theta), np.sin(theta)
+    c, s = cos_all[:, agents], sin_all[:, agents]  # of the agents' headings
     out = np.zeros((worlds, count, layout.size))
-    gx, gy = to_frame(goals[..., 0] - ax, goals[..., 1] - ay, at)
-    out[..., 0], out[..., 1] = gx, gy
+    dgx, dgy = goals[..., 0] - ax, goals[..., 1] - ay
+    reach = layout.reach
+    out[..., 0] = np.clip(c * dgx + s * dgy, -reach, reach)
+    out[..., 1] = np.clip(-s * dgx + c * dgy, -reach, reach)
     out[..., 2], out[..., 3] = v[:, agents], w[:, agents]
     k = layout.neighbours
     if k:
         dx = x[:, None, :] - ax[:, :, None]
         dy = y[:, None, :] - ay[:, :, None]
-        dist = np.hypot(dx, dy)
+        dist = np.sqrt(dx * dx + dy * dy)
         dist[:, np.arange(count), agents] = np.inf  # never its own neighbour
         order = np.argsort(dist, axis=2, kind="stable")[:, :, :k]
-        world = np.arange(worlds)[:, None, None]
-        rows = np.arange(count)[None, :, None]
-        near = dist[world, rows, order]
-        present = near <= layout.neighbour_range
-        vx, vy = v * np.cos(theta), v * np.sin(theta)
-        rvx = vx[world, order] - (v[:, agents] * np.cos(at))[:, :, None]
-        rvy = vy[world, order] - (v[:, agents] * np.sin(at))[:, :, None]
-        px, py = to_frame(dx[world, rows, order], dy[world, rows, order], at[:, :, None])
-        qx, qy = to_frame(rvx, rvy, at[:, :, None])
-        block = np.stack([present.astype(np.float64), px, py, qx, qy], axis=3)
-        block[~present] = 0.0
+        # flat indices (np.take is several times faster than fancy indexing here)
+        cell = order + (np.arange(worlds * count) * n).reshape(worlds, count, 1)
+        robot = order + (np.arange(worlds) * n)[:, None, None]
+        present = np.take(dist, cell) <= layout.neighbour_range
+        pdx, pdy = np.take(dx, cell), np.take(dy, cell)
+        rvx = np.take(v * cos_all, robot) - (v[:, agents] * c)[:, :, None]
+        rvy = np.take(v * sin_all, robot) - (v[:, agents] * s)[:, :, None]
+        c3, s3 = c[:, :, None], s[:, :, None]
+        block = out[..., 4:4 + NEIGHBOUR_WIDTH * k].reshape(worlds, count, k, NEIGHBOUR_WIDTH)
+        block[..., 0] = present
+        block[..., 1] = np.where(present, c3 * pdx + s3 * pdy, 0.0)
+        block[..., 2] = np.where(present, -s3 * pdx + c3 * pdy, 0.0)
+        block[..., 3] = np.where(present, c3 * rvx + s3 * rvy, 0.0)
+        block[..., 4] = np.where(present, -s3 * rvx + c3 * rvy, 0.0)
         out[..., 4:4 + NEIGHBOUR_WIDTH * k] = block.reshape(worlds, count, -1)
     if layout.rays and lidar is not None:
         out[..., 4 + NEIGHBOUR_WIDTH * k:] = lidar
-    reach = layout.reach
-    np.clip(out[..., :2], -reach, reach, out=out[..., :2])
     return out.astype(np.float32)
 
 
