@@ -77,9 +77,11 @@ class TiledArena(Arena):
             self.space.add(body, *shapes)
 
     def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
-        for offset in self.offsets.tolist():
-            body = self._placed_body(-2 - index, offset)
-            shapes = obstacle.engine_shapes(body)
+        for ox, oy in self.offsets.tolist():
+            body = self._static_body(-2 - index)
+            shapes = obstacle.engine_shapes(body)  # a circle puts its body at its centre
+            x, y = body.position
+            body.position = (x + ox, y + oy)
             for shape in shapes:
                 shape.friction = 0.3
             self.space.add(body, *shapes)
