@@ -139,6 +139,7 @@ class Batch:
         self._max_force_floats = self.max_force.tolist()
         self._max_torque_floats = self.max_torque.tolist()
         self._action_floats: list[list[float]] = []
+        self._commands: tuple[list[float], list[float]] = ([], [])
         self._floats = self._goal_floats()
         self._active_floats = self.active.tolist()
         self._any_frozen = False
@@ -230,6 +231,8 @@ class Batch:
         if self.wrench:
             v_t = [v if on else 0.0 for v, on in zip(vs, active, strict=True)]
             w_t = [w if on else 0.0 for w, on in zip(ws, active, strict=True)]
+        elif all(active):
+            v_t, w_t = self._commands
         else:
             v_t = [a[0] if on else 0.0 for a, on in zip(action, active, strict=True)]
             w_t = [a[1] if on else 0.0 for a, on in zip(action, active, strict=True)]
@@ -258,8 +261,10 @@ class Batch:
             return False
         ox, oy, radius = self._tiles_floats
         width, height = self._width, self._height
-        return all(-r <= x - a <= width + r and -r <= y - b <= height + r
-                   for x, y, a, b, r in zip(xs, ys, ox, oy, radius, strict=True))
+        for x, y, a, b, r in zip(xs, ys, ox, oy, radius, strict=True):
+            if not (-r <= x - a <= width + r and -r <= y - b <= height + r):
+                return False
+        return True
 
     def _unsound(self) -> BoolArray:
         """Per robot: not finite, or outside its tile's arena (by more than its radius)."""
@@ -281,6 +286,7 @@ class Batch:
         control = self._control_floats if few else self._control
         if few:
             self._action_floats = self.action.tolist()
+            self._commands = (self.action[:, 0].tolist(), self.action[:, 1].tolist())
         arena = self.arena
         for k in range(self.prepared.steps_per_action):
             if k % self.control_every == 0:
