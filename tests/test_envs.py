@@ -39,13 +39,20 @@ def test_gymnasium_check_env_passes_on_arena_env() -> None:
         warnings.simplefilter("ignore")  # advice on unbounded speeds and action scaling
         check_env(envs.ArenaEnv("crossing", overrides=FAST, randomize=True))
         check_env(envs.ArenaEnv("crossing", overrides=FAST, action="wrench"))
+        batched = envs.ArenaEnv(NAVIGATION, randomize=True)  # on the batch kernel
+        assert type(batched.world).__name__ == "BatchedWorld"
+        check_env(batched)
 
 
 def test_pettingzoo_parallel_api_and_seed_tests_pass(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("SDL_AUDIODRIVER", os.environ.get("SDL_AUDIODRIVER", "dummy"))
     from pettingzoo.test import parallel_api_test, parallel_seed_test  # sets it to dsp
 
-    parallel_api_test(envs.ArenaParallelEnv("crossing", overrides=FAST), num_cycles=30)
+    batched = envs.ArenaParallelEnv("crossing", overrides=FAST)  # every robot an agent
+    assert type(batched.world).__name__ == "BatchedWorld"
+    parallel_api_test(batched, num_cycles=30)
+    parallel_api_test(envs.ArenaParallelEnv("crossing", overrides=FAST, batched=False),
+                      num_cycles=30)
     parallel_seed_test(lambda: envs.ArenaParallelEnv("crossing", overrides=FAST,
                                                      randomize=True))
 
@@ -372,3 +379,92 @@ def test_a_goal_task_gives_the_goal_and_its_tolerance() -> None:
     with pytest.raises(ValueError, match="agent 'robot' has no goal"):
         envs.ArenaEnv(free)
     assert envs.ArenaEnv(free, randomize=True).reset(seed=0)[0].shape == (4,)
+
+
+def diverging(force: float) -> dict[str, object]:
+    """NAVIGATION with a robot that a wrench of ``force`` N throws through a wall."""
+    return {**NAVIGATION, "defaults": {**NAVIGATION["defaults"], "max_force": force},  # type: ignore[dict-item]
+            "robots": [{"name": "robot", "start": [3.0, 2.0, 0.0], "path": [[1.0, 1.0]]}]}
+
+
+def test_a_diverging_world_reports_as_a_simulation_does() -> None:
+    """Thrown out of the arena: the batch kernel stops the world's clock and state where
+    it diverged, as a Simulation stops stepping, with the same message."""
+    outcomes = []
+    for batched in (True, False):
+        env = envs.ArenaEnv(diverging(2e4), action="wrench", batched=batched)
+        env.reset(seed=0)
+        outcomes.append(env.step(np.array([2e4, 0.0])))
+    (a, ra, ta, ua, ia), (b, rb, tb, ub, ib) = outcomes
+    assert np.array_equal(a, b) and (ra, ta, ua) == (rb, tb, ub) and ta and not ua
+    assert ia["t"] == ib["t"] == pytest.approx(0.02)  # stopped at its second step
+    assert np.array_equal(ia["pose"], ib["pose"])
+    assert ia["diverged"] == ib["diverged"] and "left the arena" in ia["diverged"]
+
+
+@pytest.mark.parametrize("batched", [True, False])
+def test_a_diverging_world_leaves_the_others_alone(batched: bool) -> None:
+    """World 0's robot thrown through its walls at 5e4 N, again and again: world 1 (idle)
+    steps exactly as its own single env, untouched; infos say which world diverged."""
+    scenario = diverging(1e5)
+    vec = envs.ArenaVectorEnv(scenario, 2, action="wrench", batched=batched)
+    vec.reset(seed=0)
+    single = envs.ArenaEnv(scenario, action="wrench", batched=False)
+    single.reset(seed=1)
+    seen = 0
+    for _ in range(6):
+        obs, _, term, _, info = vec.step(np.array([[5.2e4, 0.0], [0.0, 0.0]]))
+        alone, *_ = single.step(np.zeros(2))
+        assert np.array_equal(obs[1], alone) and info["collisions"][1] == 0 and not term[1]
+        if "diverged" in info:
+            seen += 1
+            assert info["_diverged"].tolist() == [True, False]
+            assert "robot 'robot'" in info["diverged"][0] and info["diverged"][1] == ""
+    assert seen == 3  # every other step: the next one resets world 0
+
+
+def action_cost(inputs: object) -> np.ndarray:
+    """A team reward from the actions the caller gave: minus their total magnitude."""
+    action = inputs.action  # type: ignore[attr-defined]
+    return np.full(action.shape[0], -float(np.abs(action).sum()))
+
+
+def test_a_custom_reward_sees_the_actions_as_given() -> None:
+    """The agents done (one agent's goal is 0.1 m away) still send actions: the reward
+    function sees them on either kernel."""
+    scenario = {**NAVIGATION, "robots": [
+        {"name": "near", "start": [1.0, 1.0, 0.0], "path": [[1.1, 1.0]]},
+        {"name": "far", "start": [3.0, 3.0, 0.0], "path": [[1.0, 3.0]]}]}
+    runs = []
+    for batched in (True, False):
+        vec = envs.ArenaVectorEnv(scenario, 2, batched=batched, tolerance=0.2,
+                                  reward=f"{__name__}:action_cost")
+        vec.reset(seed=0)
+        runs.append([vec.step(np.full((2, 2, 2), 0.3))[1] for _ in range(3)])
+    assert np.array_equal(np.array(runs[0]), np.array(runs[1]))
+    # 'near' done, its reward 0; 'far' pays for the world's four actions of 0.3, near's too
+    assert runs[0][2][0].tolist() == [0.0, pytest.approx(-1.2)]
+
+
+def test_too_many_robots_in_all_worlds_are_refused() -> None:
+    with pytest.raises(ValueError, match=r"num_envs 12501 worlds of 4 robots are 50,004 robots"):
+        envs.ArenaVectorEnv("crossing", 12_501, overrides=FAST)
+    vec = envs.ArenaVectorEnv(NAVIGATION, 2, randomize=True)
+    a, _ = vec.reset(seed=np.int64(3))
+    b, _ = vec.reset(seed=3)
+    assert np.array_equal(a, b)
+
+
+def test_neighbours_at_equal_distances_come_in_the_robots_order() -> None:
+    """Robot 0 between robots 1 and 2 at 1 m each: robot 1 first, also when the
+    distances differ in their last bits (as a batch world's offset rounds them)."""
+    from robotarena.scenarios.envs.observation import layout_for, observe
+
+    layout = layout_for(3, 2, None, None, 0, 0.0, (4.0, 4.0))
+    agents = np.array([0])
+    goals = np.array([[3.0, 3.0]])
+    for nudge in (0.0, 3e-15, -3e-15):
+        x = np.array([2.0, 1.0 + nudge, 3.0])
+        state = (x, np.full(3, 2.0), np.zeros(3), np.array([0.0, 0.5, -0.5]), np.zeros(3))
+        obs = observe(layout, agents, state, goals, None)[0]
+        assert obs[5] == pytest.approx(-1.0) and obs[10] == pytest.approx(1.0)  # 1, then 2

@@ -253,7 +253,7 @@ def _tiled(local: list[tuple[float, float, float]], tiles: list[int],
     row_offset = offsets[tiles]
     starts = np.array(local, dtype=np.float64)
     starts[:, :2] += row_offset
-    arena = TiledArena(TILE, obstacles, [_spec(0)] * len(local), starts, offsets)
+    arena = TiledArena(TILE, obstacles, [_spec(0)] * len(local), starts, offsets, tiles)
     return arena, offsets, row_offset
 
 
@@ -330,3 +330,21 @@ def test_robots_of_different_tiles_at_the_same_local_pose_never_touch() -> None:
     assert met.all()  # each met its own tile's partner
     local_x = arena.x - row_offset[:, 0]  # all tiles alike, to the offsets' rounding
     assert np.allclose(local_x, np.tile(local_x[:2], TILES), rtol=0.0, atol=1e-12)
+
+
+def test_a_robot_that_breaks_into_another_tile_touches_nothing_there() -> None:
+    """Tile 0's robot put where tile 1's robot and east wall are (as a diverging robot
+    could fly): the tiles' collision filters keep them apart; in its own tile it does
+    touch what is there."""
+    local = [(1.0, 1.5, 0.0), (3.9, 1.5, 0.0)]
+    arena, offsets, _ = _tiled(local, [0, 1], [])
+    intruder = np.array([[offsets[1, 0] + 3.9, offsets[1, 1] + 1.5, 0.0]])
+    arena.place(np.array([0]), intruder)
+    for _ in range(5):
+        arena.step(DT, np.zeros(2), np.zeros(2))
+    assert 0 not in arena.contacts.a.tolist()  # neither the robot nor the wall of tile 1
+    assert arena.contacts.a.tolist() == [1] and arena.contacts.b.tolist() == [WALL]
+    home = np.array([[offsets[0, 0] + 3.9, offsets[0, 1] + 1.5, 0.0]])
+    arena.place(np.array([0]), home)
+    arena.step(DT, np.zeros(2), np.zeros(2))
+    assert arena.contacts.a.tolist() == [0, 1]  # its own tile's wall: touched

@@ -5,8 +5,9 @@ static obstacles are laid down once per *tile*: tile m is the arena translated b
 ``offsets[m]`` (m, world frame), its walls and obstacles on static bodies placed there
 (the shapes keep the arena's own coordinates, so each tile's geometry is the arena's),
 with at least :data:`TILE_GAP` m of empty floor between two tiles' walls. The robots of
-tile m stand inside its walls, so nothing of one tile can touch anything of another; a
-robot's contact partner codes are those of the plain arena (``WALL``, ``-2 - i`` for
+tile m stand inside its walls, and collision filters keep anything of one tile from
+touching anything of its neighbours even when a robot breaks through (a diverging world);
+a robot's contact partner codes are those of the plain arena (``WALL``, ``-2 - i`` for
 obstacle i of its own tile).
 
 :func:`tile_offsets` lays M tiles on a near-square grid (row-major from the origin).
@@ -46,21 +47,45 @@ def tile_offsets(count: int, size: tuple[float, float]) -> FloatArray:
         np.float64)
 
 
+def _tile_filter(m: int, count: int) -> pymunk.ShapeFilter:
+    """The collision filter of tile m of ``count``: one of 16 categories, by its place on
+    the grid modulo 4 both ways, so no two tiles within three places of each other share
+    one (and shapes of different categories never collide, however fast a robot goes)."""
+    cols = math.ceil(math.sqrt(count))
+    bit = 1 << ((m % cols) % 4 + 4 * ((m // cols) % 4))
+    return pymunk.ShapeFilter(categories=bit, mask=bit)
+
+
 class TiledArena(Arena):
     """``len(offsets)`` tiles of one arena (see the module docstring).
 
     Args:
         size: one tile's (width, height), m.
         obstacles: one tile's static obstacles, in its own coordinates.
-        specs: every robot of every tile, tile by tile (tile m's robots one block).
+        specs: every robot of every tile.
         starts: (N, 3) start poses in the space's frame (the tile's offset added), m, rad.
         offsets: (M, 2) tile offsets, m (see :func:`tile_offsets`).
+        tiles: each robot's tile (default: as many robots in each tile, tile by tile).
     """
 
     def __init__(self, size: tuple[float, float], obstacles: Sequence[Obstacle],
-                 specs: Sequence[RobotSpec], starts: ArrayLike, offsets: ArrayLike) -> None:
+                 specs: Sequence[RobotSpec], starts: ArrayLike, offsets: ArrayLike,
+                 tiles: ArrayLike | None = None) -> None:
         self.offsets = np.asarray(offsets, dtype=np.float64).reshape(-1, 2)
+        count = self.offsets.shape[0]
+        if tiles is None:
+            if len(specs) % count:
+                raise ValueError(f"{len(specs)} robots do not split evenly over {count} "
+                                 "tiles; say each robot's tile")
+            tiles = np.repeat(np.arange(count), len(specs) // count)
+        self.tiles = np.asarray(tiles, dtype=np.int64).reshape(-1)
+        if self.tiles.shape != (len(specs),) or not (
+                (self.tiles >= 0) & (self.tiles < count)).all():
+            raise ValueError(f"tiles must give one tile from 0 to {count - 1} per robot")
+        self._filters = [_tile_filter(m, count) for m in range(count)]
         super().__init__(size, obstacles, specs, starts)
+        for tile, shape in zip(self.tiles.tolist(), self.robots.shapes, strict=True):
+            shape.filter = self._filters[tile]
 
     def _placed_body(self, code: int, offset: Sequence[float]) -> pymunk.Body:
         body = self._static_body(code)
@@ -68,22 +93,24 @@ class TiledArena(Arena):
         return body
 
     def _add_walls(self) -> None:
-        for offset in self.offsets.tolist():
+        for offset, tile_filter in zip(self.offsets.tolist(), self._filters, strict=True):
             body = self._placed_body(WALL, offset)
             shapes = [pymunk.Segment(body, wall.a, wall.b, wall.radius)
                       for wall in border_walls(self.size)]
             for shape in shapes:
                 shape.friction = 0.3
+                shape.filter = tile_filter
             self.space.add(body, *shapes)
 
     def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
-        for ox, oy in self.offsets.tolist():
+        for (ox, oy), tile_filter in zip(self.offsets.tolist(), self._filters, strict=True):
             body = self._static_body(-2 - index)
             shapes = obstacle.engine_shapes(body)  # a circle puts its body at its centre
             x, y = body.position
             body.position = (x + ox, y + oy)
             for shape in shapes:
                 shape.friction = 0.3
+                shape.filter = tile_filter
             self.space.add(body, *shapes)
 
     def place(self, rows: IntArray, poses: FloatArray) -> None:

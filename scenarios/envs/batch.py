@@ -37,10 +37,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from robotarena.control import SCALAR_MAX
-from robotarena.control._arrays import BoolArray, FloatArray, fclamp
+from robotarena.control._arrays import BoolArray, FloatArray
 from robotarena.robots.spec import RobotSpec
 from robotarena.scenarios.checking.robot_errors import check_all_stable
+from robotarena.scenarios.envs.loops import AgentLoops
 from robotarena.scenarios.envs.observation import ObservationLayout, observe_many
 from robotarena.scenarios.envs.prepare import Prepared
 from robotarena.scenarios.envs.reward import (
@@ -49,8 +49,10 @@ from robotarena.scenarios.envs.reward import (
     default_reward,
     rewards_of,
 )
-from robotarena.scenarios.run.bank import speed_loop
 from robotarena.world.tiled import TiledArena, tile_offsets
+
+Draw = tuple[int, FloatArray | None, FloatArray]
+"""What :meth:`Prepared.draw` gives an episode: seed, starts (or None), goals."""
 
 
 @dataclass
@@ -68,15 +70,6 @@ class BatchStep:
     diverged: list[str]
 
 
-def _within(ex: float, ey: float, tolerance: float) -> bool:
-    """``np.hypot(ex, ey) < tolerance`` (the goal task's test) on floats: math.hypot, which
-    may differ from numpy's in the last bit, decides unless it is that close."""
-    gap = math.hypot(ex, ey)
-    if abs(gap - tolerance) > 1e-9 * tolerance:
-        return gap < tolerance
-    return bool(np.hypot(ex, ey) < tolerance)
-
-
 class Batch:
     """``count`` worlds of ``prepared`` in one engine space (see the module docstring).
 
@@ -86,7 +79,7 @@ class Batch:
 
     def __init__(self, prepared: Prepared, count: int, layout: ObservationLayout,
                  reward: RewardFunction, terminate_on_collision: bool,
-                 draws: list[tuple[int, FloatArray | None, FloatArray]]) -> None:
+                 draws: list[Draw]) -> None:
         base = prepared.base
         self.prepared, self.layout, self.reward = prepared, layout, reward
         self.terminate_on_collision = bool(terminate_on_collision)
@@ -102,78 +95,65 @@ class Batch:
         self.offsets = tile_offsets(count, prepared.size)
         self.row_offset = np.repeat(self.offsets, self.n, axis=0)
         self.radius = np.tile(prepared.radius, count)
-        ctl = [r.control for r in robots]
-        self.linear = speed_loop([c.linear_speed for c in ctl] * count)
-        self.angular = speed_loop([c.angular_speed for c in ctl] * count)
-        self.threshold = np.tile([float(c.motion.threshold) for c in ctl], count)
-        self.tolerance = np.tile(prepared.tolerances, count)
-        self.max_force = np.tile([float(s.max_force) for s in specs], count)
-        self.max_torque = np.tile([float(s.max_torque) for s in specs], count)
-        self._limit_force = bool(np.isfinite(self.max_force).any())
-        self._limit_torque = bool(np.isfinite(self.max_torque).any())
-        self.wrench = prepared.action == "wrench"
+        self.loops = AgentLoops(robots, specs, count, prepared.tolerances,
+                                prepared.action == "wrench")
         total = count * self.n
-        self.goal = np.zeros((total, 2))  # the space's frame
-        self.active = np.ones(total, dtype=bool)  # the path status ACTIVE
+        self.goal_local = np.zeros((total, 2))
+        """Each robot's goal in its world's own frame, m, as drawn."""
+        self.starts = np.tile(prepared.starts, (count, 1))
+        """The episodes' starts, the space's frame (m, m, rad)."""
+        self.snapshots: dict[int, FloatArray] = {}
+        """A diverged world's robots' (x, y, theta, v, w), own frame, (N, 5), as they were
+        when it diverged (its robots are parked at their starts until it restarts)."""
         self.done = np.zeros((count, self.n), dtype=bool)
         self.collisions = np.zeros(total, dtype=np.int64)
         self.baseline = np.zeros(total, dtype=np.int64)  # the counts when the episode began
         self.last = np.zeros(total, dtype=np.int64)  # the counts at the last outcome
         self.steps = np.zeros(count, dtype=np.int64)
-        self.action = np.zeros((total, 2))
-        self.force, self.torque = np.zeros(total), np.zeros(total)
-        self.frozen = np.zeros(total, dtype=bool)
-        starts = np.tile(prepared.starts, (count, 1))
-        for m, (_, drawn, goals) in enumerate(draws):
-            rows = self._rows(m)
-            if drawn is not None:
-                starts[rows] = drawn
-            self.goal[rows] = goals + self.offsets[m]
-        starts[:, :2] += self.row_offset
-        self.arena = TiledArena(prepared.size, prepared.obstacles, specs * count, starts,
+        self._raw_actions = np.zeros((count, self.n, 2))
+        self._taken = np.zeros(count, dtype=np.int64)
+        for m, draw in enumerate(draws):
+            self._set_episode(m, draw)
+        self.arena = TiledArena(prepared.size, prepared.obstacles, specs * count, self.starts,
                                 self.offsets)
         self.distance = self._distance()
         self._width, self._height = prepared.size
         self._tiles_floats = (self.row_offset[:, 0].tolist(), self.row_offset[:, 1].tolist(),
                               self.radius.tolist())
-        self._max_force_floats = self.max_force.tolist()
-        self._max_torque_floats = self.max_torque.tolist()
-        self._action_floats: list[list[float]] = []
-        self._commands: tuple[list[float], list[float]] = ([], [])
-        self._floats = self._goal_floats()
-        self._active_floats = self.active.tolist()
-        self._any_frozen = False
-
-    def _goal_floats(self) -> tuple[list[float], list[float], list[float], list[float]]:
-        return (self.goal[:, 0].tolist(), self.goal[:, 1].tolist(), self.threshold.tolist(),
-                self.tolerance.tolist())
 
     def _rows(self, m: int) -> slice:
         return slice(m * self.n, (m + 1) * self.n)
 
+    def _set_episode(self, m: int, draw: Draw) -> None:
+        """World m's starts and goals from its draw (the space's frame and its own)."""
+        _, drawn, goals = draw
+        rows = self._rows(m)
+        self.starts[rows] = self.prepared.starts if drawn is None else drawn
+        self.starts[rows, :2] += self.offsets[m]
+        self.goal_local[rows] = goals
+        self.loops.set_goals(rows, goals + self.offsets[m])
+        self.snapshots.pop(m, None)
+
+    @property
+    def force(self) -> FloatArray:
+        """The force of the last control period per robot, N."""
+        return self.loops.force
+
+    @property
+    def torque(self) -> FloatArray:
+        """The torque of the last control period per robot, N m."""
+        return self.loops.torque
+
     # ------------------------------------------------------------------ episodes
-    def restart(self, worlds: list[int],
-                draws: list[tuple[int, FloatArray | None, FloatArray]]) -> None:
+    def restart(self, worlds: list[int], draws: list[Draw]) -> None:
         """New episodes for ``worlds`` from their draws (:meth:`Prepared.draw`)."""
         if not worlds:
             return
-        prepared = self.prepared
+        for m, draw in zip(worlds, draws, strict=True):
+            self._set_episode(m, draw)
         rows = np.concatenate([np.arange(m * self.n, (m + 1) * self.n) for m in worlds])
-        poses = np.zeros((rows.size, 3))
-        for k, (m, (_, drawn, goals)) in enumerate(zip(worlds, draws, strict=True)):
-            block = slice(k * self.n, (k + 1) * self.n)
-            poses[block] = prepared.starts if drawn is None else drawn
-            poses[block, :2] += self.offsets[m]
-            self.goal[self._rows(m)] = goals + self.offsets[m]
-        self.arena.place(rows, poses)
-        self._floats = self._goal_floats()
-        self.linear.reset(rows.tolist())
-        self.angular.reset(rows.tolist())
-        self.active[rows] = True
-        self._active_floats = self.active.tolist()
-        self.frozen[rows] = False
-        self._any_frozen = bool(self.frozen.any())
-        self.force[rows] = self.torque[rows] = 0.0
+        self.arena.place(rows, self.starts[rows])
+        self.loops.restart(rows)
         self.baseline[rows] = self.last[rows] = self.collisions[rows]
         picked = np.array(worlds, dtype=np.int64)
         self.done[picked] = False
@@ -181,77 +161,56 @@ class Batch:
         self.distance[rows] = self._distance()[rows]
 
     def _distance(self) -> FloatArray:
+        x, y = self._state()[:2]
+        return np.hypot(x - self.goal_local[:, 0], y - self.goal_local[:, 1])
+
+    def _state(self) -> tuple[FloatArray, ...]:
+        """``(x, y, theta, v, w)`` of every robot (N M,), each world's own frame (a
+        diverged world: as it was when it diverged)."""
         arena = self.arena
-        return np.hypot(arena.x - self.goal[:, 0], arena.y - self.goal[:, 1])
+        state = (arena.x - self.row_offset[:, 0], arena.y - self.row_offset[:, 1],
+                 arena.theta, arena.v, arena.w)
+        if not self.snapshots:
+            return state
+        out = tuple(np.array(part, dtype=np.float64) for part in state)
+        for m, snap in self.snapshots.items():
+            for part, column in zip(out, snap.T, strict=True):
+                part[self._rows(m)] = column
+        return out
 
     # ------------------------------------------------------------------ stepping
-    def _control(self) -> None:
-        """One control period of every robot: goals checked, force and torque (N, N m)."""
-        arena = self.arena
-        x, y, v, w = arena.x, arena.y, arena.v, arena.w
-        active = self.active
-        ex, ey = x - self.goal[:, 0], y - self.goal[:, 1]
-        arrived = np.sqrt(ex * ex + ey * ey) < self.threshold  # the path follower's rule
-        within = np.hypot(ex, ey) < self.tolerance  # the goal task's
-        newly = active & (arrived | within)
-        if newly.any():
-            active &= ~newly
-            self._active_floats = active.tolist()
-        if self.wrench:
-            v_t, w_t = np.where(active, v, 0.0), np.where(active, w, 0.0)
-        else:
-            v_t = np.where(active, self.action[:, 0], 0.0)
-            w_t = np.where(active, self.action[:, 1], 0.0)
-        force = np.asarray(self.linear.evaluate(self.control_dt, v_t, v), dtype=np.float64)
-        torque = np.asarray(self.angular.evaluate(self.control_dt, w_t, w), dtype=np.float64)
-        if self.wrench:
-            force = np.where(active, self.action[:, 0], force)
-            torque = np.where(active, self.action[:, 1], torque)
-        if self._limit_force:
-            force = np.minimum(np.maximum(force, -self.max_force), self.max_force)
-        if self._limit_torque:
-            torque = np.minimum(np.maximum(torque, -self.max_torque), self.max_torque)
-        if self._any_frozen:
-            force[self.frozen] = torque[self.frozen] = 0.0
-        self.force, self.torque = force, torque
-
-    def _control_floats(self) -> None:
-        """:meth:`_control` on Python floats, robot by robot (a batch of at most SCALAR_MAX
-        robots, where numpy's calls cost more than the arithmetic): the same numbers."""
-        xs, ys, _, vs, ws = self.arena.floats()
-        active = self._active_floats
-        gx, gy, threshold, tolerance = self._floats
-        for i, on in enumerate(active):
-            if on:
-                ex, ey = xs[i] - gx[i], ys[i] - gy[i]
-                if math.sqrt(ex * ex + ey * ey) < threshold[i] or _within(ex, ey, tolerance[i]):
-                    active[i] = False
-                    self.active[i] = False
-        action = self._action_floats
-        if self.wrench:
-            v_t = [v if on else 0.0 for v, on in zip(vs, active, strict=True)]
-            w_t = [w if on else 0.0 for w, on in zip(ws, active, strict=True)]
-        elif all(active):
-            v_t, w_t = self._commands
-        else:
-            v_t = [a[0] if on else 0.0 for a, on in zip(action, active, strict=True)]
-            w_t = [a[1] if on else 0.0 for a, on in zip(action, active, strict=True)]
-        dt = self.control_dt
-        force = self.linear.evaluate_floats(dt, [a - b for a, b in zip(v_t, vs, strict=True)])
-        torque = self.angular.evaluate_floats(dt, [a - b for a, b in zip(w_t, ws, strict=True)])
-        if self.wrench:
-            force = [a[0] if on else f for a, f, on in zip(action, force, active, strict=True)]
-            torque = [a[1] if on else t for a, t, on in zip(action, torque, active,
-                                                            strict=True)]
-        if self._limit_force:
-            force = fclamp(force, self._max_force_floats)
-        if self._limit_torque:
-            torque = fclamp(torque, self._max_torque_floats)
-        if self._any_frozen:
-            frozen = self.frozen.tolist()
-            force = [0.0 if off else f for f, off in zip(force, frozen, strict=True)]
-            torque = [0.0 if off else t for t, off in zip(torque, frozen, strict=True)]
-        self.force, self.torque = np.array(force), np.array(torque)
+    def step(self, actions: FloatArray, stepping: BoolArray) -> BatchStep:
+        """One action step: ``actions`` (M, A, 2), checked by the caller; the worlds not
+        ``stepping`` (M,) move too but their outcome is not asked for (they restart)."""
+        live = ~self.done & stepping[:, None]
+        self._raw_actions = actions
+        loops, arena = self.loops, self.arena
+        loops.set_action(np.where(live[..., None], actions, 0.0).reshape(-1, 2))
+        diverged = [""] * self.count
+        before = self.steps.copy()
+        for k in range(self.prepared.steps_per_action):
+            if k % self.control_every == 0:
+                if loops.few:
+                    xs, ys, _, vs, ws = arena.floats()
+                    loops.period(self.control_dt, (xs, ys, vs, ws))
+                else:
+                    loops.period(self.control_dt, (arena.x, arena.y, arena.v, arena.w))
+            arena.step(self.dt, loops.force, loops.torque)
+            events = arena.contact_changes()
+            if events.begin_a.size:
+                np.add.at(self.collisions, events.begin_a, 1)
+                robot_b = events.begin_b[events.begin_b >= 0]
+                np.add.at(self.collisions, robot_b, 1)
+            if loops.few and self._sound_floats():
+                continue
+            bad = self._unsound()
+            if bad.any():
+                self._diverge(bad, stepping, diverged, k + 1)
+        self.steps += self.prepared.steps_per_action
+        for m, message in enumerate(diverged):
+            if message:  # its clock stopped at the step it diverged, as a Simulation's does
+                self.steps[m] = before[m] + self._taken[m]
+        return self._outcome(stepping, diverged)
 
     def _sound_floats(self) -> bool:
         """True when every robot is surely finite and inside its tile (at most SCALAR_MAX
@@ -276,54 +235,34 @@ class Batch:
         return ~np.isfinite(total) | (x < -r) | (x > self._width + r) | (y < -r) | (
             y > self._height + r)
 
-    def step(self, actions: FloatArray, stepping: BoolArray) -> BatchStep:
-        """One action step: ``actions`` (M, A, 2), checked by the caller; the worlds not
-        ``stepping`` (M,) move too but their outcome is not asked for (they restart)."""
-        live = ~self.done & stepping[:, None]
-        self.action = np.where(live[..., None], actions, 0.0).reshape(-1, 2)
-        diverged = [""] * self.count
-        few = self.count * self.n <= SCALAR_MAX
-        control = self._control_floats if few else self._control
-        if few:
-            self._action_floats = self.action.tolist()
-            self._commands = (self.action[:, 0].tolist(), self.action[:, 1].tolist())
-        arena = self.arena
-        for k in range(self.prepared.steps_per_action):
-            if k % self.control_every == 0:
-                control()
-            arena.step(self.dt, self.force, self.torque)
-            events = arena.contact_changes()
-            if events.begin_a.size:
-                np.add.at(self.collisions, events.begin_a, 1)
-                robot_b = events.begin_b[events.begin_b >= 0]
-                np.add.at(self.collisions, robot_b, 1)
-            if few and self._sound_floats():
-                continue
-            bad = self._unsound()
-            if bad.any():
-                self._diverge(bad, stepping, diverged, k + 1)
-        self.steps += self.prepared.steps_per_action
-        return self._outcome(stepping, diverged)
-
     def _diverge(self, bad: BoolArray, stepping: BoolArray, diverged: list[str],
                  taken: int) -> None:
-        """Name each world's first diverged robot (once); its robots are given no more
-        force or torque until the world restarts."""
-        arena = self.arena
-        for row in np.flatnonzero(bad & ~self.frozen).tolist():
+        """Name each world's first diverged robot (once) as a Simulation does, keep its
+        world's state as it is now (what the world reports until it restarts, as a
+        Simulation stops there) and park its robots at rest at their starts, without force
+        or torque, until the world restarts."""
+        x, y, theta, v, w = self._state()
+        parked: list[int] = []
+        for row in np.flatnonzero(bad & ~self.loops.frozen).tolist():
             m = row // self.n
             if diverged[m] or not stepping[m]:
                 continue
             name = self.prepared.names[row % self.n]
-            x = float(arena.x[row] - self.row_offset[row, 0])
-            y = float(arena.y[row] - self.row_offset[row, 1])
-            what = "non-finite state" if not math.isfinite(x + y) else (
-                f"left the arena at ({x:.4g}, {y:.4g}) m")
+            total = float(x[row] + y[row] + theta[row] + v[row] + w[row])
+            what = "non-finite state" if not math.isfinite(total) else (
+                f"left the arena at ({x[row]:.4g}, {y[row]:.4g}) m")
             steps = int(self.steps[m]) + taken
             diverged[m] = (f"robot {name!r}: {what} at step {steps} "
                            f"(t = {steps * self.dt:.6g} s)")
-            self.frozen[self._rows(m)] = True
-            self._any_frozen = True
+            self._taken[m] = taken
+            rows = self._rows(m)
+            self.snapshots[m] = np.stack([x[rows], y[rows], theta[rows], v[rows], w[rows]],
+                                         axis=1)
+            parked.extend(range(rows.start, rows.stop))
+        if parked:
+            picked = np.array(parked, dtype=np.int64)
+            self.loops.park(picked)
+            self.arena.place(picked, self.starts[picked])
 
     def _outcome(self, stepping: BoolArray, diverged: list[str]) -> BatchStep:
         m, a = self.count, self.n
@@ -332,9 +271,9 @@ class Batch:
         begun = (self.collisions - self.last).reshape(m, a)
         self.last = self.collisions.copy()
         live = ~self.done & stepping[:, None]
-        completed = ~self.active.reshape(m, a)
+        completed = self.loops.completed.reshape(m, a)
         reached = completed & live
-        rewards = np.where(live, self._rewards(before, begun, reached), 0.0)
+        rewards = np.where(live, self._rewards(before, begun, reached, stepping), 0.0)
         ended = reached.copy()
         if self.terminate_on_collision:
             ended |= begun > 0
@@ -346,24 +285,23 @@ class Batch:
         return BatchStep(rewards, self.done.copy(), reached, over & stepping,
                          truncated & stepping, diverged)
 
-    def _rewards(self, before: FloatArray, begun: NDArray[np.int64], reached: BoolArray
-                 ) -> FloatArray:
+    def _rewards(self, before: FloatArray, begun: NDArray[np.int64], reached: BoolArray,
+                 stepping: BoolArray) -> FloatArray:
+        """Per world and agent (M, A): the reward function on the step's outcome, with the
+        actions as the caller gave them (a custom function: world by world, those stepping
+        only)."""
         m, a = self.count, self.n
-        arena = self.arena
-        x = (arena.x - self.row_offset[:, 0]).reshape(m, a)
-        y = (arena.y - self.row_offset[:, 1]).reshape(m, a)
-        theta, v, w = (arena.theta.reshape(m, a), arena.v.reshape(m, a),
-                       arena.w.reshape(m, a))
+        x, y, theta, v, w = (part.reshape(m, a) for part in self._state())
         distance, before2 = self.distance.reshape(m, a), before.reshape(m, a)
-        action = self.action.reshape(m, a, 2)
+        action = self._raw_actions
         never = np.zeros((m, a), dtype=bool)
-        t = self.steps * self.dt
         if self.reward is default_reward:  # elementwise: every world at once
             inputs = RewardInputs(before2, distance, begun, reached, never, x, y, theta, v, w,
                                   action, 0.0, self.prepared.action_dt)
             return np.asarray(default_reward(inputs), dtype=np.float64)
         out = np.zeros((m, a))
-        for k in range(m):
+        t = self.steps * self.dt
+        for k in np.flatnonzero(stepping).tolist():
             inputs = RewardInputs(before2[k], distance[k], begun[k], reached[k], never[k],
                                   x[k], y[k], theta[k], v[k], w[k], action[k], float(t[k]),
                                   self.prepared.action_dt)
@@ -374,32 +312,23 @@ class Batch:
     def observe(self) -> NDArray[np.float32]:
         """Every world's agents' observations now, (M, A, size) float32."""
         m, a = self.count, self.n
-        arena = self.arena
-        state = ((arena.x - self.row_offset[:, 0]).reshape(m, a),
-                 (arena.y - self.row_offset[:, 1]).reshape(m, a),
-                 arena.theta.reshape(m, a), arena.v.reshape(m, a), arena.w.reshape(m, a))
-        goals = (self.goal - self.row_offset).reshape(m, a, 2)
-        return observe_many(self.layout, self.agents, state, goals, None)
+        state = tuple(part.reshape(m, a) for part in self._state())
+        return observe_many(self.layout, self.agents, state,
+                            self.goal_local.reshape(m, a, 2), None)
 
     def state(self) -> FloatArray:
         """Every world's robots' (x, y, theta, v, w) in its own frame, (M, N, 5) float64."""
-        arena = self.arena
-        x = arena.x - self.row_offset[:, 0]
-        y = arena.y - self.row_offset[:, 1]
-        return np.stack([x, y, arena.theta, arena.v, arena.w], axis=1).reshape(
-            self.count, self.n, 5)
+        return np.stack(self._state(), axis=1).reshape(self.count, self.n, 5)
 
     def infos(self) -> dict[str, Any]:
         """Per world (M,) ``t`` s; per world and agent (M, A) ``distance`` m,
         ``is_success``, ``collisions``; ``goal`` (M, A, 2) m and ``pose`` (M, A, 3)."""
         m, a = self.count, self.n
-        arena = self.arena
-        x = arena.x - self.row_offset[:, 0]
-        y = arena.y - self.row_offset[:, 1]
+        x, y, theta = self._state()[:3]
         return {"t": self.steps * self.dt,
                 "distance": self.distance.reshape(m, a).copy(),
-                "is_success": ~self.active.reshape(m, a),
+                "is_success": self.loops.completed.reshape(m, a),
                 "collisions": (self.collisions - self.baseline).reshape(m, a),
-                "goal": (self.goal - self.row_offset).reshape(m, a, 2),
-                "pose": np.stack([x, y, arena.theta], axis=1).reshape(m, a, 3),
+                "goal": self.goal_local.reshape(m, a, 2).copy(),
+                "pose": np.stack([x, y, theta], axis=1).reshape(m, a, 3),
                 "agent_terminated": self.done.copy()}

@@ -15,7 +15,8 @@ lidar                 R      the latest lidar ranges (m), when the agents carry 
 
 ``k`` is ``neighbours`` (default: the robots' ``sensors.neighbours.k`` when set, else up
 to 4, never more than the other robots there are); neighbours farther than their
-``sensors.neighbours.range`` (inf when not set) are padding.
+``sensors.neighbours.range`` (inf when not set) are padding; neighbours at the same distance
+(to :data:`TIE` m) come in the order of the scenario's robots.
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ from numpy.typing import NDArray
 from robotarena.control._arrays import FloatArray
 
 DEFAULT_NEIGHBOURS = 4
+TIE = 1e-9
+"""Neighbours whose distances round to the same multiple of TIE m are ordered by index."""
 NEIGHBOUR_WIDTH = 5
 
 
@@ -101,7 +104,9 @@ def observe_many(layout: ObservationLayout, agents: NDArray[np.int64],
         dy = y[:, None, :] - ay[:, :, None]
         dist = np.sqrt(dx * dx + dy * dy)
         dist[:, np.arange(count), agents] = np.inf  # never its own neighbour
-        order = np.argsort(dist, axis=2, kind="stable")[:, :, :k]
+        # nearest first; distances equal to TIE m are a tie, won by the lower robot index
+        # (a world of a batch rounds its coordinates differently: exact ties must not flip)
+        order = np.argsort(np.round(dist / TIE), axis=2, kind="stable")[:, :, :k]
         # flat indices (np.take is several times faster than fancy indexing here)
         cell = order + (np.arange(worlds * count) * n).reshape(worlds, count, 1)
         robot = order + (np.arange(worlds) * n)[:, None, None]

@@ -27,6 +27,7 @@ docs/LEARNING.md for the numbers and the choice).
 
 from __future__ import annotations
 
+import numbers
 from typing import Any
 
 import numpy as np
@@ -37,6 +38,7 @@ from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, Agents, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.reward import load_reward
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
+from robotarena.scenarios.limits import MAX_ROBOTS
 
 try:
     from gymnasium.utils import seeding
@@ -44,7 +46,8 @@ try:
 except ImportError as exc:  # the rl extra
     raise ImportError(f"{__name__} needs the rl extra: {EXTRA_HINT}") from exc
 
-MAX_ENVS = 1 << 20
+MAX_ENVS = MAX_ROBOTS
+"""At most this many worlds, and at most this many robots in all of them together."""
 
 
 class ArenaVectorEnv(VectorEnv):
@@ -66,6 +69,11 @@ class ArenaVectorEnv(VectorEnv):
         self.options = EnvOptions(action_dt=action_dt, action=action, randomize=randomize,
                                   render_mode=render_mode, **options)
         self.prepared = self.options.prepared(scenario, agents)
+        total = num_envs * len(self.prepared.names)
+        if total > MAX_ROBOTS:
+            raise ValueError(f"num_envs {num_envs} worlds of {len(self.prepared.names)} robots "
+                             f"are {total:,} robots; at most {MAX_ROBOTS:,} robots in all "
+                             "(use fewer worlds, or several processes)")
         self.num_envs = num_envs
         layout = self.options.layout(self.prepared)
         self.batched = self.options.use_batch(self.prepared)
@@ -104,7 +112,8 @@ class ArenaVectorEnv(VectorEnv):
         """Reset every world (``seed``: an int seeds world m with seed + m; a list gives
         each world's seed); ``(observations, infos)``. ``options`` is unused."""
         if seed is not None:
-            seeds = [seed + m for m in range(self.num_envs)] if isinstance(seed, int) else (
+            seeds = [int(seed) + m for m in range(self.num_envs)] if isinstance(
+                seed, numbers.Integral) else (
                 list(seed))
             if len(seeds) != self.num_envs:
                 raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for "
@@ -133,6 +142,7 @@ class ArenaVectorEnv(VectorEnv):
         rewards = np.zeros((self.num_envs, self.n_agents))
         terminated = np.zeros(self.num_envs, dtype=bool)
         truncated = np.zeros(self.num_envs, dtype=bool)
+        diverged = [""] * self.num_envs
         for m, world in enumerate(self.worlds):
             if self._autoreset[m]:
                 self._obs[m] = world.reset(self._rngs[m])
@@ -142,9 +152,10 @@ class ArenaVectorEnv(VectorEnv):
             rewards[m] = result.rewards
             terminated[m] = bool(result.terminated.all())
             truncated[m] = result.truncated
+            diverged[m] = result.diverged
         self._autoreset = terminated | truncated
         return (self._shaped(self._obs.copy()), self._shaped(rewards), terminated, truncated,
-                self._infos())
+                self._infos(diverged))
 
     def _step_batch(self, per_agent: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                           np.ndarray, dict[str, Any]]:
@@ -160,16 +171,26 @@ class ArenaVectorEnv(VectorEnv):
         terminated, truncated = result.over, result.truncated
         self._autoreset = terminated | truncated
         return (self._shaped(self._obs.copy()), self._shaped(result.rewards), terminated,
-                truncated, self._infos())
+                truncated, self._infos(result.diverged))
 
-    def _infos(self) -> dict[str, Any]:
+    def _infos(self, diverged: list[str] | None = None) -> dict[str, Any]:
         """Per world: ``t`` (M,), and per agent ``distance``, ``is_success``, ``collisions``
         (M, A; (M,) with one agent), ``goal`` (M, A, 2), ``pose`` (M, A, 3),
-        ``agent_terminated`` (M, A); each with its all-True ``_key`` mask."""
+        ``agent_terminated`` (M, A); each with its all-True ``_key`` mask; after a step in
+        which a world diverged, ``diverged`` (M,) its message ("" elsewhere, and
+        ``_diverged`` True only where there is one)."""
+        infos = self._world_infos()
+        masked = self._masked(infos)
+        if diverged is not None and any(diverged):
+            masked["diverged"] = np.array(diverged, dtype=object)
+            masked["_diverged"] = np.array([bool(d) for d in diverged])
+        return masked
+
+    def _world_infos(self) -> dict[str, Any]:
+        """The infos of every world, before their masks."""
         if self._batch is not None:
-            infos: dict[str, Any] = {key: value if key == "t" else self._shaped(value)
-                                     for key, value in self._batch.infos().items()}
-            return self._masked(infos)
+            return {key: value if key == "t" else self._shaped(value)
+                    for key, value in self._batch.infos().items()}
         parts = [w.info() for w in self.worlds]
         infos = {
             "t": np.array([p["t"] for p in parts]),
@@ -180,7 +201,7 @@ class ArenaVectorEnv(VectorEnv):
             "pose": self._shaped(np.stack([p["pose"] for p in parts])),
             "agent_terminated": self._shaped(np.stack([w.done for w in self.worlds])),
         }
-        return self._masked(infos)
+        return infos
 
     def _masked(self, infos: dict[str, Any]) -> dict[str, Any]:
         mask = np.ones(self.num_envs, dtype=bool)
