@@ -129,7 +129,9 @@ def test_batched_worlds_equal_single_envs_within_1e9_m(scenario: object,
                                                        overrides: dict[str, object]) -> None:
     """Worlds side by side in one engine space: each within 1e-9 m of its single env
     (their coordinates carry the tile's offset, which rounds differently) under a
-    goal-seeking policy, through autoresets; observations within float32 rounding."""
+    goal-seeking policy, through autoresets, where no robot is pressed by two things at
+    once (in piles the engine's contact order differs: docs/LEARNING.md); observations
+    within float32 rounding."""
     kw = {"overrides": overrides, "randomize": True}
     vec = envs.ArenaVectorEnv(scenario, 5, **kw)  # type: ignore[arg-type]
     assert vec.batched and vec.num_envs == 5

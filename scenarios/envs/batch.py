@@ -20,10 +20,11 @@ arena ends its world's episode (its robots get no more force until the world res
 
 With one world (tile 0 lies at the origin) the trajectories are the single environment's
 bit for bit. With more, world m's coordinates carry its tile's offset, which rounds them
-differently: measured within 1e-13 m of the single environments; the engine also orders
-the contacts of one space its own way, so a robot touching two things at once can be
-solved in another order than in a world alone (once measured: 7e-5 m in one of 6 worlds
-after 9 s of random actions at dt 0.05 s). ``batched=False`` is bit for bit always.
+differently in the last bits, and the engine orders the contacts of one space its own way:
+while no robot touches two things at once the worlds stay within 1e-13 m of their single
+environments (measured); in piles the contact order differs and the worlds drift apart as
+any two runs differing in the last bit do (measured over 300 action steps: 0.06 m in
+``pileup``, 0.13 m in randomized ``warehouse``). ``batched=False`` is bit for bit always.
 
 Units SI (m, s, rad, N, N m); poses, goals and observations in each world's own frame.
 """

@@ -21,8 +21,8 @@ Where the worlds allow it (every robot an agent, no lidar, no success function, 
 :func:`~robotarena.scenarios.envs.options.batch_refusal`), they share one engine space side
 by side and step as one batch (:mod:`.batch`; ``batched`` says which, ``batched=False``
 asks for the other way); otherwise each world is its own Simulation. One world batched
-equals the single env bit for bit; several equal their single envs to within 1e-9 m (see
-docs/LEARNING.md for the numbers and the choice).
+equals the single env bit for bit; several to rounding while no robot touches two things at
+once, and drift apart in piles (see docs/LEARNING.md for the numbers and the choice).
 """
 
 from __future__ import annotations
