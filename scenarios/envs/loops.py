@@ -88,7 +88,8 @@ class AgentLoops:
     def set_goals(self, rows: IntArray | slice, goals: FloatArray) -> None:
         """The goals (m, the space's frame) of robots ``rows``."""
         self.goal[rows] = goals
-        self._goal_floats = self._floats_of_goals()
+        if self.few:  # the float path's copy (a few robots: cheap)
+            self._goal_floats = self._floats_of_goals()
 
     def restart(self, rows: IntArray) -> None:
         """Robots ``rows`` begin a new episode: ACTIVE, not parked, speed loops zeroed."""

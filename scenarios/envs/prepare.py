@@ -213,13 +213,19 @@ class Prepared:
         """What an episode takes from ``rng``, in this order: its scenario seed, then with
         ``randomize`` the agents' starts (A, 3: x, y m, heading rad) and goals (A, 2) m
         drawn in the free space; ``(seed, starts or None, goals)``."""
-        seed = int(rng.integers(0, SEED_RANGE))
-        if not self.randomize:
-            return seed, None, self.goals
+        return self.draws([rng])[0]
+
+    def draws(self, rngs: Sequence[np.random.Generator]
+              ) -> list[tuple[int, FloatArray | None, FloatArray]]:
+        """:meth:`draw` for several episodes at once, one generator each (the same draws as
+        one by one; the free space is searched for all of them together)."""
+        seeds = [int(rng.integers(0, SEED_RANGE)) for rng in rngs]
+        if not self.randomize or not seeds:
+            return [(seed, None, self.goals) for seed in seeds]
         starts, goals = sample_starts_goals(
-            rng, self.agents, self.radius, self.starts[:, :2], self.size, self.obstacles,
+            rngs, self.agents, self.radius, self.starts[:, :2], self.size, self.obstacles,
             CLEARANCE, MIN_GOAL_DISTANCE)
-        return seed, starts, goals
+        return [(seed, starts[w], goals[w]) for w, seed in enumerate(seeds)]
 
     def episode(self, rng: np.random.Generator) -> tuple[Scenario, FloatArray]:
         """The next episode's scenario and its agents' goals (A, 2) m, from :meth:`draw`."""

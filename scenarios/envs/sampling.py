@@ -65,66 +65,82 @@ def obstacle_clearance(px: FloatArray, py: FloatArray, obstacle: Obstacle) -> Fl
 def free_mask(px: FloatArray, py: FloatArray, radius: float, size: tuple[float, float],
               obstacles: Sequence[Obstacle], taken: FloatArray, taken_radius: FloatArray,
               clearance: float) -> NDArray[np.bool_]:
-    """Which candidate centres leave a disc of ``radius + clearance`` free of the walls,
-    the obstacles and the discs ``taken`` (K, 2) of radii ``taken_radius`` (K,)."""
+    """Which candidate centres ``px``, ``py`` (W, B) leave a disc of ``radius +
+    clearance`` free of the walls, the obstacles and, row by row, the discs ``taken``
+    (W, K, 2) of radii ``taken_radius`` (K,)."""
     reach = radius + clearance
     ok = (px >= reach) & (px <= size[0] - reach) & (py >= reach) & (py <= size[1] - reach)
     for obstacle in obstacles:
         ok &= obstacle_clearance(px, py, obstacle) >= reach
-    if taken.shape[0]:
-        gap = np.hypot(px[:, None] - taken[None, :, 0], py[:, None] - taken[None, :, 1])
-        ok &= np.all(gap >= reach + taken_radius[None, :], axis=1)
+    if taken.shape[1]:
+        gap = np.hypot(px[..., None] - taken[:, None, :, 0], py[..., None] - taken[:, None, :, 1])
+        ok &= np.all(gap >= reach + taken_radius, axis=2)
     return ok
 
 
-def sample_point(rng: np.random.Generator, radius: float, size: tuple[float, float],
-                 obstacles: Sequence[Obstacle], taken: FloatArray, taken_radius: FloatArray,
-                 clearance: float, away_from: tuple[float, float] | None = None,
-                 min_distance: float = 0.0) -> tuple[float, float]:
-    """One free centre (m) drawn uniformly over the free space; with ``away_from``, at
-    least ``min_distance`` m from that point. ValueError when none is found."""
+def sample_points(rngs: Sequence[np.random.Generator], radius: float,
+                  size: tuple[float, float], obstacles: Sequence[Obstacle], taken: FloatArray,
+                  taken_radius: FloatArray, clearance: float,
+                  away_from: FloatArray | None = None, min_distance: float = 0.0
+                  ) -> FloatArray:
+    """One free centre (m) per generator (W, 2), each drawn uniformly over the free space
+    from its own generator, free of its row of ``taken`` (W, K, 2); with ``away_from``
+    (W, 2), at least ``min_distance`` m from that row's point. Every generator makes the
+    same calls as when drawn alone, so the points do not depend on the others. ValueError
+    when one finds none."""
+    count = len(rngs)
+    out = np.zeros((count, 2))
+    todo = np.arange(count)
     for _ in range(MAX_DRAWS):
-        px = rng.uniform(0.0, size[0], BATCH)
-        py = rng.uniform(0.0, size[1], BATCH)
-        ok = free_mask(px, py, radius, size, obstacles, taken, taken_radius, clearance)
+        # each generator draws its xs, then its ys, as alone (the others are not its own)
+        px = np.stack([rngs[w].uniform(0.0, size[0], BATCH) for w in todo.tolist()])
+        py = np.stack([rngs[w].uniform(0.0, size[1], BATCH) for w in todo.tolist()])
+        ok = free_mask(px, py, radius, size, obstacles, taken[todo], taken_radius, clearance)
         if away_from is not None:
-            ok &= np.hypot(px - away_from[0], py - away_from[1]) >= min_distance
-        hits = np.flatnonzero(ok)
-        if hits.size:
-            k = int(hits[0])
-            return float(px[k]), float(py[k])
+            near = away_from[todo]
+            ok &= np.hypot(px - near[:, :1], py - near[:, 1:]) >= min_distance
+        found = ok.any(axis=1)
+        first = ok.argmax(axis=1)
+        rows = np.flatnonzero(found)
+        out[todo[rows], 0] = px[rows, first[rows]]
+        out[todo[rows], 1] = py[rows, first[rows]]
+        todo = todo[~found]
+        if not todo.size:
+            return out
     raise ValueError(f"randomize: found no free place for a robot of radius {radius:g} m "
                      f"in {MAX_DRAWS * BATCH} draws (arena {size[0]:g} x {size[1]:g} m, "
                      f"{len(obstacles)} obstacles); the arena is too full")
 
 
-def sample_starts_goals(rng: np.random.Generator, agents: Sequence[int], radius: FloatArray,
-                        fixed: FloatArray, size: tuple[float, float],
+def sample_starts_goals(rngs: Sequence[np.random.Generator], agents: Sequence[int],
+                        radius: FloatArray, fixed: FloatArray, size: tuple[float, float],
                         obstacles: Sequence[Obstacle], clearance: float,
                         min_distance: float) -> tuple[FloatArray, FloatArray]:
-    """Starts (A, 3: x, y, heading in [-pi, pi)) and goals (A, 2) for the robots
-    ``agents`` (indices into ``radius``), in that order: every start free of the walls,
-    the obstacles, the other robots' starts ``fixed`` (N, 2; the agents' own rows are
-    ignored) and the starts drawn before it; every goal free of the walls, the obstacles
-    and the goals drawn before it, and at least ``min_distance`` m from its start."""
+    """Starts (W, A, 3: x, y, heading in [-pi, pi)) and goals (W, A, 2) for the robots
+    ``agents`` (indices into ``radius``), in that order, one set per generator (as each
+    would draw alone): every start free of the walls, the obstacles, the other robots'
+    starts ``fixed`` (N, 2; the agents' own rows are ignored) and the starts drawn before
+    it; every goal free of the walls, the obstacles and the goals drawn before it, and at
+    least ``min_distance`` m from its start."""
+    count = len(rngs)
     chosen = set(agents)
     others = [i for i in range(radius.shape[0]) if i not in chosen]
-    taken = fixed[others].reshape(-1, 2)
+    taken = np.broadcast_to(fixed[others].reshape(1, -1, 2), (count, len(others), 2))
     taken_r = radius[others]
-    starts = np.zeros((len(agents), 3))
-    goals = np.zeros((len(agents), 2))
-    goal_taken = np.zeros((0, 2))
+    starts = np.zeros((count, len(agents), 3))
+    goals = np.zeros((count, len(agents), 2))
+    goal_taken = np.zeros((count, 0, 2))
     goal_r = np.zeros(0)
     for k, i in enumerate(agents):
         r = float(radius[i])
-        x, y = sample_point(rng, r, size, obstacles, taken, taken_r, clearance)
-        heading = float(rng.uniform(-math.pi, math.pi))
-        starts[k] = (x, y, heading)
-        taken = np.vstack((taken, [[x, y]]))
+        start = sample_points(rngs, r, size, obstacles, taken, taken_r, clearance)
+        heading = np.array([float(rng.uniform(-math.pi, math.pi)) for rng in rngs])
+        starts[:, k, :2], starts[:, k, 2] = start, heading
+        taken = np.concatenate((taken, start[:, None, :]), axis=1)
         taken_r = np.append(taken_r, r)
-        gx, gy = sample_point(rng, r, size, obstacles, goal_taken, goal_r, clearance,
-                              (x, y), min_distance)
-        goals[k] = (gx, gy)
-        goal_taken = np.vstack((goal_taken, [[gx, gy]]))
+        goal = sample_points(rngs, r, size, obstacles, goal_taken, goal_r, clearance, start,
+                             min_distance)
+        goals[:, k] = goal
+        goal_taken = np.concatenate((goal_taken, goal[:, None, :]), axis=1)
         goal_r = np.append(goal_r, r)
     return starts, goals

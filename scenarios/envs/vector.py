@@ -121,7 +121,7 @@ class ArenaVectorEnv(VectorEnv):
             self._rngs = [seeding.np_random(s)[0] for s in seeds]
         self._autoreset[:] = False
         if self.batched:
-            draws = [self.prepared.draw(rng) for rng in self._rngs]
+            draws = self.prepared.draws(self._rngs)
             self._batch = Batch(self.prepared, self.num_envs, self._layout,
                                 load_reward(self.options.reward),
                                 self.options.terminate_on_collision, draws)
@@ -166,7 +166,7 @@ class ArenaVectorEnv(VectorEnv):
         restarting = self._autoreset
         result = batch.step(per_agent, ~restarting)
         worlds = np.flatnonzero(restarting).tolist()
-        batch.restart(worlds, [self.prepared.draw(self._rngs[m]) for m in worlds])
+        batch.restart(worlds, self.prepared.draws([self._rngs[m] for m in worlds]))
         self._obs[:] = batch.observe()
         terminated, truncated = result.over, result.truncated
         self._autoreset = terminated | truncated
