@@ -31,8 +31,17 @@ def test_bench_envs_prints_both_tables_and_writes_json(
     assert all(r["one_space"] > 0 and r["space_each"] > 0 for r in layouts)
 
 
-@pytest.mark.parametrize("pairs", ["1x0", "ax2", "3"])
+@pytest.mark.parametrize("pairs", ["1x0", "ax2", "3", "1x1e308", "-1x2"])
 def test_bench_envs_rejects_bad_pairs(pairs: str, monkeypatch: pytest.MonkeyPatch,
                                       capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run_cli(["bench", "--envs", "--env-pairs", pairs], monkeypatch, capsys)
     assert code == 2 and "is not AGENTSxWORLDS" in err
+
+
+@pytest.mark.parametrize("pairs", ["16x4096", "1x9223372036854775808"])
+def test_bench_envs_refuses_more_robots_than_a_process_holds(
+        pairs: str, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run_cli(["bench", "--envs", "--env-pairs", pairs], monkeypatch, capsys)
+    assert code == 2 and "robots; at most 50,000 agents x worlds" in err
+    assert "Traceback" not in err

@@ -13,6 +13,7 @@ import typer
 from robotarena.scenarios.cli.options import out_path
 from robotarena.scenarios.errors import UserError
 from robotarena.scenarios.guard.safeio import check_file_target, output_path, write_file
+from robotarena.scenarios.limits import MAX_ROBOTS
 
 
 def parse_robots(text: str) -> list[int]:
@@ -82,6 +83,10 @@ def parse_pairs(text: str | None) -> list[tuple[int, int]] | None:
         if min(pair) < 1:
             raise UserError(f"--env-pairs {text!r}: {part.strip()!r} is not AGENTSxWORLDS; "
                             "give pairs of integers >= 1 such as 1x1,4x1024")
+        if pair[0] * pair[1] > MAX_ROBOTS:
+            raise UserError(f"--env-pairs {text!r}: {part.strip()!r} makes "
+                            f"{pair[0] * pair[1]:,} robots; at most {MAX_ROBOTS:,} agents x "
+                            "worlds")
         pairs.append(pair)
     return pairs
 
