@@ -27,7 +27,6 @@ once, and drift apart in piles (see docs/LEARNING.md for the numbers and the cho
 
 from __future__ import annotations
 
-import numbers
 from typing import Any
 
 import numpy as np
@@ -113,8 +112,7 @@ class ArenaVectorEnv(VectorEnv):
         each world's seed); ``(observations, infos)``. ``options`` is unused."""
         if seed is not None:
             seeds = [int(seed) + m for m in range(self.num_envs)] if isinstance(
-                seed, numbers.Integral) else (
-                list(seed))
+                seed, int | np.integer) else list(seed)
             if len(seeds) != self.num_envs:
                 raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for "
                                  f"{self.num_envs} worlds")
