@@ -19,7 +19,7 @@ into the new one (a fresh space's joints start with none).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pymunk
@@ -87,31 +87,28 @@ class TiledArena(Arena):
         for tile, shape in zip(self.tiles.tolist(), self.robots.shapes, strict=True):
             shape.filter = self._filters[tile]
 
-    def _placed_body(self, code: int, offset: Sequence[float]) -> pymunk.Body:
-        body = self._static_body(code)
-        body.position = (float(offset[0]), float(offset[1]))
-        return body
-
-    def _add_walls(self) -> None:
-        for offset, tile_filter in zip(self.offsets.tolist(), self._filters, strict=True):
-            body = self._placed_body(WALL, offset)
-            shapes = [pymunk.Segment(body, wall.a, wall.b, wall.radius)
-                      for wall in border_walls(self.size)]
-            for shape in shapes:
-                shape.friction = 0.3
-                shape.filter = tile_filter
-            self.space.add(body, *shapes)
-
-    def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
+    def _add_tiled(self, code: int, make_shapes: Callable[[pymunk.Body], list[pymunk.Shape]]
+                   ) -> None:
+        """One static body of partner ``code`` per tile, its shapes from ``make_shapes``
+        (which may place the body, as a circle does at its centre) moved by the tile's
+        offset, with the tile's collision filter."""
         for (ox, oy), tile_filter in zip(self.offsets.tolist(), self._filters, strict=True):
-            body = self._static_body(-2 - index)
-            shapes = obstacle.engine_shapes(body)  # a circle puts its body at its centre
+            body = self._static_body(code)
+            shapes = make_shapes(body)
             x, y = body.position
             body.position = (x + ox, y + oy)
             for shape in shapes:
                 shape.friction = 0.3
                 shape.filter = tile_filter
             self.space.add(body, *shapes)
+
+    def _add_walls(self) -> None:
+        walls = border_walls(self.size)
+        self._add_tiled(WALL, lambda body: [pymunk.Segment(body, w.a, w.b, w.radius)
+                                            for w in walls])
+
+    def _add_obstacle(self, index: int, obstacle: Obstacle) -> None:
+        self._add_tiled(-2 - index, obstacle.engine_shapes)
 
     def place(self, rows: IntArray, poses: FloatArray) -> None:
         """Put robots ``rows`` at ``poses`` (len(rows), 3: x, y in the space's frame, m;

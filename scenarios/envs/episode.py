@@ -66,6 +66,14 @@ def check_action(action: object, low: FloatArray, high: FloatArray, label: str) 
     return np.clip(arr, low, high)
 
 
+def agent_info(info: dict[str, Any], k: int) -> dict[str, Any]:
+    """Agent k's part of a world's :meth:`World.info`: t (s), goal (2,) m, distance m,
+    pose (3,), collisions and is_success as plain Python numbers where scalar."""
+    return {"t": info["t"], "goal": info["goal"][k], "distance": float(info["distance"][k]),
+            "pose": info["pose"][k], "collisions": int(info["collisions"][k]),
+            "is_success": bool(info["is_success"][k])}
+
+
 def agent_layout(prepared: Prepared, neighbours: int | None) -> ObservationLayout:
     """The observation layout of ``prepared``'s agents (``neighbours``: k, None for the
     sensors' or the default); ValueError when the agents carry different lidars."""

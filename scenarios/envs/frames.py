@@ -37,3 +37,10 @@ class LiveFrames:
             self._scenario = sim.scenario
         self._renderer.draw(sim)
         return np.asarray(self._renderer.rgb(), dtype=np.uint8)
+
+    def live(self, render_mode: str | None, sim: Simulation | None) -> NDArray[np.uint8] | None:
+        """An environment's ``render()``: :meth:`frame` with ``render_mode="rgb_array"``
+        and a Simulation running, else None."""
+        if render_mode is None or sim is None:
+            return None
+        return self.frame(sim)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from robotarena.scenarios.envs.episode import check_action
+from robotarena.scenarios.envs.episode import agent_info, check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, Agents, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, need, observation_box
@@ -119,16 +119,11 @@ class ArenaParallelEnv(ParallelEnv):
         return obs, rewards, terms, truncs, infos
 
     def _info(self, k: int) -> dict[str, Any]:
-        info = self.world.info()
-        return {"t": info["t"], "goal": info["goal"][k], "distance": float(info["distance"][k]),
-                "pose": info["pose"][k], "collisions": int(info["collisions"][k]),
-                "is_success": bool(info["is_success"][k])}
+        return agent_info(self.world.info(), k)
 
     def render(self) -> np.ndarray | None:
         """With ``render_mode="rgb_array"``: the frame now, (height, width, 3) uint8."""
-        if self.render_mode is None or self.world.sim is None:
-            return None
-        return self._frames.frame(self.world.sim)
+        return self._frames.live(self.render_mode, self.world.sim)
 
     def close(self) -> None:
         """Finish an episode still being recorded."""

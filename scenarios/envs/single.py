@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from robotarena.scenarios.envs.episode import check_action
+from robotarena.scenarios.envs.episode import agent_info, check_action
 from robotarena.scenarios.envs.frames import LiveFrames
 from robotarena.scenarios.envs.options import RENDER_MODES, EnvOptions, ScenarioSource
 from robotarena.scenarios.envs.spaces import EXTRA_HINT, action_box, observation_box
@@ -73,16 +73,11 @@ class ArenaEnv(gymnasium.Env):
                 bool(result.truncated), info)
 
     def _info(self) -> dict[str, Any]:
-        info = self.world.info()
-        return {"t": info["t"], "goal": info["goal"][0], "distance": float(info["distance"][0]),
-                "pose": info["pose"][0], "collisions": int(info["collisions"][0]),
-                "is_success": bool(info["is_success"][0])}
+        return agent_info(self.world.info(), 0)
 
     def render(self) -> np.ndarray | None:
         """With ``render_mode="rgb_array"``: the frame now, (height, width, 3) uint8."""
-        if self.render_mode is None or self.world.sim is None:
-            return None
-        return self._frames.frame(self.world.sim)
+        return self._frames.live(self.render_mode, self.world.sim)
 
     def close(self) -> None:
         """Finish an episode still being recorded."""

@@ -25,6 +25,7 @@ import secrets
 import stat
 from collections.abc import Iterator
 from pathlib import Path
+from typing import NoReturn
 
 from robotarena.scenarios.errors import UserError
 
@@ -159,11 +160,7 @@ class AtomicFile:
             check_file_target(self.target, self.what)
             os.replace(self.path, self.target)
         except BaseException as exc:
-            self.discard()
-            if isinstance(exc, OSError):
-                raise UserError(f"cannot write the {self.what} {self.target}: "
-                                f"{exc.strerror or exc}") from None
-            raise
+            self._fail(exc)
         self.done = True
         return self.target
 
@@ -175,12 +172,17 @@ class AtomicFile:
         try:
             yield self
         except BaseException as exc:
-            self.discard()
-            if isinstance(exc, OSError):
-                raise UserError(f"cannot write the {self.what} {self.target}: "
-                                f"{exc.strerror or exc}") from None
-            raise
+            self._fail(exc)
         self.commit()
+
+    def _fail(self, exc: BaseException) -> NoReturn:
+        """The temporary file removed, then ``exc`` raised again (an OSError as a
+        UserError naming the target)."""
+        self.discard()
+        if isinstance(exc, OSError):
+            raise UserError(f"cannot write the {self.what} {self.target}: "
+                            f"{exc.strerror or exc}") from None
+        raise exc
 
     def discard(self) -> None:
         """Remove the temporary file; the target stays as it was."""
